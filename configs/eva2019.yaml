@@ -1,0 +1,122 @@
+# The user study of the EVA paper (Randhavane et al., SAP 2019, Section 5).
+# Every value here is from the paper unless its comment says otherwise.
+name: eva2019
+title: "EVA: emotional virtual agents from expressive features of gait and gaze"
+seed: 2019
+
+participants:
+  count: 30                 # 20 male, 10 female (Section 5.2.3)
+  id_format: "P{:02d}"
+
+emotions: [happy, angry, sad, neutral]
+
+scenarios:                  # Section 5.2.2
+  - {id: crossing, name: Crossing, agents: 8, layout: scenarios/crossing.yaml}
+  - {id: garden,   name: Garden,   agents: 4, layout: scenarios/garden.yaml}
+  - {id: parking,  name: Parking,  agents: 8, layout: scenarios/parking.yaml}
+  - {id: scifi,    name: Scifi,    agents: 4, layout: scenarios/scifi.yaml}
+
+conditions:                 # Section 5.1
+  - {id: baseline, name: Baseline, emotional_gaits: false, gaze: false}
+  - {id: eva-o,    name: EVA-O,    emotional_gaits: true,  gaze: false}
+  - {id: eva-g,    name: EVA-G,    emotional_gaits: true,  gaze: true}
+
+counterbalancing:           # "The order of the scenarios and the trials was counterbalanced."
+  scenarios: williams
+  conditions: williams
+  per_participant_stimuli: false
+
+scales:
+  agree7:                   # seven-level Likert items (Section 5.2.4)
+    min: 1
+    max: 7
+    labels: [Strongly disagree, Disagree, Somewhat disagree, Neither agree nor disagree,
+             Somewhat agree, Agree, Strongly agree]
+  agree5:                   # perception study, 5-point (Section 3.3.1)
+    min: 1
+    max: 5
+    labels: [Strongly disagree, Disagree, Neither agree nor disagree, Agree, Strongly agree]
+
+questionnaire:              # Section 5.2.4, after Garau et al.
+  - {id: Q1, name: Spatial presence, scale: agree7,
+     text: "I had a sense of being in the same space as the characters."}
+  - {id: Q2, name: Awareness, scale: agree7,
+     text: "The characters seemed to be aware of me."}
+  - {id: Q3, name: Interaction, scale: agree7,
+     text: "I felt that I should talk/nod/respond to the characters."}
+  - {id: Q4, name: Realism, scale: agree7,
+     text: "The characters seemed to resemble real people."}
+  - {id: Q5, name: Emotions, scale: agree7,
+     text: "The characters seemed to be experiencing different emotions."}
+
+identification:             # Section 5.2: two agents per emotion, one male and one female
+  agents_per_emotion: 2
+  genders: [male, female]
+  scenario: garden          # not stated in the paper: where the agents are shown one by one
+
+perception:                 # Sections 3.3-3.4
+  scale: agree5
+  threshold: 3.5
+  ratings_per_gait: 10      # "a minimum of 10 participant responses" per video
+
+gaits:
+  library_size: 342         # 342 gait visualisations (Section 3.2)
+  selection: random         # "we choose the gait randomly" (Section 4.2)
+
+navigation:                 # RVO2 settings: not given in the paper; common pedestrian values
+  time_step: 0.0333333333
+  agent_radius: 0.3
+  neighbor_dist: 5.0
+  max_neighbors: 10
+  time_horizon: 2.0
+  time_horizon_obst: 1.0
+  max_speed: 2.5
+  goal_radius: 0.5
+
+gaze:                       # Section 4.4; limits and rate are evakit's (not in the paper)
+  happy_flexion_deg: -5.0   # theta_happy (neck extension)
+  sad_flexion_deg: 10.0     # theta_sad (neck flexion)
+  max_distance_m: 10.0
+  max_rotation_deg: 70.0
+  max_flexion_deg: 45.0
+  max_extension_deg: 40.0
+  rate_deg_per_s: 180.0
+
+render:                     # HTC Vive-like view; the demo renders smaller and shorter
+  width: 1280
+  height: 720
+  fps: 30
+  fov_deg: 100.0
+
+analysis:                   # Section 5.3
+  alpha: 0.05
+  correction: bonferroni    # 0.05 / 3 = 0.017
+  posthoc_requires_omnibus: true
+  p_method: r
+  bootstrap_resamples: 2000
+  replicates: eva2019
+
+simulation:
+  # Simulated participants (evakit's model, shaped like the paper's Fig. 8; not the paper's data).
+  responses:
+    participant_sd: 0.6
+    noise_sd: 1.0
+    item_effects: {Q1: 0.3, Q2: -0.6, Q3: -0.8, Q4: 0.0, Q5: -0.2}
+    scenario_effects: {crossing: 0.1, garden: 0.0, parking: 0.1, scifi: -0.1}
+    condition_effects:
+      Q1: {baseline: 0.0, eva-o: 0.25, eva-g: 0.45}
+      Q2: {baseline: 0.0, eva-o: 0.2,  eva-g: 1.1}
+      Q3: {baseline: 0.0, eva-o: 0.3,  eva-g: 1.0}
+      Q4: {baseline: 0.0, eva-o: 0.3,  eva-g: 0.55}
+      Q5: {baseline: 0.0, eva-o: 0.9,  eva-g: 1.3}
+    scenario_condition_scale: {crossing: 1.0, garden: 0.9, parking: 1.0, scifi: 0.9}
+    missing_rate: 0.0
+  identification:
+    confusion: {}           # empty: the paper's Table 4
+
+power:
+  target: 0.8
+  primary:
+    - {scenario: crossing, item: Q1, a: baseline, b: eva-g}
+    - {scenario: garden,   item: Q2, a: eva-o,    b: eva-g}
+    - {scenario: parking,  item: Q4, a: baseline, b: eva-g}

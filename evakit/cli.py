@@ -1,0 +1,184 @@
+"""The ``evakit`` command line.
+
+Commands are registered explicitly below as ``"module:attribute"`` strings and imported only
+when invoked, so ``evakit --help`` stays fast and never imports pyrender, scikit-learn,
+matplotlib or pyrvo. Each stage owns its commands in its own ``cli`` module.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import click
+
+from evakit import __version__
+from evakit.errors import EvakitError
+
+
+class LazyGroup(click.Group):
+    """A click group whose sub-commands are imported on first use.
+
+    Parameters
+    ----------
+    lazy_commands : dict of str to (str, str)
+        Command name -> (``"module:attribute"``, one-line help shown in ``--help``).
+    """
+
+    def __init__(self, *args, lazy_commands: dict[str, tuple[str, str]] | None = None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.lazy_commands = dict(lazy_commands or {})
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(set(super().list_commands(ctx)) | set(self.lazy_commands))
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name in self.lazy_commands:
+            target, _ = self.lazy_commands[cmd_name]
+            module_name, attr = target.split(":")
+            command = getattr(importlib.import_module(module_name), attr)
+            if not isinstance(command, click.Command):  # pragma: no cover - wiring error
+                raise TypeError(f"{target} is not a click command")
+            return command
+        return super().get_command(ctx, cmd_name)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """List commands with their registered help, without importing them."""
+        rows = []
+        for name in self.list_commands(ctx):
+            if name in self.lazy_commands:
+                rows.append((name, self.lazy_commands[name][1]))
+            else:
+                cmd = super().get_command(ctx, name)
+                if cmd is not None and not cmd.hidden:
+                    rows.append((name, cmd.get_short_help_str(limit=70)))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
+
+class EvakitClickError(click.ClickException):
+    """An :class:`EvakitError` shown by click: message without traceback, the error's exit code."""
+
+    def __init__(self, error: EvakitError) -> None:
+        super().__init__(error.message)
+        self.exit_code = error.exit_code
+
+
+class RootGroup(LazyGroup):
+    """The top-level group: turns every :class:`EvakitError` into a clean exit."""
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except EvakitError as exc:
+            raise EvakitClickError(exc) from exc
+
+
+def lazy_group(name: str, help_text: str, commands: dict[str, tuple[str, str]]) -> LazyGroup:
+    """Build a sub-group of lazily imported commands."""
+    return LazyGroup(name=name, help=help_text, lazy_commands=commands)
+
+
+gait_group = lazy_group(
+    "gait",
+    "Gait library: synthesise, import BVH, export, compute features.",
+    {
+        "synth": ("evakit.gait.cli:synth_command", "Synthesise a library of emotional gaits."),
+        "import": ("evakit.gait.cli:import_command", "Import BVH files into a gait library."),
+        "export": ("evakit.gait.cli:export_command", "Export a gait library as BVH."),
+        "features": ("evakit.gea.cli:features_command", "Compute the paper's 29 gait features."),
+    },
+)
+
+gea_group = lazy_group(
+    "gea",
+    "Gait-emotion association and perceived-emotion prediction (PEP).",
+    {
+        "label": ("evakit.gea.cli:label_command", "Label gaits from perception ratings."),
+        "train": ("evakit.gea.cli:train_command", "Train the PEP classifier (RBF SVM)."),
+        "evaluate": ("evakit.gea.cli:evaluate_command", "10-fold cross-validation of PEP."),
+        "predict": ("evakit.gea.cli:predict_command", "Predict the perceived emotion of gaits."),
+    },
+)
+
+simulate_group = lazy_group(
+    "simulate",
+    "Simulate trials, participants' answers and perception ratings.",
+    {
+        "trial": ("evakit.sim.cli:trial_command", "Simulate one scenario x condition trial."),
+        "responses": (
+            "evakit.participants.cli:responses_command",
+            "Simulate questionnaire and identification answers.",
+        ),
+        "ratings": ("evakit.gea.cli:ratings_command", "Simulate perception-study raters."),
+    },
+)
+
+bench_group = lazy_group(
+    "bench",
+    "Built-in benchmarks (each against a baseline measured in the same run).",
+    {
+        "sim": ("evakit.sim.cli:bench_command", "Full EVA-G step vs bare RVO2 step."),
+        "render": ("evakit.render.cli:bench_command", "evakit renderer vs bare pyrender."),
+    },
+)
+
+render_group = lazy_group(
+    "render",
+    "Render trial stimuli and gait visualisations (headless pyrender).",
+    {
+        "trials": ("evakit.render.cli:trials_command", "Render every trial's stimulus video."),
+        "gaits": ("evakit.render.cli:gaits_command", "Render gait clips for a perception study."),
+    },
+)
+
+ingest_group = lazy_group(
+    "ingest",
+    "Ingest answers into the study database (all-or-nothing).",
+    {
+        "responses": ("evakit.store.cli:ingest_responses_command", "Ingest questionnaire answers."),
+        "identification": (
+            "evakit.store.cli:ingest_identification_command",
+            "Ingest emotion-identification answers.",
+        ),
+        "ratings": ("evakit.store.cli:ingest_ratings_command", "Ingest perception ratings."),
+    },
+)
+
+
+@click.group(
+    cls=RootGroup,
+    lazy_commands={
+        "validate": ("evakit.config.cli:validate_command", "Check a study config."),
+        "schedule": ("evakit.design.cli:schedule_command", "Write counterbalanced schedules."),
+        "status": ("evakit.store.cli:status_command", "What the study database holds."),
+        "analyze": ("evakit.report.cli:analyze_command", "Analyse long-format responses."),
+        "report": ("evakit.report.cli:report_command", "Report a study from its database."),
+        "power": ("evakit.power.cli:power_command", "Power analysis by simulation."),
+        "demo": ("evakit.demo:demo_command", "Run the whole EVA study flow end to end."),
+    },
+)
+@click.version_option(__version__, prog_name="evakit")
+def cli() -> None:
+    """evakit: studies of emotional virtual agents, from design to statistics.
+
+    \b
+    Flow:  validate -> schedule -> gait -> gea -> simulate -> render
+           -> ingest -> status -> report (or analyze)
+    Example:
+      evakit validate configs/eva2019.yaml
+      evakit schedule configs/eva2019.yaml
+    """
+
+
+for _group in (gait_group, gea_group, simulate_group, bench_group, render_group, ingest_group):
+    cli.add_command(_group)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the ``evakit`` console script."""
+    cli.main(args=argv, prog_name="evakit")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,183 @@
+"""Load study configs and scenario layouts from YAML into the typed schema.
+
+Errors name the file, the line, the key path (``scenarios[1].agents``), what was found and
+what was expected, and suggest the closest known key for a misspelt one.
+"""
+
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from evakit.config.schema import Layout, Study
+from evakit.errors import ConfigError
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and validate a study config.
+
+    Parameters
+    ----------
+    path : str or Path
+        The YAML file, e.g. ``configs/eva2019.yaml``.
+
+    Returns
+    -------
+    Study
+        The frozen, validated study, with :attr:`Study.source` set to the resolved path.
+
+    Raises
+    ------
+    ConfigError
+        The file is missing, is not YAML, or does not match the schema. The message names
+        the file, the line and key path, what was found and what was expected.
+
+    Examples
+    --------
+    >>> study = load_study("configs/eva2019.yaml")  # doctest: +SKIP
+    >>> study.scenario_ids
+    ('crossing', 'garden', 'parking', 'scifi')
+    """
+    return _load(Path(path), Study)
+
+
+def load_layout(path: str | Path) -> Layout:
+    """Read and validate a scenario layout (``configs/scenarios/<id>.yaml``).
+
+    Raises
+    ------
+    ConfigError
+        As for :func:`load_study`.
+    """
+    return _load(Path(path), Layout)
+
+
+def _load(path: Path, model: type[M]) -> M:
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such file (expected a YAML {model.__name__.lower()} file)")
+    text = path.read_text(encoding="utf-8")
+    try:
+        data = yaml.safe_load(text)
+        lines = _line_index(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"{where}: not valid YAML ({problem})") from exc
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{path}: expected a mapping of keys at the top level, found {type(data).__name__}"
+        )
+    data = dict(data)
+    data["source"] = path.resolve()
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_errors(path, exc, model, lines)) from exc
+
+
+def _format_errors(path: Path, exc: ValidationError, model: type[BaseModel], lines) -> str:
+    messages = []
+    for err in exc.errors():
+        loc = tuple(err["loc"])
+        key_path = _key_path(loc) or "(top level)"
+        line = _find_line(lines, loc)
+        where = f"{path}:{line}" if line else str(path)
+        found = err.get("input")
+        if err["type"] == "extra_forbidden":
+            known = _known_keys(model, loc[:-1])
+            hint = difflib.get_close_matches(str(loc[-1]), known, n=1)
+            msg = f"{where}: {key_path}: unknown key"
+            if hint:
+                msg += f" (did you mean '{hint[0]}'?)"
+            if known:
+                msg += f"; expected one of: {', '.join(known)}"
+        elif err["type"] == "missing":
+            msg = f"{where}: {key_path}: required key is missing"
+        else:
+            msg = f"{where}: {key_path}: {err['msg']}; found {_short(found)}"
+        messages.append(msg)
+    head = f"{path}: invalid {model.__name__.lower()} config ({len(messages)} problem(s))"
+    return head + "\n  " + "\n  ".join(messages)
+
+
+def _key_path(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("function-after", "function-before") or str(part).startswith("function-"):
+            continue
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
+    """The keys a model accepts at ``loc`` (best effort, for 'did you mean' hints)."""
+    current: Any = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        field = getattr(current, "model_fields", {}).get(part)
+        if field is None:
+            return []
+        current = _inner_model(field.annotation)
+        if current is None:
+            return []
+    fields = getattr(current, "model_fields", {})
+    return [k for k in fields if k != "source"]
+
+
+def _inner_model(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()) or ():
+        found = _inner_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _line_index(text: str) -> dict[tuple, int]:
+    """Map key paths (tuples of keys and list indices) to 1-based line numbers."""
+    index: dict[tuple, int] = {}
+    try:
+        root = yaml.compose(text)
+    except yaml.YAMLError:
+        return index
+
+    def walk(node, loc):
+        if isinstance(node, yaml.MappingNode):
+            for key_node, value_node in node.value:
+                key = key_node.value
+                index[(*loc, key)] = key_node.start_mark.line + 1
+                walk(value_node, (*loc, key))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, child in enumerate(node.value):
+                index[(*loc, i)] = child.start_mark.line + 1
+                walk(child, (*loc, i))
+
+    if root is not None:
+        walk(root, ())
+    return index
+
+
+def _find_line(lines: dict[tuple, int], loc: tuple) -> int | None:
+    clean = tuple(p for p in loc if not str(p).startswith("function-"))
+    while clean:
+        if clean in lines:
+            return lines[clean]
+        clean = clean[:-1]
+    return None

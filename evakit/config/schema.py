@@ -1,0 +1,466 @@
+"""Typed schema of a study config (``configs/<study>.yaml``) and of scenario layouts.
+
+Every model forbids unknown keys, so a misspelt key is an error rather than a silently
+ignored setting. Models are frozen: a loaded :class:`Study` is a value that every stage can
+share. Defaults are those of the EVA paper's study (Randhavane et al., SAP 2019).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
+"""Emotion ids in their canonical order."""
+
+DesignName = Literal["williams", "latin", "full", "random", "fixed"]
+
+
+class Model(BaseModel):
+    """Base of every config model: unknown keys refused, values frozen."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# --------------------------------------------------------------------------- scales & items
+
+
+class Scale(Model):
+    """An ordinal answer scale, e.g. a 7-point agree/disagree Likert item."""
+
+    min: int = 1
+    max: int = 7
+    labels: tuple[str, ...] = ()
+    """Text label of each point from ``min`` to ``max`` (optional; used to read text answers)."""
+
+    @model_validator(mode="after")
+    def _check(self) -> Scale:
+        if self.max <= self.min:
+            raise ValueError(f"max ({self.max}) must be greater than min ({self.min})")
+        n = self.max - self.min + 1
+        if self.labels and len(self.labels) != n:
+            raise ValueError(
+                f"labels has {len(self.labels)} entries but the scale {self.min}..{self.max} "
+                f"has {n} points"
+            )
+        return self
+
+    @property
+    def points(self) -> int:
+        """Number of answer points."""
+        return self.max - self.min + 1
+
+
+class Item(Model):
+    """One questionnaire item."""
+
+    id: str
+    name: str = ""
+    """Short name of the construct it measures (Spatial presence, Awareness, ...)."""
+    text: str
+    scale: str = "agree7"
+    """Key of the scale in :attr:`Study.scales`."""
+
+
+# --------------------------------------------------------------------------- study parts
+
+
+class Participants(Model):
+    """Who takes part."""
+
+    count: int = Field(30, ge=1)
+    id_format: str = "P{:02d}"
+    """Python format string turning 1..count into participant ids."""
+
+    def ids(self, count: int | None = None) -> list[str]:
+        """Participant ids ``P01``, ``P02``, ... for ``count`` (default: :attr:`count`)."""
+        n = self.count if count is None else count
+        return [self.id_format.format(i) for i in range(1, n + 1)]
+
+
+class Scenario(Model):
+    """A scenario of the study: where agents walk."""
+
+    id: str
+    name: str = ""
+    agents: int = Field(ge=1)
+    layout: str
+    """Path of the layout YAML, relative to the config file."""
+
+    @property
+    def display(self) -> str:
+        """Display name (falls back to the capitalised id)."""
+        return self.name or self.id.capitalize()
+
+
+class Condition(Model):
+    """A way of generating the agents (the within-subject factor)."""
+
+    id: str
+    name: str = ""
+    emotional_gaits: bool = False
+    """True: agents get a random desired emotion and a gait from GEA(emotion)."""
+    gaze: bool = False
+    """True: the emotion-specific gaze model drives the neck."""
+
+    @property
+    def display(self) -> str:
+        """Display name (falls back to the id)."""
+        return self.name or self.id
+
+
+class Counterbalancing(Model):
+    """Order designs for scenarios (blocks) and conditions (trials within a block)."""
+
+    scenarios: DesignName = "williams"
+    conditions: DesignName = "williams"
+    per_participant_stimuli: bool = False
+    """True: each participant sees their own randomisation of agents (render per participant)."""
+
+
+class Identification(Model):
+    """The emotion identification task after the scenarios."""
+
+    agents_per_emotion: int = Field(2, ge=1)
+    genders: tuple[str, ...] = ("male", "female")
+    scenario: str | None = None
+    """Scenario whose layout the identification agents walk in (default: the first)."""
+
+
+class Perception(Model):
+    """The perception study that labels gaits (the paper's Section 3.3)."""
+
+    scale: str = "agree5"
+    threshold: float = 3.5
+    ratings_per_gait: int = Field(10, ge=1)
+
+
+class GaitSettings(Model):
+    """Which gaits the agents use."""
+
+    library_size: int = Field(342, ge=4)
+    selection: Literal["random", "nearest_speed"] = "random"
+    preferred_speed_mps: float = Field(1.3, gt=0)
+    """Target speed for ``nearest_speed`` selection."""
+
+
+class Navigation(Model):
+    """RVO2 settings (metres, seconds)."""
+
+    time_step: float = Field(1 / 30, gt=0)
+    agent_radius: float = Field(0.3, gt=0)
+    neighbor_dist: float = Field(5.0, gt=0)
+    max_neighbors: int = Field(10, ge=1)
+    time_horizon: float = Field(2.0, gt=0)
+    time_horizon_obst: float = Field(1.0, gt=0)
+    max_speed: float = Field(2.5, gt=0)
+    goal_radius: float = Field(0.5, gt=0)
+
+
+class Gaze(Model):
+    """The gaze model (paper eqs. 6-11); angles in degrees, flexion positive = head down."""
+
+    happy_flexion_deg: float = -5.0
+    sad_flexion_deg: float = 10.0
+    max_distance_m: float = Field(10.0, gt=0)
+    max_rotation_deg: float = Field(70.0, gt=0)
+    max_flexion_deg: float = Field(45.0, gt=0)
+    max_extension_deg: float = Field(40.0, gt=0)
+    rate_deg_per_s: float = Field(180.0, gt=0)
+
+
+class RenderSettings(Model):
+    """Default stimulus rendering settings."""
+
+    width: int = Field(1280, ge=16)
+    height: int = Field(720, ge=16)
+    fps: int = Field(30, ge=1)
+    duration_s: float | None = None
+    """None: the scenario's trial duration."""
+    fov_deg: float = Field(100.0, gt=10, lt=170)
+    """Vertical field of view of the head-mounted display (HTC Vive: about 110 deg diagonal)."""
+
+
+class Analysis(Model):
+    """Statistical settings (the paper's Section 5.3)."""
+
+    alpha: float = Field(0.05, gt=0, lt=1)
+    correction: Literal["bonferroni", "holm", "none"] = "bonferroni"
+    posthoc_requires_omnibus: bool = True
+    p_method: Literal["r", "scipy", "spss"] = "r"
+    bootstrap_resamples: int = Field(2000, ge=100)
+    replicates: str | None = None
+    """Published study this one replicates (``eva2019``: show the paper's tables beside)."""
+
+
+class ResponseModel(Model):
+    """Simulated participants: a cumulative-link (ordinal probit) model.
+
+    latent = participant intercept + item effect + scenario effect + condition effect[item] + noise;
+    the answer is the scale point whose cut-points bracket the latent value.
+    """
+
+    participant_sd: float = Field(0.6, ge=0)
+    noise_sd: float = Field(1.0, gt=0)
+    item_effects: dict[str, float] = Field(default_factory=dict)
+    scenario_effects: dict[str, float] = Field(default_factory=dict)
+    condition_effects: dict[str, dict[str, float]] = Field(default_factory=dict)
+    """item id (or ``"*"`` for all) -> condition id -> shift on the latent scale."""
+    scenario_condition_scale: dict[str, float] = Field(default_factory=dict)
+    """scenario id -> multiplier of the condition effects there (smaller in small scenarios)."""
+    missing_rate: float = Field(0.0, ge=0, lt=1)
+
+
+class IdentificationModel(Model):
+    """Simulated identification answers: a confusion profile (desired -> response weights)."""
+
+    confusion: dict[str, dict[str, float]] = Field(default_factory=dict)
+    """desired emotion -> response -> weight (row-normalised). Empty: the paper's Table 4."""
+
+
+class Simulation(Model):
+    """How simulated participants answer."""
+
+    responses: ResponseModel = ResponseModel()
+    identification: IdentificationModel = IdentificationModel()
+
+
+class PrimaryContrast(Model):
+    """A contrast the power analysis reports the required sample size for."""
+
+    scenario: str
+    item: str
+    a: str
+    b: str
+
+
+class Power(Model):
+    """Power-analysis settings."""
+
+    target: float = Field(0.8, gt=0, lt=1)
+    primary: tuple[PrimaryContrast, ...] = ()
+
+
+class Study(Model):
+    """A whole study, as read from ``configs/<study>.yaml``."""
+
+    name: str
+    title: str = ""
+    seed: int = 0
+    participants: Participants = Participants()
+    emotions: tuple[str, ...] = EMOTIONS
+    scenarios: tuple[Scenario, ...]
+    conditions: tuple[Condition, ...]
+    counterbalancing: Counterbalancing = Counterbalancing()
+    scales: dict[str, Scale] = Field(
+        default_factory=lambda: {"agree7": Scale(min=1, max=7), "agree5": Scale(min=1, max=5)}
+    )
+    questionnaire: tuple[Item, ...]
+    identification: Identification = Identification()
+    perception: Perception = Perception()
+    gaits: GaitSettings = GaitSettings()
+    navigation: Navigation = Navigation()
+    gaze: Gaze = Gaze()
+    render: RenderSettings = RenderSettings()
+    analysis: Analysis = Analysis()
+    simulation: Simulation = Simulation()
+    power: Power = Power()
+
+    source: Path | None = Field(default=None, exclude=True)
+    """The file the study was read from (set by :func:`evakit.config.load_study`)."""
+
+    @field_validator("name")
+    @classmethod
+    def _name_is_a_folder_name(cls, v: str) -> str:
+        if not v or any(c in v for c in "/\\ ") or v.startswith("."):
+            raise ValueError("must be a non-empty folder name without spaces or slashes")
+        return v
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> Study:
+        for what, ids in (
+            ("scenarios", [s.id for s in self.scenarios]),
+            ("conditions", [c.id for c in self.conditions]),
+            ("questionnaire", [q.id for q in self.questionnaire]),
+            ("emotions", list(self.emotions)),
+        ):
+            if not ids:
+                raise ValueError(f"{what} must not be empty")
+            dupes = sorted({i for i in ids if ids.count(i) > 1})
+            if dupes:
+                raise ValueError(f"{what} has duplicate ids: {', '.join(dupes)}")
+        for q in self.questionnaire:
+            if q.scale not in self.scales:
+                raise ValueError(
+                    f"questionnaire item {q.id} uses scale '{q.scale}', which is not among "
+                    f"scales ({', '.join(self.scales)})"
+                )
+        if self.perception.scale not in self.scales:
+            raise ValueError(f"perception.scale '{self.perception.scale}' is not among scales")
+        sc, co, it = self.scenario_ids, self.condition_ids, self.item_ids
+        rm = self.simulation.responses
+        _check_keys("simulation.responses.item_effects", rm.item_effects, it)
+        _check_keys("simulation.responses.scenario_effects", rm.scenario_effects, sc)
+        _check_keys(
+            "simulation.responses.scenario_condition_scale", rm.scenario_condition_scale, sc
+        )
+        _check_keys("simulation.responses.condition_effects", rm.condition_effects, (*it, "*"))
+        for item, effects in rm.condition_effects.items():
+            _check_keys(f"simulation.responses.condition_effects.{item}", effects, co)
+        conf = self.simulation.identification.confusion
+        _check_keys("simulation.identification.confusion", conf, self.emotions)
+        for e, row in conf.items():
+            _check_keys(f"simulation.identification.confusion.{e}", row, self.emotions)
+        for i, pc in enumerate(self.power.primary):
+            where = f"power.primary[{i}]"
+            _check_value(f"{where}.scenario", pc.scenario, sc)
+            _check_value(f"{where}.item", pc.item, it)
+            _check_value(f"{where}.a", pc.a, co)
+            _check_value(f"{where}.b", pc.b, co)
+        if self.identification.scenario is not None:
+            _check_value("identification.scenario", self.identification.scenario, sc)
+        return self
+
+    # convenience accessors -------------------------------------------------
+    @property
+    def scenario_ids(self) -> tuple[str, ...]:
+        """Scenario ids in config order."""
+        return tuple(s.id for s in self.scenarios)
+
+    @property
+    def condition_ids(self) -> tuple[str, ...]:
+        """Condition ids in config order."""
+        return tuple(c.id for c in self.conditions)
+
+    @property
+    def item_ids(self) -> tuple[str, ...]:
+        """Questionnaire item ids in config order."""
+        return tuple(q.id for q in self.questionnaire)
+
+    def scenario(self, scenario_id: str) -> Scenario:
+        """The scenario with this id (``KeyError`` if unknown)."""
+        for s in self.scenarios:
+            if s.id == scenario_id:
+                return s
+        raise KeyError(scenario_id)
+
+    def condition(self, condition_id: str) -> Condition:
+        """The condition with this id (``KeyError`` if unknown)."""
+        for c in self.conditions:
+            if c.id == condition_id:
+                return c
+        raise KeyError(condition_id)
+
+    def item(self, item_id: str) -> Item:
+        """The questionnaire item with this id (``KeyError`` if unknown)."""
+        for q in self.questionnaire:
+            if q.id == item_id:
+                return q
+        raise KeyError(item_id)
+
+    def item_scale(self, item_id: str) -> Scale:
+        """The answer scale of a questionnaire item."""
+        return self.scales[self.item(item_id).scale]
+
+    def layout_path(self, scenario_id: str) -> Path:
+        """Absolute path of a scenario's layout file (relative paths resolve next to the config)."""
+        p = Path(self.scenario(scenario_id).layout)
+        if not p.is_absolute() and self.source is not None:
+            p = self.source.parent / p
+        return p
+
+    @property
+    def replicates_paper(self) -> bool:
+        """True when the config says it replicates the EVA paper's study."""
+        return self.analysis.replicates == "eva2019"
+
+
+def _check_keys(where: str, mapping: dict, allowed) -> None:
+    for k in mapping:
+        _check_value(where, k, allowed, what="key")
+
+
+def _check_value(where: str, value: str, allowed, what: str = "value") -> None:
+    allowed = tuple(allowed)
+    if value not in allowed:
+        raise ValueError(f"{where}: unknown {what} '{value}'; expected one of {', '.join(allowed)}")
+
+
+# --------------------------------------------------------------------------- scenario layouts
+
+Point = tuple[float, float]
+"""A point on the ground plane: (x, z) in metres (Y is up)."""
+
+
+class Obstacle(Model):
+    """A solid on the ground: a polygon (x, z) extruded to a height."""
+
+    kind: str = "block"
+    """building, car, planter, wall, pod, ... (the renderer colours and shapes by kind)."""
+    polygon: tuple[Point, ...]
+    height: float = Field(1.0, gt=0)
+    color: tuple[float, float, float] | None = None
+
+    @field_validator("polygon")
+    @classmethod
+    def _polygon(cls, v):
+        if len(v) < 3:
+            raise ValueError(f"a polygon needs at least 3 points, got {len(v)}")
+        return v
+
+
+class Prop(Model):
+    """A decorative object that agents do not avoid (lamp posts, trees over lawns, signs)."""
+
+    kind: str
+    position: Point
+    height: float = Field(1.0, gt=0)
+    radius: float = Field(0.2, gt=0)
+    color: tuple[float, float, float] | None = None
+
+
+class Region(Model):
+    """An axis-aligned rectangle on the ground where agents spawn or pick goals."""
+
+    x: tuple[float, float]
+    z: tuple[float, float]
+
+
+class ParticipantView(Model):
+    """Where the participant stands and looks."""
+
+    position: Point
+    eye_height: float = Field(1.65, gt=0)
+    look_at: Point
+    """Point on the ground plane the participant faces at the start."""
+
+
+class Layout(Model):
+    """A scenario layout (``configs/scenarios/<id>.yaml``)."""
+
+    id: str
+    name: str = ""
+    description: str = ""
+    extent: Region
+    """The walkable ground (and the rendered ground plane)."""
+    ground_color: tuple[float, float, float] = (0.45, 0.45, 0.45)
+    sky_color: tuple[float, float, float] = (0.62, 0.75, 0.90)
+    participant: ParticipantView
+    obstacles: tuple[Obstacle, ...] = ()
+    props: tuple[Prop, ...] = ()
+    spawn: tuple[Region, ...]
+    """Regions where agents start (drawn uniformly, seeded)."""
+    goals: tuple[Point, ...] = ()
+    """Goal points: an agent picks a new random goal when it reaches its current one."""
+    routes: tuple[tuple[Point, ...], ...] = ()
+    """Waypoint loops: an agent assigned a route walks it round and round (used when non-empty)."""
+    duration_s: float = Field(30.0, gt=0)
+    source: Path | None = Field(default=None, exclude=True)
+
+    @model_validator(mode="after")
+    def _targets(self) -> Layout:
+        if not self.goals and not self.routes:
+            raise ValueError("a layout needs goals or routes for the agents to walk to")
+        return self

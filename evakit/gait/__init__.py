@@ -1,0 +1,1 @@
+"""Gait library: canonical skeleton, BVH import/export, walk cycles, procedural gaits."""

@@ -1,0 +1,202 @@
+"""A gait library on disk: a folder with ``index.csv`` and one ``<gait_id>.npz`` per gait.
+
+``index.csv`` columns (one row per gait, in library order): ``gait_id, source, subject,
+gender, intended_emotion, fps, frames, speed_mps, cycle_s, stride_m`` and optionally more
+(e.g. ``intensity``, ``height_m``, ``file``). Each ``.npz`` holds ``positions``
+(``float32[T, 16, 3]``, canonical skeleton), ``fps`` and ``meta`` (a JSON string with the
+index row and anything else the producer recorded). Saving then loading round-trips exactly.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evakit.errors import GaitError
+from evakit.gait.skeleton import check_positions
+
+INDEX_COLUMNS: tuple[str, ...] = (
+    "gait_id",
+    "source",
+    "subject",
+    "gender",
+    "intended_emotion",
+    "fps",
+    "frames",
+    "speed_mps",
+    "cycle_s",
+    "stride_m",
+)
+"""Columns every ``index.csv`` has, in this order (extra columns follow)."""
+
+
+@dataclass(frozen=True)
+class Gait:
+    """One gait: joint positions on the canonical skeleton plus metadata.
+
+    Attributes
+    ----------
+    gait_id : str
+        Unique id within its library (also the ``.npz`` file stem).
+    positions : ndarray, float32, shape (T, 16, 3)
+        Joint positions in metres, Y up, walker facing +Z at the start.
+    fps : float
+        Frames per second.
+    meta : dict
+        The index row (source, subject, gender, intended_emotion, speed_mps, cycle_s,
+        stride_m, ...) and any other JSON-serialisable metadata.
+    """
+
+    gait_id: str
+    positions: np.ndarray
+    fps: float
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def frames(self) -> int:
+        """Number of frames."""
+        return int(self.positions.shape[0])
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the clip in seconds."""
+        return self.frames / self.fps
+
+
+def save_gait(gait: Gait, path: str | Path) -> None:
+    """Write one gait as ``.npz`` (positions, fps, meta as JSON)."""
+    positions = check_positions(gait.positions)
+    np.savez_compressed(
+        path,
+        positions=positions,
+        fps=np.float64(gait.fps),
+        meta=np.array(json.dumps(_jsonable(gait.meta), sort_keys=True)),
+        gait_id=np.array(gait.gait_id),
+    )
+
+
+def load_gait(path: str | Path) -> Gait:
+    """Read one gait written by :func:`save_gait`.
+
+    Raises
+    ------
+    GaitError
+        The file is missing or is not a gait file.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise GaitError(f"{path}: no such gait file", bad_input=True)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            positions = check_positions(data["positions"])
+            fps = float(data["fps"])
+            meta = json.loads(str(data["meta"]))
+            gait_id = str(data["gait_id"]) if "gait_id" in data else path.stem
+    except (KeyError, ValueError, OSError) as exc:
+        raise GaitError(f"{path}: not an evakit gait file ({exc})", bad_input=True) from exc
+    return Gait(gait_id=gait_id, positions=positions, fps=fps, meta=meta)
+
+
+def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
+    """Write gaits as a library folder (``index.csv`` + one ``.npz`` per gait).
+
+    Parameters
+    ----------
+    gaits : iterable of Gait
+        The gaits, in library order; ``gait_id`` values must be unique.
+    directory : str or Path
+        Created if missing. Existing ``.npz`` files of other gaits are left alone, but
+        ``index.csv`` is rewritten to list exactly ``gaits``.
+
+    Returns
+    -------
+    Path
+        The path of ``index.csv``.
+    """
+    import pandas as pd
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    rows = []
+    seen: set[str] = set()
+    for gait in gaits:
+        if gait.gait_id in seen:
+            raise GaitError(f"duplicate gait_id '{gait.gait_id}' in library {directory}")
+        seen.add(gait.gait_id)
+        save_gait(gait, directory / f"{gait.gait_id}.npz")
+        row = {c: gait.meta.get(c) for c in INDEX_COLUMNS}
+        row.update({k: v for k, v in gait.meta.items() if k not in row and _scalar(v)})
+        row.update(gait_id=gait.gait_id, fps=gait.fps, frames=gait.frames)
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    if frame.empty:
+        frame = pd.DataFrame(columns=list(INDEX_COLUMNS))
+    extra = [c for c in frame.columns if c not in INDEX_COLUMNS]
+    frame = frame[list(INDEX_COLUMNS) + extra]
+    index_path = directory / "index.csv"
+    frame.to_csv(index_path, index=False, float_format="%.6g")
+    return index_path
+
+
+def read_index(directory: str | Path):
+    """Read a library's ``index.csv`` as a DataFrame (``gait_id`` as string).
+
+    Raises
+    ------
+    GaitError
+        The folder or its index is missing, or the index lacks required columns.
+    """
+    import pandas as pd
+
+    directory = Path(directory)
+    index_path = directory / "index.csv"
+    if not index_path.is_file():
+        raise GaitError(
+            f"{directory}: not a gait library (no index.csv); make one with "
+            "'evakit gait synth' or 'evakit gait import'",
+            bad_input=True,
+        )
+    frame = pd.read_csv(index_path, dtype={"gait_id": str, "subject": str})
+    missing = [c for c in INDEX_COLUMNS if c not in frame.columns]
+    if missing:
+        raise GaitError(
+            f"{index_path}: missing column(s) {', '.join(missing)}; expected "
+            f"{', '.join(INDEX_COLUMNS)}",
+            bad_input=True,
+        )
+    return frame
+
+
+def iter_library(directory: str | Path) -> Iterator[Gait]:
+    """Yield the gaits of a library in index order."""
+    directory = Path(directory)
+    for gait_id in read_index(directory)["gait_id"]:
+        yield load_gait(directory / f"{gait_id}.npz")
+
+
+def load_library(directory: str | Path) -> list[Gait]:
+    """Load every gait of a library, in index order."""
+    return list(iter_library(directory))
+
+
+def _scalar(value: Any) -> bool:
+    return isinstance(value, (str, int, float, bool, np.integer, np.floating)) or value is None
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
