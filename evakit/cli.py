@@ -83,7 +83,7 @@ gait_group = lazy_group(
     "gait",
     "Gait library: synthesise, import BVH, export, compute features.",
     {
-        "synth": ("evakit.gait.synth_cli:synth_command", "Synthesise a library of emotional gaits."),
+        "synth": ("evakit.gait.synth_cli:synth_command", "Synthesise emotional gaits."),
         "import": ("evakit.gait.cli:import_command", "Import BVH files into a gait library."),
         "export": ("evakit.gait.cli:export_command", "Export a gait library as BVH."),
         "features": ("evakit.gea.cli:features_command", "Compute the paper's 29 gait features."),

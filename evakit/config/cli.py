@@ -1,0 +1,22 @@
+"""``evakit validate``."""
+
+from __future__ import annotations
+
+import click
+
+
+@click.command("validate")
+@click.argument("config", type=click.Path(dir_okay=False))
+def validate_command(config: str) -> None:
+    """Check a study config and its scenario layouts; print a summary.
+
+    A bad config exits with status 2 and names the file, line, key path, what was found
+    and what was expected.
+
+    \b
+    Example:
+      evakit validate configs/eva2019.yaml
+    """
+    from evakit.config.summary import validate_study
+
+    click.echo(validate_study(config))

@@ -1,0 +1,73 @@
+"""Validation of a whole study (config + layouts) and its one-screen summary."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evakit.config.load import load_layout, load_study
+from evakit.config.schema import Study
+from evakit.errors import ConfigError
+
+
+def check_layouts(study: Study) -> dict[str, object]:
+    """Load every scenario layout of a study.
+
+    Raises
+    ------
+    ConfigError
+        A layout file is missing or invalid (the message names the config key that points
+        at it).
+    """
+    layouts = {}
+    for i, scenario in enumerate(study.scenarios):
+        path = study.layout_path(scenario.id)
+        if not path.is_file():
+            raise ConfigError(
+                f"{study.source}: scenarios[{i}].layout: file not found: {path} "
+                "(expected a scenario layout YAML, relative to the config)"
+            )
+        layouts[scenario.id] = load_layout(path)
+    return layouts
+
+
+def validate_study(path: str | Path) -> str:
+    """Validate a config and its layouts and return a human-readable summary."""
+    from evakit.design.designs import sequence_count
+
+    study = load_study(path)
+    layouts = check_layouts(study)
+    cb = study.counterbalancing
+    lines = [f"{study.source}: valid study '{study.name}'"]
+    if study.title:
+        lines.append(f"  {study.title}")
+    lines.append(f"  participants: {study.participants.count} "
+                 f"(ids {study.participants.ids(1)[0]}..)")
+    lines.append("  scenarios:")
+    for s in study.scenarios:
+        lay = layouts[s.id]
+        lines.append(f"    {s.id:<10} {s.agents:>3} agents  {len(lay.obstacles)} obstacles  "
+                     f"{lay.duration_s:g} s  ({study.layout_path(s.id).name})")
+    lines.append("  conditions:")
+    for c in study.conditions:
+        lines.append(f"    {c.id:<10} emotional gaits: {'yes' if c.emotional_gaits else 'no'}, "
+                     f"gaze: {'yes' if c.gaze else 'no'}")
+    lines.append("  questionnaire:")
+    for q in study.questionnaire:
+        sc = study.scales[q.scale]
+        lines.append(f"    {q.id:<4} {q.name or '':<18} {sc.min}..{sc.max}  {q.text}")
+    s_count = sequence_count(cb.scenarios, len(study.scenarios))
+    c_count = sequence_count(cb.conditions, len(study.conditions))
+    lines.append(f"  counterbalancing: scenarios {cb.scenarios} ({s_count or 'random'} sequences),"
+                 f" conditions {cb.conditions} ({c_count or 'random'} sequences)")
+    ident = study.identification
+    lines.append(f"  identification: {ident.agents_per_emotion} agents x "
+                 f"{len(study.emotions)} emotions ({', '.join(study.emotions)})")
+    lines.append(f"  perception: ratings {study.scales[study.perception.scale].min}.."
+                 f"{study.scales[study.perception.scale].max}, threshold "
+                 f"{study.perception.threshold:g}")
+    an = study.analysis
+    gate = "only after a significant omnibus test" if an.posthoc_requires_omnibus else "always"
+    lines.append(f"  analysis: alpha {an.alpha:g}, {an.correction}, p-values as {an.p_method}, "
+                 f"post hoc {gate}")
+    lines.append(f"  seed: {study.seed}")
+    return "\n".join(lines)

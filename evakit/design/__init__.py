@@ -1,0 +1,1 @@
+"""Counterbalancing designs, schedules and balance checks."""

@@ -1,0 +1,41 @@
+"""``evakit schedule``."""
+
+from __future__ import annotations
+
+import click
+
+
+@click.command("schedule")
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
+              help="Experiment directory (default: experiments/<study name>/).")
+@click.option("--participants", type=click.IntRange(min=1), default=None,
+              help="Number of participants (default: the config's participants.count).")
+@click.option("--seed", type=int, default=None, help="Seed of the assignment (default: config).")
+def schedule_command(config: str, experiment_dir: str | None, participants: int | None,
+                     seed: int | None) -> None:
+    """Write counterbalanced schedules for a study.
+
+    Writes schedule.csv (participant, position, block, scenario, trial, condition),
+    identification.csv (participant, position, agent, emotion, gender) and balance.md into
+    the experiment directory, and records participants and schedule in study.sqlite.
+
+    \b
+    Example:
+      evakit schedule configs/eva2019.yaml --participants 24 --seed 7
+    """
+    from evakit.config import load_study
+    from evakit.design.schedule import build_schedule, write_schedule
+    from evakit.paths import experiment_dir as default_dir
+
+    study = load_study(config)
+    schedule = build_schedule(study, participants=participants, seed=seed)
+    out = default_dir(study.name, experiment_dir)
+    paths = write_schedule(schedule, out, study)
+    click.echo(f"{len(schedule.participants)} participants, {len(schedule.trials)} trials "
+               f"({schedule.scenario_design} scenario order, {schedule.condition_design} "
+               f"condition order), seed {schedule.seed}")
+    for note in schedule.notes:
+        click.echo(f"note: {note}")
+    for path in paths.values():
+        click.echo(f"wrote {path}")

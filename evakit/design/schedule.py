@@ -1,0 +1,238 @@
+"""Counterbalanced schedules: who sees which scenario and condition, in which order.
+
+The whole schedule is generated up front from the config and a seed and written as CSV, so
+it can be inspected, versioned and re-created byte for byte.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from evakit.config.schema import Study
+from evakit.design import designs
+from evakit.errors import ScheduleError
+
+TRIAL_COLUMNS = ("participant", "position", "block", "scenario", "trial", "condition")
+"""Columns of ``schedule.csv``."""
+
+IDENTIFICATION_COLUMNS = ("participant", "position", "agent", "emotion", "gender")
+"""Columns of ``identification.csv``."""
+
+_SCHEDULE_STREAM = 0x5C4ED  # keeps the schedule's random stream apart from other stages'
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A study's schedule.
+
+    Attributes
+    ----------
+    trials : DataFrame
+        One row per participant and trial, columns :data:`TRIAL_COLUMNS`.
+    identification : DataFrame
+        One row per participant and identification agent, columns
+        :data:`IDENTIFICATION_COLUMNS`.
+    participants : tuple of str
+        Participant ids in order.
+    seed : int
+        The seed the assignment was drawn with.
+    scenario_design, condition_design : str
+        Design names (``williams``, ``latin``, ``full``, ``random``, ``fixed``).
+    scenario_sequences, condition_sequences : tuple of tuple of str
+        The sequences the design cycles through (empty for ``random``).
+    cycle : int
+        Participants needed for every combination of sequences to be used equally often
+        (the least common multiple of the two sequence counts; 0 if either is random).
+    notes : tuple of str
+        Warnings about imbalance, for ``balance.md`` and the CLI.
+    """
+
+    trials: pd.DataFrame
+    identification: pd.DataFrame
+    participants: tuple[str, ...]
+    seed: int
+    scenario_design: str
+    condition_design: str
+    scenario_sequences: tuple[tuple[str, ...], ...]
+    condition_sequences: tuple[tuple[str, ...], ...]
+    cycle: int
+    notes: tuple[str, ...]
+
+
+def build_schedule(study: Study, *, participants: int | None = None, seed: int | None = None
+                   ) -> Schedule:
+    """Generate the counterbalanced schedule of a study.
+
+    Participants are put in a seeded random order and then dealt to the design's sequences
+    in turn: the ``k``-th participant in that order gets scenario sequence ``k mod S`` and,
+    in the scenario with config index ``j``, condition sequence ``(k + j) mod C``. So every
+    sequence is used equally often when the participant count is a multiple of ``S`` (or
+    ``C``), and within a participant the condition orders differ between scenarios.
+
+    Parameters
+    ----------
+    study : Study
+        The study config.
+    participants : int, optional
+        Number of participants (default: ``study.participants.count``).
+    seed : int, optional
+        Seed of the assignment (default: ``study.seed``). The same config and seed give the
+        same schedule; another seed gives another assignment.
+
+    Returns
+    -------
+    Schedule
+
+    Examples
+    --------
+    >>> from evakit.config import load_study
+    >>> sched = build_schedule(load_study("configs/eva2019.yaml"))  # doctest: +SKIP
+    >>> sched.trials.head(3)  # doctest: +SKIP
+      participant  position  block scenario  trial condition
+    0         P01         1      1   garden      1     eva-g
+    """
+    n = study.participants.count if participants is None else int(participants)
+    if n < 1:
+        raise ScheduleError(f"need at least one participant, got {n}", bad_input=True)
+    seed = study.seed if seed is None else int(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, _SCHEDULE_STREAM]))
+    ids = tuple(study.participants.ids(n))
+    scen_ids = study.scenario_ids
+    cond_ids = study.condition_ids
+    cb = study.counterbalancing
+
+    scen_seqs = designs.sequences(cb.scenarios, len(scen_ids))
+    cond_seqs = designs.sequences(cb.conditions, len(cond_ids))
+    slots = rng.permutation(n)  # slots[i] = assignment slot of participant ids[i]
+
+    trial_rows: list[tuple] = []
+    ident_rows: list[tuple] = []
+    agents = _identification_agents(study)
+    for i, pid in enumerate(ids):
+        k = int(slots[i])
+        if scen_seqs is None:
+            scen_order = designs.random_sequences(len(scen_ids), 1, rng)[0]
+        else:
+            scen_order = scen_seqs[k % len(scen_seqs)]
+        position = 0
+        for block, s_index in enumerate(scen_order, start=1):
+            if cond_seqs is None:
+                cond_order = designs.random_sequences(len(cond_ids), 1, rng)[0]
+            else:
+                cond_order = cond_seqs[(k + s_index) % len(cond_seqs)]
+            for trial, c_index in enumerate(cond_order, start=1):
+                position += 1
+                trial_rows.append((pid, position, block, scen_ids[s_index], trial,
+                                   cond_ids[c_index]))
+        for pos, a in enumerate(rng.permutation(len(agents)), start=1):
+            agent_id, emotion, gender = agents[int(a)]
+            ident_rows.append((pid, pos, agent_id, emotion, gender))
+
+    trials = pd.DataFrame(trial_rows, columns=list(TRIAL_COLUMNS))
+    identification = pd.DataFrame(ident_rows, columns=list(IDENTIFICATION_COLUMNS))
+    s_count = 0 if scen_seqs is None else len(scen_seqs)
+    c_count = 0 if cond_seqs is None else len(cond_seqs)
+    cycle = math.lcm(s_count, c_count) if s_count and c_count else 0
+    notes = _imbalance_notes(n, cb.scenarios, s_count, cb.conditions, c_count, cycle)
+    return Schedule(
+        trials=trials,
+        identification=identification,
+        participants=ids,
+        seed=seed,
+        scenario_design=cb.scenarios,
+        condition_design=cb.conditions,
+        scenario_sequences=tuple(tuple(scen_ids[j] for j in s) for s in (scen_seqs or ())),
+        condition_sequences=tuple(tuple(cond_ids[j] for j in s) for s in (cond_seqs or ())),
+        cycle=cycle,
+        notes=notes,
+    )
+
+
+def sequence_cycle(study: Study) -> int:
+    """Participant counts that are multiples of this use every sequence combination equally.
+
+    0 when either factor is ordered at random (no fixed sequences).
+    """
+    cb = study.counterbalancing
+    s = designs.sequence_count(cb.scenarios, len(study.scenarios))
+    c = designs.sequence_count(cb.conditions, len(study.conditions))
+    return math.lcm(s, c) if s and c else 0
+
+
+def _identification_agents(study: Study) -> list[tuple[str, str, str]]:
+    ident = study.identification
+    agents = []
+    for emotion in study.emotions:
+        for g in range(ident.agents_per_emotion):
+            gender = ident.genders[g % len(ident.genders)] if ident.genders else ""
+            agents.append((f"id{len(agents) + 1:02d}", emotion, gender))
+    return agents
+
+
+def _imbalance_notes(n, s_design, s_count, c_design, c_count, cycle) -> tuple[str, ...]:
+    notes = []
+    for what, design, count in (("scenario", s_design, s_count),
+                                ("condition", c_design, c_count)):
+        if design == "random":
+            notes.append(f"{what} orders are drawn at random per participant; "
+                         "balance holds only in expectation")
+        elif n % count:
+            notes.append(
+                f"{n} participants is not a multiple of the {count} {what} sequences "
+                f"({design}): {n % count} sequence(s) are used once more than the others"
+            )
+    if cycle and n % cycle and not notes:
+        notes.append(f"{n} participants is not a multiple of {cycle}, the count that crosses "
+                     "every scenario sequence with every condition sequence equally often")
+    return tuple(notes)
+
+
+def write_schedule(schedule: Schedule, directory: str | Path, study: Study) -> dict[str, Path]:
+    """Write ``schedule.csv``, ``identification.csv`` and ``balance.md`` into ``directory``.
+
+    The files depend only on the schedule, so the same config and seed give byte-identical
+    files.
+
+    Returns
+    -------
+    dict of str to Path
+        ``{"schedule": ..., "identification": ..., "balance": ...}``.
+    """
+    from evakit.design.balance import balance_markdown
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = {
+        "schedule": directory / "schedule.csv",
+        "identification": directory / "identification.csv",
+        "balance": directory / "balance.md",
+    }
+    schedule.trials.to_csv(paths["schedule"], index=False, lineterminator="\n")
+    schedule.identification.to_csv(paths["identification"], index=False, lineterminator="\n")
+    paths["balance"].write_text(balance_markdown(schedule, study), encoding="utf-8")
+    return paths
+
+
+def read_schedule(path: str | Path) -> pd.DataFrame:
+    """Read a ``schedule.csv`` and check its columns.
+
+    Raises
+    ------
+    ScheduleError
+        The file is missing or lacks columns.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ScheduleError(f"{path}: no schedule; write one with 'evakit schedule CONFIG'",
+                            bad_input=True)
+    frame = pd.read_csv(path, dtype={"participant": str, "scenario": str, "condition": str})
+    missing = [c for c in TRIAL_COLUMNS if c not in frame.columns]
+    if missing:
+        raise ScheduleError(f"{path}: missing column(s) {', '.join(missing)}; expected "
+                            f"{', '.join(TRIAL_COLUMNS)}", bad_input=True)
+    return frame

@@ -1,0 +1,123 @@
+"""Study config loading and the messages for bad configs."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+from click.testing import CliRunner
+
+from evakit.cli import cli
+from evakit.config import load_study
+from evakit.errors import ConfigError
+
+MINIMAL = textwrap.dedent(
+    """\
+    name: mini
+    scenarios:
+      - {id: room, agents: 2, layout: room.yaml}
+    conditions:
+      - {id: a}
+      - {id: b}
+    questionnaire:
+      - {id: Q1, text: "How present did you feel?"}
+    """
+)
+
+LAYOUT = textwrap.dedent(
+    """\
+    id: room
+    extent: {x: [-5, 5], z: [-5, 5]}
+    participant: {position: [0, -4], look_at: [0, 0]}
+    spawn: [{x: [-3, 3], z: [-3, 3]}]
+    goals: [[-3, 3], [3, 3], [3, -3], [-3, -3]]
+    """
+)
+
+
+def _write(tmp_path, text, name="study.yaml"):
+    path = tmp_path / name
+    path.write_text(text)
+    (tmp_path / "room.yaml").write_text(LAYOUT)
+    return path
+
+
+def test_eva_config_matches_the_paper(eva_study):
+    assert eva_study.participants.count == 30
+    assert {s.id: s.agents for s in eva_study.scenarios} == {
+        "crossing": 8, "garden": 4, "parking": 8, "scifi": 4}
+    assert eva_study.condition_ids == ("baseline", "eva-o", "eva-g")
+    assert [(c.emotional_gaits, c.gaze) for c in eva_study.conditions] == [
+        (False, False), (True, False), (True, True)]
+    assert eva_study.item_ids == ("Q1", "Q2", "Q3", "Q4", "Q5")
+    assert eva_study.item("Q2").text == "The characters seemed to be aware of me."
+    assert eva_study.item_scale("Q1").points == 7
+    assert eva_study.perception.threshold == 3.5
+    assert eva_study.scales[eva_study.perception.scale].points == 5
+    assert eva_study.identification.agents_per_emotion == 2
+    assert eva_study.analysis.alpha == 0.05 and eva_study.analysis.correction == "bonferroni"
+    assert eva_study.gaze.happy_flexion_deg == -5 and eva_study.gaze.sad_flexion_deg == 10
+    assert eva_study.counterbalancing.scenarios == "williams"
+
+
+def test_minimal_config_is_general(tmp_path):
+    study = load_study(_write(tmp_path, MINIMAL))
+    assert study.scenario_ids == ("room",) and study.condition_ids == ("a", "b")
+    assert study.participants.count == 30  # default
+
+
+def test_validate_cli_summary(tmp_path):
+    result = CliRunner().invoke(cli, ["validate", str(_write(tmp_path, MINIMAL))])
+    assert result.exit_code == 0, result.output
+    assert "valid study 'mini'" in result.output and "room" in result.output
+
+
+@pytest.mark.parametrize(
+    "edit, expected",
+    [
+        (lambda t: t.replace("agents: 2", "agnets: 2"),
+         [":3: scenarios[0].agnets: unknown key (did you mean 'agents'?)"]),
+        (lambda t: t.replace("agents: 2", "agents: many"),
+         [":3: scenarios[0].agents: Input should be a valid integer", "found 'many'"]),
+        (lambda t: t + "analysis: {alpha: 2}\n",
+         [":9: analysis.alpha: Input should be less than 1; found 2"]),
+        (lambda t: t + "questionaire: []\n", ["did you mean 'questionnaire'?"]),
+        (lambda t: t.replace("- {id: b}", "- {id: a}"), ["conditions has duplicate ids: a"]),
+        (lambda t: t.replace('- {id: Q1, text:', '- {id: Q1, scale: likert9, text:'),
+         ["uses scale 'likert9', which is not among scales"]),
+        (lambda t: t.replace("name: mini\n", ""), ["name: required key is missing"]),
+        (lambda t: t.replace("conditions:", "conditions: [oops"), ["not valid YAML"]),
+        (lambda t: "- just\n- a list\n", ["expected a mapping of keys at the top level"]),
+    ],
+)
+def test_bad_configs_say_where_and_what(tmp_path, edit, expected):
+    path = _write(tmp_path, edit(MINIMAL))
+    with pytest.raises(ConfigError) as info:
+        load_study(path)
+    message = str(info.value)
+    assert str(path) in message
+    for part in expected:
+        assert part in message
+    result = CliRunner().invoke(cli, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert "Traceback" not in result.output
+    assert expected[0] in result.output
+
+
+def test_missing_layout_is_reported(tmp_path):
+    path = _write(tmp_path, MINIMAL.replace("room.yaml", "nowhere.yaml"))
+    result = CliRunner().invoke(cli, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert "scenarios[0].layout: file not found" in result.output
+
+
+def test_missing_file(tmp_path):
+    result = CliRunner().invoke(cli, ["validate", str(tmp_path / "none.yaml")])
+    assert result.exit_code == 2
+    assert "no such file" in result.output
+
+
+def test_unknown_condition_in_simulation_effects(tmp_path):
+    text = MINIMAL + "simulation:\n  responses:\n    condition_effects: {Q1: {c: 1.0}}\n"
+    with pytest.raises(ConfigError, match="unknown key 'c'; expected one of a, b"):
+        load_study(_write(tmp_path, text))
