@@ -163,17 +163,27 @@ def _two_sided_normal_p(z: float) -> float:
 
 
 def _scipy_p(x: np.ndarray, y: np.ndarray) -> tuple[float, bool, str]:
+    """``scipy.stats.wilcoxon(x, y)`` with its defaults and a description of its choice.
+
+    SciPy 1.17 ``method="auto"`` (``m`` = pairs including zero differences): ``m > 50`` ->
+    normal approximation without continuity correction; otherwise no ties and no zeros ->
+    exact; ties or zeros with ``m <= 13`` -> exact permutation distribution; else normal.
+    """
     from scipy import stats
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         res = stats.wilcoxon(x, y)
     d = x - y
-    d = d[d != 0]
-    n = d.size
-    untied = np.unique(np.abs(d)).size == n
-    # scipy 1.17 'auto': exact for n <= 50 without ties or zeros, else the normal approximation
-    # (when there are zeros or ties and n <= 50 it also uses the approximation).
-    exact = bool(n <= 50 and untied and d.size == x.size)
-    how = "scipy.stats.wilcoxon defaults (" + ("exact" if exact else "normal, no continuity") + ")"
-    return float(res.pvalue), exact, how
+    m = d.size
+    nz = d[d != 0]
+    clean = np.unique(np.abs(nz)).size == nz.size and nz.size == m
+    if m > 50:
+        exact, how = False, "normal, no continuity correction"
+    elif clean:
+        exact, how = True, "exact"
+    elif m <= 13:
+        exact, how = True, "permutation distribution of the tied ranks"
+    else:
+        exact, how = False, "normal, no continuity correction"
+    return float(res.pvalue), exact, f"scipy.stats.wilcoxon defaults ({how})"

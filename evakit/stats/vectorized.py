@@ -1,0 +1,188 @@
+"""Friedman and Wilcoxon tests over a replicate axis (for power analysis by simulation).
+
+The same numbers as :func:`evakit.stats.friedman.friedman` and
+:func:`evakit.stats.wilcoxon.wilcoxon_signed_rank` (methods ``"r"`` and ``"spss"``) on every
+replicate, computed for all replicates at once: ranks with ties by sorting along the last
+axis, R's exact p by look-up in a table of ``psignrank`` per ``n`` (built once), the normal
+approximation with array arithmetic. Missing values (NaN) are allowed: a block with a NaN is
+dropped from that replicate's Friedman test, a pair with a NaN from that Wilcoxon test.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from evakit.errors import AnalysisError
+from evakit.stats.signrank import signrank_cdf_counts
+from evakit.stats.wilcoxon import EXACT_MAX_N
+
+VECTOR_METHODS = ("r", "spss")
+
+
+@dataclass(frozen=True)
+class FriedmanBatch:
+    """Friedman tests of ``R`` replicates (arrays of shape ``(R,)``)."""
+
+    statistic: np.ndarray
+    p: np.ndarray
+    n: np.ndarray
+    kendall_w: np.ndarray
+
+
+@dataclass(frozen=True)
+class WilcoxonBatch:
+    """Wilcoxon signed-rank tests of ``R`` replicates (arrays of shape ``(R,)``)."""
+
+    statistic: np.ndarray
+    z: np.ndarray
+    p: np.ndarray
+    n: np.ndarray
+    exact: np.ndarray
+
+
+def sorted_runs(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sort along the last axis and find the runs of equal values.
+
+    Returns
+    -------
+    order : ndarray of int
+        ``argsort`` (stable) along the last axis.
+    ranks : ndarray of float
+        Average ranks (1-based) in the original order.
+    run_length : ndarray of float
+        Length of the run of ties each element belongs to, in the original order.
+    """
+    n = a.shape[-1]
+    order = np.argsort(a, axis=-1, kind="stable")
+    s = np.take_along_axis(a, order, axis=-1)
+    new_run = np.ones(s.shape, dtype=bool)
+    new_run[..., 1:] = s[..., 1:] != s[..., :-1]
+    pos = np.broadcast_to(np.arange(n), s.shape)
+    start = np.maximum.accumulate(np.where(new_run, pos, 0), axis=-1)
+    end_flag = np.ones(s.shape, dtype=bool)
+    end_flag[..., :-1] = new_run[..., 1:]
+    end = np.minimum.accumulate(np.where(end_flag, pos, n - 1)[..., ::-1], axis=-1)[..., ::-1]
+    ranks = np.empty(s.shape)
+    np.put_along_axis(ranks, order, (start + end) / 2.0 + 1.0, axis=-1)
+    runs = np.empty(s.shape)
+    np.put_along_axis(runs, order, (end - start + 1).astype(float), axis=-1)
+    return order, ranks, runs
+
+
+def friedman_batch(x: np.ndarray) -> FriedmanBatch:
+    """Friedman tests of ``x[r]`` (``n`` blocks x ``k`` treatments) for every replicate ``r``.
+
+    Parameters
+    ----------
+    x : ndarray, shape (R, n, k)
+        NaN allowed: a block with any NaN is left out of its replicate's test.
+
+    Returns
+    -------
+    FriedmanBatch
+        NaN statistic and p where no block is left or every block is constant.
+    """
+    from scipy.stats import chi2
+
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 3 or x.shape[-1] < 2:
+        raise AnalysisError(f"friedman_batch needs shape (R, n, k >= 2); got {x.shape}.")
+    k = x.shape[-1]
+    valid = ~np.isnan(x).any(axis=-1)  # (R, n)
+    filled = np.where(valid[..., None], x, 0.0)
+    _, ranks, runs = sorted_runs(filled)
+    ranks = np.where(valid[..., None], ranks, 0.0)
+    n = valid.sum(axis=-1).astype(float)
+    ties = np.where(valid[..., None], runs**2 - 1.0, 0.0).sum(axis=(-2, -1))
+    rank_sums = ranks.sum(axis=-2)  # (R, k)
+    num = 12.0 * np.sum((rank_sums - n[:, None] * (k + 1) / 2.0) ** 2, axis=-1)
+    den = n * k * (k + 1) - ties / (k - 1)
+    ok = den > 0
+    stat = np.full(n.shape, np.nan)
+    stat[ok] = num[ok] / den[ok]
+    p = np.full(n.shape, np.nan)
+    p[ok] = chi2.sf(stat[ok], k - 1)
+    w = np.full(n.shape, np.nan)
+    w[ok] = stat[ok] / (n[ok] * (k - 1))
+    return FriedmanBatch(stat, p, n.astype(np.int64), w)
+
+
+@lru_cache(maxsize=1)
+def exact_p_table() -> np.ndarray:
+    """``T[n, x] = min(1, 2 P(V <= x))`` for ``n = 0..49``, ``x = 0..1225`` (R's psignrank).
+
+    Entries beyond ``n (n + 1) / 2`` are 1. Built with the same float operations as
+    :func:`evakit.stats.signrank.exact_two_sided_p`, so look-ups are bit-identical.
+    """
+    top_max = EXACT_MAX_N * (EXACT_MAX_N + 1) // 2
+    table = np.ones((EXACT_MAX_N + 1, top_max + 1))
+    for n in range(1, EXACT_MAX_N + 1):
+        top = n * (n + 1) // 2
+        cum = signrank_cdf_counts(n)
+        total = 2.0**n
+        lower = cum[:top] / total  # x = 0..top-1; x >= top gives p = 1
+        table[n, :top] = np.minimum(2.0 * lower, 1.0)
+    table.flags.writeable = False
+    return table
+
+
+def wilcoxon_batch(x: np.ndarray, y: np.ndarray, method: str = "r") -> WilcoxonBatch:
+    """Paired Wilcoxon signed-rank tests of ``x[r]`` vs ``y[r]`` for every replicate ``r``.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (R, m)
+        Paired samples; NaN pairs are dropped, zero differences dropped (as R does).
+    method : {"r", "spss"}, default "r"
+        ``"r"``: R 4.2's ``wilcox.test(paired = TRUE)`` rules (exact when n < 50 without
+        ties or zeros, else normal with tie and continuity correction). ``"spss"``: normal
+        with tie correction, no continuity correction.
+
+    Returns
+    -------
+    WilcoxonBatch
+        ``statistic`` = V; ``z`` as in :class:`evakit.stats.wilcoxon.WilcoxonResult`.
+    """
+    if method not in VECTOR_METHODS:
+        raise AnalysisError(
+            f"The 'method' parameter of wilcoxon_batch must be one of {VECTOR_METHODS}. "
+            f"Got {method!r} instead.",
+            bad_input=True,
+        )
+    from scipy.special import ndtr
+
+    d = np.asarray(x, dtype=float) - np.asarray(y, dtype=float)
+    if d.ndim != 2:
+        raise AnalysisError(f"wilcoxon_batch needs shape (R, m); got {d.shape}.")
+    present = ~np.isnan(d)
+    nonzero = present & (d != 0)
+    n_zero = (present & (d == 0)).sum(axis=-1)
+    a = np.where(nonzero, np.abs(d), np.inf)
+    _, ranks, runs = sorted_runs(a)
+    n = nonzero.sum(axis=-1)
+    nf = n.astype(float)
+    v = np.where(nonzero & (d > 0), ranks, 0.0).sum(axis=-1)
+    ties = np.where(nonzero, runs**2 - 1.0, 0.0).sum(axis=-1)
+    centred = v - nf * (nf + 1) / 4.0
+    var = nf * (nf + 1) * (2 * nf + 1) / 24.0 - ties / 48.0
+    # R's continuity correction sign(centred) * 0.5; none for SPSS
+    corr = np.sign(centred) * 0.5 if method == "r" else np.zeros_like(centred)
+    ok = var > 0
+    z = np.full(nf.shape, np.nan)
+    z[ok] = (centred[ok] - corr[ok]) / np.sqrt(var[ok])
+    p = np.full(nf.shape, np.nan)
+    p[ok] = 2.0 * ndtr(-np.abs(z[ok]))
+    exact = np.zeros(nf.shape, dtype=bool)
+    if method == "r":
+        exact = (n >= 1) & (n <= EXACT_MAX_N) & (ties == 0) & (n_zero == 0)
+        if exact.any():
+            ne = n[exact]
+            ve = v[exact]
+            top = ne * (ne + 1) // 2
+            upper = ve > ne * (ne + 1) / 4
+            q = np.floor(np.where(upper, top - ve, ve) + 1e-7).astype(np.int64)
+            p[exact] = exact_p_table()[ne, np.clip(q, 0, exact_p_table().shape[1] - 1)]
+    return WilcoxonBatch(v, z, p, n.astype(np.int64), exact)
