@@ -1,0 +1,391 @@
+"""Simulated questionnaire answers: a cumulative-link (ordinal probit) model.
+
+For participant ``p``, scenario ``s``, item ``i`` and condition ``c`` the latent value is
+
+    y* = u_p + a_i + b_s + g_s * d_ic + e,    u_p ~ N(0, participant_sd), e ~ N(0, noise_sd)
+
+with item effects ``a``, scenario effects ``b``, condition effects ``d`` (per item) and a
+per-scenario multiplier ``g`` of the condition effects (``study.simulation.responses``). The
+answer is the scale point whose cut-points bracket ``y*``: ``min + #{k : y* > c_k}``. By
+default the ``points - 1`` cut-points are equally spaced, one latent unit apart, centred on 0
+(so a latent 0 is the scale's middle). Answers go missing at ``missing_rate``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from evakit.errors import ConfigError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+
+RESPONSE_STREAM = 0x0E5B0
+"""Keeps the answer simulator's random stream apart from the other stages' (same seed)."""
+
+CUT_SPACING = 1.0
+"""Distance between neighbouring default cut-points on the latent scale."""
+
+
+@dataclass(frozen=True)
+class OrdinalModel:
+    """Ordinal probit model of questionnaire answers (see the module docstring).
+
+    Attributes
+    ----------
+    scenarios, items, conditions : tuple of str
+        Ids in config order: the axes of :attr:`location` and of :meth:`sample`'s result.
+    participant_sd, noise_sd : float
+        SD of the participant intercepts and of the per-answer noise (latent units).
+    item_effects : ndarray [I]
+    scenario_effects : ndarray [S]
+    condition_effects : ndarray [I, C]
+    scenario_condition_scale : ndarray [S]
+    cutpoints : ndarray [I, K-1]
+        Increasing cut-points per item (``-inf``/``+inf`` for scale points never produced;
+        items on shorter scales are padded with ``+inf``).
+    scale_min : ndarray of int [I]
+    missing_rate : float
+    """
+
+    scenarios: tuple[str, ...]
+    items: tuple[str, ...]
+    conditions: tuple[str, ...]
+    participant_sd: float
+    noise_sd: float
+    item_effects: np.ndarray
+    scenario_effects: np.ndarray
+    condition_effects: np.ndarray
+    scenario_condition_scale: np.ndarray
+    cutpoints: np.ndarray
+    scale_min: np.ndarray
+    missing_rate: float = 0.0
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_study(cls, study: Study) -> OrdinalModel:
+        """The model of ``study.simulation.responses`` (unset effects are 0, scales 1).
+
+        Condition effects given for ``"*"`` apply to every item without its own entry.
+        """
+        rm = study.simulation.responses
+        S, I, C = study.scenario_ids, study.item_ids, study.condition_ids
+        cond = np.zeros((len(I), len(C)))
+        for i, item in enumerate(I):
+            row = rm.condition_effects.get(item, rm.condition_effects.get("*", {}))
+            for c, condition in enumerate(C):
+                cond[i, c] = float(row.get(condition, 0.0))
+        cuts, mins = _default_cutpoints(study)
+        return cls(
+            scenarios=S, items=I, conditions=C,
+            participant_sd=float(rm.participant_sd), noise_sd=float(rm.noise_sd),
+            item_effects=np.array([rm.item_effects.get(i, 0.0) for i in I], dtype=float),
+            scenario_effects=np.array([rm.scenario_effects.get(s, 0.0) for s in S], dtype=float),
+            condition_effects=cond,
+            scenario_condition_scale=np.array(
+                [rm.scenario_condition_scale.get(s, 1.0) for s in S], dtype=float
+            ),
+            cutpoints=cuts, scale_min=mins, missing_rate=float(rm.missing_rate),
+        )
+
+    # ------------------------------------------------------------------ model
+    @property
+    def location(self) -> np.ndarray:
+        """Mean latent value per cell, ``[S, I, C]`` (participant intercept excluded)."""
+        return (
+            self.item_effects[None, :, None]
+            + self.scenario_effects[:, None, None]
+            + self.scenario_condition_scale[:, None, None] * self.condition_effects[None, :, :]
+        )
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """``(n_scenarios, n_items, n_conditions)``."""
+        return (len(self.scenarios), len(self.items), len(self.conditions))
+
+    def expected_means(self) -> np.ndarray:
+        """Exact mean answer per cell under the model, ``[S, I, C]`` (no sampling).
+
+        ``E[answer] = min + sum_k P(y* > c_k)`` with ``y* ~ N(location, participant_sd^2 +
+        noise_sd^2)`` marginally over participants.
+        """
+        from scipy.stats import norm
+
+        sd = float(np.hypot(self.participant_sd, self.noise_sd))
+        z = (self.location[..., None] - self.cutpoints[None, :, None, :]) / sd
+        return self.scale_min[None, :, None] + norm.cdf(z).sum(axis=-1)
+
+    def sample(
+        self, rng: np.random.Generator, n_participants: int, reps: int | None = None
+    ) -> np.ndarray:
+        """Draw complete answers (no missing values) for ``n_participants``.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+        n_participants : int
+        reps : int, optional
+            Independent replicates of the whole study (for power analysis).
+
+        Returns
+        -------
+        ndarray of int64
+            ``[n_participants, S, I, C]``, or ``[reps, n_participants, S, I, C]`` with
+            ``reps``. Vectorised: one draw of all intercepts, one of all noise.
+        """
+        if n_participants < 1:
+            raise ValueError(f"n_participants must be >= 1, got {n_participants}")
+        lead = (n_participants,) if reps is None else (int(reps), n_participants)
+        u = rng.standard_normal(lead) * self.participant_sd
+        noise = rng.standard_normal(lead + self.shape) * self.noise_sd
+        latent = noise + self.location + u[..., None, None, None]
+        counts = (latent[..., None] > self.cutpoints[:, None, :]).sum(axis=-1)
+        return (self.scale_min[:, None] + counts).astype(np.int64)
+
+    def missing_mask(self, rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
+        """Boolean mask of answers to drop (each independently at :attr:`missing_rate`)."""
+        if self.missing_rate <= 0:
+            return np.zeros(shape, dtype=bool)
+        return rng.random(shape) < self.missing_rate
+
+    def describe(self) -> dict[str, Any]:
+        """The parameters as plain JSON-able values (for provenance sidecars)."""
+        def nested(arr, rows, cols):
+            return {r: dict(zip(cols, map(float, arr[i]), strict=True))
+                    for i, r in enumerate(rows)}
+
+        return {
+            "family": "ordinal probit (cumulative link) with participant random intercepts",
+            "participant_sd": self.participant_sd,
+            "noise_sd": self.noise_sd,
+            "item_effects": dict(zip(self.items, map(float, self.item_effects), strict=True)),
+            "scenario_effects": dict(
+                zip(self.scenarios, map(float, self.scenario_effects), strict=True)
+            ),
+            "condition_effects": nested(self.condition_effects, self.items, self.conditions),
+            "scenario_condition_scale": dict(
+                zip(self.scenarios, map(float, self.scenario_condition_scale), strict=True)
+            ),
+            "cutpoints": {
+                item: [float(c) if np.isfinite(c) else ("inf" if c > 0 else "-inf")
+                       for c in self.cutpoints[i]]
+                for i, item in enumerate(self.items)
+            },
+            "missing_rate": self.missing_rate,
+        }
+
+    # ------------------------------------------------------------------ estimation
+    @classmethod
+    def fit(cls, responses: pd.DataFrame, study: Study) -> OrdinalModel:
+        """Estimate the model from pilot answers (long format).
+
+        Estimator (per group of items sharing a scale): an ordered probit
+        (``statsmodels`` ``OrderedModel``, noise SD fixed at 1) on dummies for the
+        participants, scenarios, items and item x condition, the first level of each being the
+        reference. The participant SD is the SD of the estimated participant intercepts, less
+        their mean squared standard error (a method-of-moments correction for estimation
+        noise; 0 if negative); their mean is moved into the item effects so intercepts are
+        centred. Cut-points are the fitted thresholds; scale points nobody used are never
+        produced (their cut-points are +-inf). Condition effects are per item and the same in
+        every scenario (``scenario_condition_scale`` = 1).
+
+        Parameters
+        ----------
+        responses : DataFrame
+            ``participant, scenario, condition, item, response``.
+        study : Study
+            Gives ids (unknown ones are an error) and scales.
+
+        Returns
+        -------
+        OrdinalModel
+
+        Raises
+        ------
+        ConfigError
+            Missing columns, unknown ids, or too little data (fewer than 2 participants).
+        """
+        import pandas as pd
+        from statsmodels.miscmodels.ordinal_model import OrderedModel
+
+        cols = ["participant", "scenario", "condition", "item", "response"]
+        missing = [c for c in cols if c not in responses.columns]
+        if missing:
+            raise ConfigError(
+                f"pilot responses lack column(s) {', '.join(missing)}; expected "
+                f"{', '.join(cols)}"
+            )
+        data = responses[cols].dropna().copy()
+        S, I, C = study.scenario_ids, study.item_ids, study.condition_ids
+        for col, known in (("scenario", S), ("condition", C), ("item", I)):
+            bad = sorted(set(data[col].astype(str)) - set(known))
+            if bad:
+                raise ConfigError(
+                    f"pilot responses: unknown {col}(s) {', '.join(bad)}; expected "
+                    f"{', '.join(known)}"
+                )
+        parts = list(dict.fromkeys(data["participant"].astype(str)))
+        if len(parts) < 2:
+            raise ConfigError("pilot responses: need answers from at least 2 participants")
+        data["participant"] = data["participant"].astype(str)
+        data["response"] = data["response"].astype(int)
+
+        cuts, mins = _default_cutpoints(study)
+        item_eff = np.zeros(len(I))
+        scen_eff_sum = np.zeros(len(S))
+        cond_eff = np.zeros((len(I), len(C)))
+        sds, groups = [], 0
+        by_scale: dict[str, list[str]] = {}
+        for item in I:
+            by_scale.setdefault(study.item(item).scale, []).append(item)
+        for scale_key, items in by_scale.items():
+            sub = data[data["item"].isin(items)]
+            if sub.empty:
+                continue
+            groups += 1
+            scale = study.scales[scale_key]
+            X = _design(sub, parts, S, items, C)
+            res = OrderedModel(sub["response"].to_numpy(), X, distr="probit").fit(
+                method="bfgs", disp=False, maxiter=2000
+            )
+            names = list(X.columns)
+            names += [f"_t{k}" for k in range(len(res.params) - len(names))]
+            params = pd.Series(np.asarray(res.params), index=names)
+            bse = pd.Series(np.asarray(res.bse), index=params.index)
+            pnames = [f"p:{p}" for p in parts[1:] if f"p:{p}" in params]
+            u = np.concatenate([[0.0], params[pnames].to_numpy()])
+            se2 = np.concatenate([[0.0], bse[pnames].to_numpy() ** 2])
+            sds.append(float(np.sqrt(max(0.0, u.var(ddof=1) - se2.mean()))))
+            shift = float(u.mean())
+            for item in items:
+                i = I.index(item)
+                item_eff[i] = params.get(f"i:{item}", 0.0) + shift
+                for c, condition in enumerate(C[1:], start=1):
+                    cond_eff[i, c] = params.get(f"ic:{item}:{condition}", 0.0)
+            for s, scenario in enumerate(S[1:], start=1):
+                scen_eff_sum[s] += params.get(f"s:{scenario}", 0.0)
+            thresholds = res.model.transform_threshold_params(np.asarray(res.params))[1:-1]
+            observed = np.unique(sub["response"].to_numpy())
+            full = _cuts_from_thresholds(thresholds, observed, scale.min, scale.max)
+            for item in items:
+                i = I.index(item)
+                cuts[i, :] = np.inf
+                cuts[i, : len(full)] = full
+                mins[i] = scale.min
+        return cls(
+            scenarios=S, items=I, conditions=C,
+            participant_sd=float(np.mean(sds)) if sds else 0.0, noise_sd=1.0,
+            item_effects=item_eff, scenario_effects=scen_eff_sum / max(groups, 1),
+            condition_effects=cond_eff, scenario_condition_scale=np.ones(len(S)),
+            cutpoints=cuts, scale_min=mins, missing_rate=0.0,
+        )
+
+
+def _default_cutpoints(study: Study) -> tuple[np.ndarray, np.ndarray]:
+    points = [study.item_scale(i).points for i in study.item_ids]
+    k = max(points) - 1
+    cuts = np.full((len(points), k), np.inf)
+    for i, n in enumerate(points):
+        cuts[i, : n - 1] = (np.arange(n - 1) - (n - 2) / 2.0) * CUT_SPACING
+    mins = np.array([study.item_scale(i).min for i in study.item_ids], dtype=np.int64)
+    return cuts, mins
+
+
+def _design(sub, parts, scenarios, items, conditions):
+    import pandas as pd
+
+    cols: dict[str, np.ndarray] = {}
+    p = sub["participant"].to_numpy()
+    for pid in parts[1:]:
+        if (p == pid).any():
+            cols[f"p:{pid}"] = (p == pid).astype(float)
+    s = sub["scenario"].to_numpy()
+    for scen in scenarios[1:]:
+        if (s == scen).any():
+            cols[f"s:{scen}"] = (s == scen).astype(float)
+    it = sub["item"].to_numpy()
+    c = sub["condition"].to_numpy()
+    for item in items[1:]:
+        if (it == item).any():
+            cols[f"i:{item}"] = (it == item).astype(float)
+    for item in items:
+        for cond in conditions[1:]:
+            mask = (it == item) & (c == cond)
+            if mask.any():
+                cols[f"ic:{item}:{cond}"] = mask.astype(float)
+    return pd.DataFrame(cols, index=sub.index)
+
+
+def _cuts_from_thresholds(thresholds, observed, lo: int, hi: int) -> np.ndarray:
+    """Cut-points of every scale point from thresholds between the observed answers."""
+    observed = [int(v) for v in observed]
+    cuts = np.empty(hi - lo)
+    for v in range(lo, hi):  # cut between v and v + 1
+        above = [j for j, o in enumerate(observed) if o > v]
+        if not above:
+            cuts[v - lo] = np.inf
+        elif above[0] == 0:
+            cuts[v - lo] = -np.inf
+        else:
+            cuts[v - lo] = thresholds[above[0] - 1]
+    return cuts
+
+
+# --------------------------------------------------------------------------- long answers
+
+
+def simulate_responses(
+    study: Study,
+    trials: pd.DataFrame,
+    *,
+    seed: int | None = None,
+    model: OrdinalModel | None = None,
+) -> pd.DataFrame:
+    """Simulated answers to every scheduled trial, long format.
+
+    Parameters
+    ----------
+    study : Study
+    trials : DataFrame
+        The schedule (``participant, position, ..., scenario, condition``).
+    seed : int, optional
+        Default ``study.seed``.
+    model : OrdinalModel, optional
+        Default :meth:`OrdinalModel.from_study`.
+
+    Returns
+    -------
+    DataFrame
+        ``participant, scenario, condition, item, response`` ordered by participant, trial
+        position and item; answers dropped at the model's ``missing_rate``.
+    """
+    import pandas as pd
+
+    model = model or OrdinalModel.from_study(study)
+    seed = study.seed if seed is None else int(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, RESPONSE_STREAM]))
+    parts = list(dict.fromkeys(trials["participant"].astype(str)))
+    answers = model.sample(rng, len(parts))
+    dropped = model.missing_mask(rng, answers.shape)
+    pi = {p: k for k, p in enumerate(parts)}
+    si = {s: k for k, s in enumerate(model.scenarios)}
+    ci = {c: k for k, c in enumerate(model.conditions)}
+    ordered = trials.sort_values(["participant", "position"], key=lambda col: (
+        col.map(pi) if col.name == "participant" else col))
+    rows = []
+    for p, s, c in ordered[["participant", "scenario", "condition"]].astype(str).itertuples(
+        index=False, name=None
+    ):
+        a, b, d = pi[p], si[s], ci[c]
+        for k, item in enumerate(model.items):
+            if not dropped[a, b, k, d]:
+                rows.append((p, s, c, item, int(answers[a, b, k, d])))
+    frame = pd.DataFrame(rows, columns=["participant", "scenario", "condition", "item",
+                                        "response"])
+    frame["response"] = frame["response"].astype("int64")
+    return frame

@@ -1,0 +1,1 @@
+"""The study database (SQLite) and the ingestion of answer files into it."""

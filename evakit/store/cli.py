@@ -1,0 +1,143 @@
+"""``evakit ingest responses|identification|ratings`` and ``evakit status``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from evakit.errors import StoreError
+
+_FORMATS = ("long", "wide", "qualtrics", "xlsx")
+
+
+def _ingest_options(func):
+    options = [
+        click.argument("file", type=click.Path(dir_okay=False)),
+        click.option("--config", "config", required=True, type=click.Path(dir_okay=False),
+                     help="The study config (ids, scales and labels to check against)."),
+        click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
+                     help="Experiment directory (default: experiments/<study name>/)."),
+        click.option("--format", "fmt", type=click.Choice(_FORMATS), default=None,
+                     help="Layout of FILE (default: detected from its name and header)."),
+        click.option("--mapping", type=click.Path(dir_okay=False), default=None,
+                     help="Qualtrics: the mapping YAML (default: <stem>.mapping.yaml)."),
+        click.option("--participant-column", default=None,
+                     help="Qualtrics: column holding the participant (or rater) ids."),
+        click.option("--sheet", default=None, help="XLSX: the sheet (default: the first)."),
+        click.option("--replace", is_flag=True,
+                     help="Replace stored answers this file changes (old values are logged)."),
+    ]
+    for option in reversed(options):
+        func = option(func)
+    return func
+
+
+def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
+            participant_column, sheet, replace) -> None:
+    from evakit.config import load_study
+    from evakit.store.ingest import ingest_file
+
+    study = load_study(config)
+    result = ingest_file(
+        file, study, kind=kind, experiment_dir=experiment_dir, fmt=fmt, mapping=mapping,
+        participant_column=participant_column, sheet=sheet, replace=replace,
+    )
+    click.echo(result.summary())
+
+
+@click.command("responses")
+@_ingest_options
+def ingest_responses_command(file, config, experiment_dir, fmt, mapping, participant_column,
+                             sheet, replace) -> None:
+    """Ingest questionnaire answers (all-or-nothing).
+
+    FILE is long (participant, scenario, condition, item, response), wide (participant +
+    <scenario>.<condition>.<item> columns), a Qualtrics export (with a mapping YAML), or an
+    XLSX workbook of those. Answers may be numbers or the scale's labels. Bad values are all
+    reported and written to <stem>.rejects.csv; the database is then unchanged (exit 2).
+
+    \b
+    Example:
+      evakit ingest responses experiments/eva2019/responses.csv --config configs/eva2019.yaml
+      evakit ingest responses export.csv --config configs/eva2019.yaml \\
+          --format qualtrics --mapping export.mapping.yaml
+    """
+    _ingest("responses", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
+            replace)
+
+
+@click.command("identification")
+@_ingest_options
+def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
+                                  participant_column, sheet, replace) -> None:
+    """Ingest emotion-identification answers (all-or-nothing).
+
+    FILE is long (participant, agent, [emotion], response), wide (participant + one column
+    per agent id), a Qualtrics export or an XLSX workbook. The desired emotion comes from the
+    identification plan; when the file has an emotion column it must agree with the plan.
+
+    \b
+    Example:
+      evakit ingest identification experiments/eva2019/identification_responses.csv \\
+          --config configs/eva2019.yaml
+    """
+    _ingest("identification", file, config, experiment_dir, fmt, mapping, participant_column,
+            sheet, replace)
+
+
+@click.command("ratings")
+@_ingest_options
+def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participant_column,
+                           sheet, replace) -> None:
+    """Ingest perception-study ratings (all-or-nothing).
+
+    FILE is long (gait_id, rater, emotion, rating), wide (gait_id, rater + one column per
+    emotion), a Qualtrics export (rater ids in --participant-column) or an XLSX workbook.
+    Gait ids are checked against the experiment's gait library when it exists.
+
+    \b
+    Example:
+      evakit ingest ratings experiments/eva2019/ratings.csv --config configs/eva2019.yaml
+    """
+    _ingest("ratings", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
+            replace)
+
+
+@click.command("status")
+@click.argument("config", required=False, type=click.Path(dir_okay=False))
+@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
+              help="Experiment directory (default: experiments/<study name>/).")
+def status_command(config: str | None, experiment_dir: str | None) -> None:
+    """What the study database holds: participants, answers per cell, ingests.
+
+    Give the study CONFIG, or -e DIR alone; with neither, the one study database under
+    experiments/ is used.
+
+    \b
+    Example:
+      evakit status configs/eva2019.yaml
+      evakit status -e experiments/eva2019
+    """
+    from evakit.store.database import DATABASE_NAME, database_path
+    from evakit.store.status import study_status
+
+    study = None
+    if config is not None:
+        from evakit.config import load_study
+
+        study = load_study(config)
+        path = database_path(study, experiment_dir)
+    elif experiment_dir is not None:
+        path = Path(experiment_dir) / DATABASE_NAME
+    else:
+        found = sorted(Path("experiments").glob(f"*/{DATABASE_NAME}"))
+        if len(found) != 1:
+            raise StoreError(
+                f"found {len(found)} study databases under experiments/"
+                f"{' (' + ', '.join(map(str, found)) + ')' if found else ''}; "
+                "name the study: evakit status CONFIG (or -e DIR)",
+                bad_input=True,
+            )
+        path = found[0]
+    click.echo(study_status(path, study).format())

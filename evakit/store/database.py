@@ -1,0 +1,564 @@
+"""The study database: one SQLite file per study, ``experiments/<name>/study.sqlite``.
+
+Tables (schema version in ``PRAGMA user_version``, see :data:`MIGRATIONS`):
+
+- ``meta(key, value)``: study name, item ids and the hash of the recorded schedule;
+- ``participants(id, ordinal)``;
+- ``schedule(participant, position, block, scenario, trial, condition)``;
+- ``identification_plan(participant, position, agent, emotion, gender)``;
+- ``ingests(id, file_name, sha256, format, kind, rows_added, rows_unchanged, rows_replaced,
+  rows_skipped, replaced_json, simulated, provenance, time)``;
+- ``responses(participant, scenario, condition, item, response, ingest_id)``;
+- ``identification(participant, agent, emotion, response, ingest_id)``;
+- ``ratings(gait_id, rater, emotion, rating, ingest_id)``.
+
+Connections run in WAL mode with foreign keys on; every write is one ``BEGIN IMMEDIATE ...
+COMMIT`` transaction (:func:`transaction`), so a crash part-way leaves the file as it was.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sqlite3
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from evakit.errors import StoreError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+
+DATABASE_NAME = "study.sqlite"
+"""File name of the study database inside the experiment directory."""
+
+SCHEDULE_COLUMNS: tuple[str, ...] = (
+    "participant", "position", "block", "scenario", "trial", "condition",
+)
+IDENTIFICATION_PLAN_COLUMNS: tuple[str, ...] = (
+    "participant", "position", "agent", "emotion", "gender",
+)
+
+
+@dataclass(frozen=True)
+class Migration:
+    """One forward step of the schema: the statements that take version ``version - 1`` to it."""
+
+    version: int
+    description: str
+    statements: tuple[str, ...]
+
+
+MIGRATIONS: tuple[Migration, ...] = (
+    Migration(
+        1,
+        "first layout: participants, schedule, identification plan, answers, ingests",
+        (
+            "CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)",
+            "CREATE TABLE participants (id TEXT PRIMARY KEY, ordinal INTEGER NOT NULL)",
+            """CREATE TABLE schedule (
+                participant TEXT NOT NULL REFERENCES participants(id),
+                position INTEGER NOT NULL, block INTEGER NOT NULL, scenario TEXT NOT NULL,
+                trial INTEGER NOT NULL, condition TEXT NOT NULL,
+                PRIMARY KEY (participant, scenario, condition),
+                UNIQUE (participant, position))""",
+            """CREATE TABLE identification_plan (
+                participant TEXT NOT NULL REFERENCES participants(id),
+                position INTEGER NOT NULL, agent TEXT NOT NULL, emotion TEXT NOT NULL,
+                gender TEXT NOT NULL,
+                PRIMARY KEY (participant, agent))""",
+            """CREATE TABLE ingests (
+                id INTEGER PRIMARY KEY AUTOINCREMENT, file_name TEXT NOT NULL,
+                sha256 TEXT NOT NULL, format TEXT NOT NULL, kind TEXT NOT NULL,
+                rows_added INTEGER NOT NULL, rows_unchanged INTEGER NOT NULL,
+                rows_replaced INTEGER NOT NULL, time TEXT NOT NULL)""",
+            """CREATE TABLE responses (
+                participant TEXT NOT NULL, scenario TEXT NOT NULL, condition TEXT NOT NULL,
+                item TEXT NOT NULL, response INTEGER NOT NULL,
+                ingest_id INTEGER NOT NULL REFERENCES ingests(id),
+                PRIMARY KEY (participant, scenario, condition, item),
+                FOREIGN KEY (participant, scenario, condition)
+                    REFERENCES schedule(participant, scenario, condition))""",
+            """CREATE TABLE identification (
+                participant TEXT NOT NULL, agent TEXT NOT NULL, emotion TEXT NOT NULL,
+                response TEXT NOT NULL,
+                ingest_id INTEGER NOT NULL REFERENCES ingests(id),
+                PRIMARY KEY (participant, agent),
+                FOREIGN KEY (participant, agent)
+                    REFERENCES identification_plan(participant, agent))""",
+            """CREATE TABLE ratings (
+                gait_id TEXT NOT NULL, rater TEXT NOT NULL, emotion TEXT NOT NULL,
+                rating INTEGER NOT NULL,
+                ingest_id INTEGER NOT NULL REFERENCES ingests(id),
+                PRIMARY KEY (gait_id, rater, emotion))""",
+        ),
+    ),
+    Migration(
+        2,
+        "provenance: replaced values, skipped rows, simulated flag; answer-by-ingest indexes",
+        (
+            "ALTER TABLE ingests ADD COLUMN rows_skipped INTEGER NOT NULL DEFAULT 0",
+            "ALTER TABLE ingests ADD COLUMN replaced_json TEXT NOT NULL DEFAULT '[]'",
+            "ALTER TABLE ingests ADD COLUMN simulated INTEGER NOT NULL DEFAULT 0",
+            "ALTER TABLE ingests ADD COLUMN provenance TEXT",
+            "CREATE INDEX responses_by_ingest ON responses(ingest_id)",
+            "CREATE INDEX identification_by_ingest ON identification(ingest_id)",
+            "CREATE INDEX ratings_by_ingest ON ratings(ingest_id)",
+        ),
+    ),
+)
+
+SCHEMA_VERSION: int = MIGRATIONS[-1].version
+"""The schema version this evakit writes."""
+
+
+# --------------------------------------------------------------------------- connections
+
+
+def open_database(path: str | Path, *, create: bool = True) -> sqlite3.Connection:
+    """Open (and if needed create or migrate) a study database.
+
+    Parameters
+    ----------
+    path : str or Path
+        The SQLite file, usually ``experiments/<name>/study.sqlite``.
+    create : bool, default True
+        Create the file (and its folder) when missing. With False a missing file is an error.
+
+    Returns
+    -------
+    sqlite3.Connection
+        In autocommit mode (``isolation_level=None``: write through :func:`transaction`), WAL
+        journal, foreign keys on, a 10 s busy timeout, rows as :class:`sqlite3.Row`.
+
+    Raises
+    ------
+    StoreError
+        The file is missing (``create=False``), is not an SQLite database, or was written by a
+        newer evakit (``user_version`` above :data:`SCHEMA_VERSION`).
+    """
+    path = Path(path)
+    if not path.exists():
+        if not create:
+            raise StoreError(
+                f"{path}: no study database here; it is made by 'evakit schedule' or by the "
+                "first 'evakit ingest'",
+                bad_input=True,
+            )
+        path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        conn = sqlite3.connect(path, isolation_level=None, timeout=10.0)
+        conn.row_factory = sqlite3.Row
+        conn.execute("PRAGMA foreign_keys = ON")
+        mode = conn.execute("PRAGMA journal_mode = WAL").fetchone()[0]
+        version = conn.execute("PRAGMA user_version").fetchone()[0]
+    except sqlite3.DatabaseError as exc:
+        raise StoreError(f"{path}: not a readable SQLite database ({exc})") from exc
+    if mode.lower() != "wal":  # pragma: no cover - e.g. a read-only folder
+        conn.close()
+        raise StoreError(f"{path}: could not switch the database to WAL mode (got {mode})")
+    if version > SCHEMA_VERSION:
+        conn.close()
+        raise StoreError(
+            f"{path}: schema version {version} is newer than this evakit knows "
+            f"({SCHEMA_VERSION}); upgrade evakit"
+        )
+    if version < SCHEMA_VERSION:
+        if version == 0 and _has_tables(conn):
+            conn.close()
+            raise StoreError(f"{path}: an SQLite file with tables but no evakit schema version")
+        apply_migrations(conn)
+    return conn
+
+
+def apply_migrations(conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION) -> list[int]:
+    """Apply the migrations above the database's ``user_version`` up to ``target``.
+
+    Each migration runs in its own ``BEGIN IMMEDIATE`` transaction together with the new
+    ``PRAGMA user_version``, so a database is always at exactly one version.
+
+    Returns
+    -------
+    list of int
+        The versions applied (empty when already at ``target``).
+    """
+    applied = []
+    for migration in MIGRATIONS:
+        if migration.version > target:
+            break
+        with transaction(conn):
+            current = conn.execute("PRAGMA user_version").fetchone()[0]
+            if migration.version <= current:
+                continue
+            if migration.version != current + 1:  # pragma: no cover - MIGRATIONS is contiguous
+                raise StoreError(f"no migration from schema version {current}")
+            for statement in migration.statements:
+                conn.execute(statement)
+            conn.execute(f"PRAGMA user_version = {int(migration.version)}")
+            applied.append(migration.version)
+    return applied
+
+
+@contextmanager
+def transaction(conn: sqlite3.Connection) -> Iterator[sqlite3.Connection]:
+    """``BEGIN IMMEDIATE`` ... ``COMMIT``; any exception rolls the whole block back."""
+    conn.execute("BEGIN IMMEDIATE")
+    try:
+        yield conn
+    except BaseException:
+        conn.execute("ROLLBACK")
+        raise
+    conn.execute("COMMIT")
+
+
+def schema_version(conn: sqlite3.Connection) -> int:
+    """The ``PRAGMA user_version`` of an open database."""
+    return int(conn.execute("PRAGMA user_version").fetchone()[0])
+
+
+def _has_tables(conn: sqlite3.Connection) -> bool:
+    row = conn.execute("SELECT count(*) FROM sqlite_master WHERE type = 'table'").fetchone()
+    return row[0] > 0
+
+
+@contextmanager
+def _reading(path: str | Path) -> Iterator[sqlite3.Connection]:
+    conn = open_database(path, create=False)
+    try:
+        yield conn
+    finally:
+        conn.close()
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def database_path(study: Study, experiment_dir: str | Path | None = None) -> Path:
+    """Where a study's database lives: ``<experiment dir>/study.sqlite``."""
+    from evakit.paths import experiment_dir as _experiment_dir
+
+    return _experiment_dir(study.name, experiment_dir) / DATABASE_NAME
+
+
+# --------------------------------------------------------------------------- meta
+
+
+def get_meta(conn: sqlite3.Connection, key: str) -> str | None:
+    """A value of the ``meta`` table (None when unset)."""
+    row = conn.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+    return None if row is None else row[0]
+
+
+def set_meta(conn: sqlite3.Connection, key: str, value: str) -> None:
+    """Set a value of the ``meta`` table (call inside a transaction)."""
+    conn.execute(
+        "INSERT INTO meta(key, value) VALUES (?, ?) "
+        "ON CONFLICT(key) DO UPDATE SET value = excluded.value",
+        (key, value),
+    )
+
+
+def check_study(conn: sqlite3.Connection, study: Study, path: str | Path) -> None:
+    """Refuse a database that belongs to another study (``meta.study`` differs)."""
+    name = get_meta(conn, "study")
+    if name is not None and name != study.name:
+        raise StoreError(
+            f"{path}: this database belongs to study '{name}', not '{study.name}' "
+            "(use that study's config or another -e/--experiment-dir)",
+            bad_input=True,
+        )
+
+
+# --------------------------------------------------------------------------- schedule
+
+
+@dataclass(frozen=True)
+class ScheduleRecord:
+    """What :func:`record_schedule` did."""
+
+    participants: int
+    trials: int
+    identification: int
+    changed: bool
+    """False when the same schedule was already recorded (nothing written)."""
+    replaced: bool
+    """True when a different schedule was replaced (``replace=True``)."""
+
+
+def record_schedule(
+    path: str | Path,
+    study: Study,
+    schedule: Any,
+    *,
+    identification: pd.DataFrame | None = None,
+    replace: bool = False,
+) -> ScheduleRecord:
+    """Store the participants, the trial schedule and the identification plan.
+
+    Parameters
+    ----------
+    path : str or Path
+        The database file (created when missing).
+    study : Study
+        The study the schedule is for; its name and item ids are kept in ``meta``.
+    schedule : Schedule or DataFrame
+        A :class:`evakit.design.schedule.Schedule` (``.trials`` and ``.identification``) or a
+        trials DataFrame with columns ``participant, position, block, scenario, trial,
+        condition``.
+    identification : DataFrame, optional
+        The identification plan (``participant, position, agent, emotion, gender``); taken from
+        ``schedule.identification`` when not given.
+    replace : bool, default False
+        Replace a *different* schedule already recorded. Answers must still refer to trials
+        and agents of the new schedule, else nothing changes.
+
+    Returns
+    -------
+    ScheduleRecord
+
+    Raises
+    ------
+    StoreError
+        A different schedule is recorded and ``replace`` is False; the new schedule would
+        orphan stored answers; the database belongs to another study.
+    ScheduleError
+        The schedule lacks columns or names unknown scenarios/conditions.
+    """
+    trials, plan = split_schedule(schedule, identification)
+    conn = open_database(path)
+    try:
+        with transaction(conn):
+            return record_schedule_in(conn, study, trials, plan, replace=replace, path=path)
+    finally:
+        conn.close()
+
+
+def split_schedule(
+    schedule: Any, identification: pd.DataFrame | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """``(trials, identification plan)`` from a Schedule object or DataFrames."""
+    if hasattr(schedule, "trials"):
+        trials = schedule.trials
+        if identification is None:
+            identification = getattr(schedule, "identification", None)
+    else:
+        trials = schedule
+    return trials, identification
+
+
+def record_schedule_in(
+    conn: sqlite3.Connection,
+    study: Study,
+    trials: pd.DataFrame,
+    plan: pd.DataFrame | None,
+    *,
+    replace: bool = False,
+    path: str | Path = "study.sqlite",
+) -> ScheduleRecord:
+    """:func:`record_schedule` on an open connection, inside the caller's transaction."""
+    from evakit.errors import ScheduleError
+
+    check_study(conn, study, path)
+    trial_rows = _schedule_rows(trials, SCHEDULE_COLUMNS, "schedule")
+    plan_rows = _schedule_rows(plan, IDENTIFICATION_PLAN_COLUMNS, "identification plan")
+    scen, cond = set(study.scenario_ids), set(study.condition_ids)
+    for r in trial_rows:
+        if r[3] not in scen or r[5] not in cond:
+            raise ScheduleError(
+                f"schedule row {r}: scenario/condition not in study '{study.name}' "
+                f"(scenarios {', '.join(study.scenario_ids)}; conditions "
+                f"{', '.join(study.condition_ids)})",
+                bad_input=True,
+            )
+    digest = _schedule_digest(trial_rows, plan_rows)
+    old = get_meta(conn, "schedule_sha256")
+    n_part = len(dict.fromkeys(r[0] for r in trial_rows))
+    if old == digest:
+        return ScheduleRecord(n_part, len(trial_rows), len(plan_rows), False, False)
+    if old is not None and not replace:
+        raise StoreError(
+            f"{path}: a different schedule is already recorded (sha256 {old[:12]}, this one "
+            f"{digest[:12]}); answers refer to it. Pass replace=True (evakit schedule "
+            "--replace) to replace it",
+            bad_input=True,
+        )
+    conn.execute("PRAGMA defer_foreign_keys = ON")
+    conn.execute("DELETE FROM identification_plan")
+    conn.execute("DELETE FROM schedule")
+    conn.execute("DELETE FROM participants")
+    participants = list(dict.fromkeys([r[0] for r in trial_rows] + [r[0] for r in plan_rows]))
+    conn.executemany(
+        "INSERT INTO participants(id, ordinal) VALUES (?, ?)",
+        [(p, i) for i, p in enumerate(participants, start=1)],
+    )
+    try:
+        conn.executemany(
+            "INSERT INTO schedule(participant, position, block, scenario, trial, condition) "
+            "VALUES (?, ?, ?, ?, ?, ?)",
+            trial_rows,
+        )
+        conn.executemany(
+            "INSERT INTO identification_plan(participant, position, agent, emotion, gender) "
+            "VALUES (?, ?, ?, ?, ?)",
+            plan_rows,
+        )
+    except sqlite3.IntegrityError as exc:
+        raise ScheduleError(
+            f"schedule has duplicate trials or positions ({exc})", bad_input=True
+        ) from exc
+    orphans = conn.execute("PRAGMA foreign_key_check").fetchall()
+    if orphans:
+        tables = sorted({row[0] for row in orphans})
+        raise StoreError(
+            f"{path}: the new schedule would orphan {len(orphans)} stored answer(s) in "
+            f"{', '.join(tables)} (trials or agents it no longer has); nothing changed",
+            bad_input=True,
+        )
+    set_meta(conn, "study", study.name)
+    set_meta(conn, "items", json.dumps(list(study.item_ids)))
+    set_meta(conn, "scenarios", json.dumps(list(study.scenario_ids)))
+    set_meta(conn, "conditions", json.dumps(list(study.condition_ids)))
+    set_meta(conn, "schedule_sha256", digest)
+    return ScheduleRecord(n_part, len(trial_rows), len(plan_rows), True, old is not None)
+
+
+def _schedule_rows(frame: pd.DataFrame | None, columns: tuple[str, ...], what: str) -> list:
+    from evakit.errors import ScheduleError
+
+    if frame is None:
+        return []
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise ScheduleError(
+            f"{what} lacks column(s) {', '.join(missing)}; expected {', '.join(columns)}",
+            bad_input=True,
+        )
+    rows = []
+    for rec in frame[list(columns)].itertuples(index=False, name=None):
+        rows.append(tuple(int(v) if c in ("position", "block", "trial") else str(v)
+                          for c, v in zip(columns, rec, strict=True)))
+    return rows
+
+
+def _schedule_digest(trial_rows: list, plan_rows: list) -> str:
+    h = hashlib.sha256()
+    h.update(json.dumps(sorted(trial_rows)).encode())
+    h.update(b"|")
+    h.update(json.dumps(sorted(plan_rows)).encode())
+    return h.hexdigest()
+
+
+# --------------------------------------------------------------------------- readers
+
+
+def read_responses(path: str | Path) -> pd.DataFrame:
+    """Questionnaire answers in long format.
+
+    Returns
+    -------
+    DataFrame
+        Columns ``participant, scenario, condition, item, response`` (response int64), one row
+        per answer, ordered by participant, trial position and item.
+    """
+    import pandas as pd
+
+    with _reading(path) as conn:
+        items = json.loads(get_meta(conn, "items") or "[]")
+        rows = conn.execute(
+            "SELECT r.participant, r.scenario, r.condition, r.item, r.response, "
+            "p.ordinal, s.position "
+            "FROM responses r JOIN schedule s USING (participant, scenario, condition) "
+            "JOIN participants p ON p.id = r.participant"
+        ).fetchall()
+    columns = ["participant", "scenario", "condition", "item", "response"]
+    frame = pd.DataFrame([tuple(r) for r in rows], columns=[*columns, "_ordinal", "_position"])
+    order = {item: i for i, item in enumerate(items)}
+    frame["_item"] = [order.get(item, len(order)) for item in frame["item"]]
+    frame = frame.sort_values(["_ordinal", "_position", "_item", "item"], kind="stable")
+    frame = frame[columns].reset_index(drop=True)
+    frame["response"] = frame["response"].astype("int64")
+    return frame
+
+
+def read_identification(path: str | Path) -> pd.DataFrame:
+    """Identification answers: ``participant, agent, emotion, response`` (emotion = desired)."""
+    import pandas as pd
+
+    with _reading(path) as conn:
+        rows = conn.execute(
+            "SELECT i.participant, i.agent, i.emotion, i.response FROM identification i "
+            "JOIN identification_plan q USING (participant, agent) "
+            "JOIN participants p ON p.id = i.participant ORDER BY p.ordinal, q.position"
+        ).fetchall()
+    return pd.DataFrame(
+        [tuple(r) for r in rows], columns=["participant", "agent", "emotion", "response"]
+    )
+
+
+def read_ratings(path: str | Path) -> pd.DataFrame:
+    """Perception ratings: ``gait_id, rater, emotion, rating`` (rating int64)."""
+    import pandas as pd
+
+    with _reading(path) as conn:
+        rows = conn.execute(
+            "SELECT gait_id, rater, emotion, rating FROM ratings ORDER BY gait_id, rater, emotion"
+        ).fetchall()
+    frame = pd.DataFrame(
+        [tuple(r) for r in rows], columns=["gait_id", "rater", "emotion", "rating"]
+    )
+    frame["rating"] = frame["rating"].astype("int64")
+    return frame
+
+
+def read_ingests(path: str | Path) -> pd.DataFrame:
+    """The ingest log: one row per ingest, oldest first (``simulated`` as bool)."""
+    import pandas as pd
+
+    with _reading(path) as conn:
+        rows = conn.execute(
+            "SELECT id, file_name, sha256, format, kind, rows_added, rows_unchanged, "
+            "rows_replaced, rows_skipped, replaced_json, simulated, provenance, time "
+            "FROM ingests ORDER BY id"
+        ).fetchall()
+    columns = [
+        "id", "file_name", "sha256", "format", "kind", "rows_added", "rows_unchanged",
+        "rows_replaced", "rows_skipped", "replaced_json", "simulated", "provenance", "time",
+    ]
+    frame = pd.DataFrame([tuple(r) for r in rows], columns=columns)
+    frame["simulated"] = frame["simulated"].astype(bool)
+    return frame
+
+
+def read_schedule(path: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The recorded ``(trials, identification plan)`` in the brief's column layouts."""
+    import pandas as pd
+
+    with _reading(path) as conn:
+        trials = conn.execute(
+            "SELECT s.participant, s.position, s.block, s.scenario, s.trial, s.condition "
+            "FROM schedule s JOIN participants p ON p.id = s.participant "
+            "ORDER BY p.ordinal, s.position"
+        ).fetchall()
+        plan = conn.execute(
+            "SELECT q.participant, q.position, q.agent, q.emotion, q.gender "
+            "FROM identification_plan q JOIN participants p ON p.id = q.participant "
+            "ORDER BY p.ordinal, q.position"
+        ).fetchall()
+    return (
+        pd.DataFrame([tuple(r) for r in trials], columns=list(SCHEDULE_COLUMNS)),
+        pd.DataFrame([tuple(r) for r in plan], columns=list(IDENTIFICATION_PLAN_COLUMNS)),
+    )
+
+
+def database_is_simulated(path: str | Path) -> bool:
+    """True when any answer in the database came from a file marked as simulated."""
+    with _reading(path) as conn:
+        row = conn.execute(
+            "SELECT count(*) FROM ingests WHERE simulated = 1 AND rows_added + rows_replaced > 0"
+        ).fetchone()
+    return row[0] > 0

@@ -1,0 +1,386 @@
+"""Ingest an answer file into the study database: all of it, or nothing.
+
+One ingest = one ``BEGIN IMMEDIATE ... COMMIT`` transaction: read the file, check every value
+against the config and the schedule (reporting all bad values at once), compare with what is
+stored (identical rows are no-ops, changed answers need ``replace=True``), write the answers
+and an ``ingests`` record. Any error rolls everything back.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sqlite3
+import sys
+import time
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from evakit.errors import IngestError
+from evakit.paths import experiment_dir as _experiment_dir
+from evakit.store.database import (
+    DATABASE_NAME,
+    ScheduleRecord,
+    check_study,
+    get_meta,
+    open_database,
+    record_schedule_in,
+    set_meta,
+    transaction,
+)
+from evakit.store.formats import SPECS, Records, read_records
+from evakit.store.validate import (
+    Context,
+    Reject,
+    format_rejects,
+    rejects_path,
+    validate_records,
+    write_rejects,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    from evakit.config.schema import Study
+
+PAUSE_ENV = "EVAKIT_TEST_PAUSE_IN_INGEST"
+"""Test hook: seconds to sleep inside the ingest transaction, after the rows are written and
+before COMMIT (used to test that a killed ingest leaves the database as it was)."""
+
+_TABLES = {
+    "responses": ("responses", ("participant", "scenario", "condition", "item"), "response"),
+    "identification": ("identification", ("participant", "agent"), "response"),
+    "ratings": ("ratings", ("gait_id", "rater", "emotion"), "rating"),
+}
+
+
+@dataclass
+class IngestResult:
+    """What an ingest did."""
+
+    path: Path
+    kind: str
+    format: str
+    db_path: Path
+    ingest_id: int | None
+    """Id of the new ``ingests`` row; None for a no-op."""
+    rows_read: int
+    added: int
+    unchanged: int
+    replaced: int
+    skipped: dict[str, int] = field(default_factory=dict)
+    ignored_columns: list[str] = field(default_factory=list)
+    simulated: bool = False
+    schedule: ScheduleRecord | None = None
+    """Set when this ingest also recorded the schedule (first ingest of a study)."""
+    previous_ingest: int | None = None
+    """For a no-op: an earlier ingest of a file with the same sha256, if any."""
+
+    @property
+    def noop(self) -> bool:
+        """True when nothing new was written."""
+        return self.ingest_id is None
+
+    def summary(self) -> str:
+        """A few lines for the command line."""
+        lines = []
+        if self.schedule is not None and self.schedule.changed:
+            lines.append(
+                f"recorded the schedule: {self.schedule.participants} participants, "
+                f"{self.schedule.trials} trials, {self.schedule.identification} identification "
+                "agents"
+            )
+        if self.noop:
+            same = (
+                f" (the same file as ingest #{self.previous_ingest})"
+                if self.previous_ingest else ""
+            )
+            lines.append(
+                f"nothing new: all {self.unchanged} {self.kind} rows of {self.path.name} are "
+                f"already in {self.db_path}{same}; the database is unchanged"
+            )
+        else:
+            lines.append(
+                f"ingest #{self.ingest_id}: {self.path.name} ({self.format}, {self.kind}"
+                f"{', simulated' if self.simulated else ''}): {self.added} added, "
+                f"{self.unchanged} unchanged, {self.replaced} replaced -> {self.db_path}"
+            )
+        for reason, n in sorted(self.skipped.items()):
+            lines.append(f"skipped {n}: {reason}")
+        if self.ignored_columns:
+            lines.append(f"ignored columns: {', '.join(self.ignored_columns)}")
+        return "\n".join(lines)
+
+
+def ingest_file(
+    path: str | Path,
+    study: Study,
+    *,
+    kind: str,
+    experiment_dir: str | Path | None = None,
+    fmt: str | None = None,
+    mapping: str | Path | None = None,
+    participant_column: str | None = None,
+    sheet: str | None = None,
+    replace: bool = False,
+    db_path: str | Path | None = None,
+) -> IngestResult:
+    """Ingest one file of answers into the study database, all-or-nothing.
+
+    Parameters
+    ----------
+    path : str or Path
+        The answer file (CSV or XLSX; long, wide or Qualtrics layout).
+    study : Study
+        The study config: ids, scales and labels to check against.
+    kind : {"responses", "identification", "ratings"}
+        Questionnaire answers, emotion-identification answers or perception ratings.
+    experiment_dir : str or Path, optional
+        Default ``experiments/<study.name>/``: holds ``study.sqlite``, ``schedule.csv``,
+        ``identification.csv`` and ``gaits/index.csv``.
+    fmt : {"long", "wide", "qualtrics", "xlsx"}, optional
+        Detected when not given.
+    mapping, participant_column, sheet
+        See :func:`evakit.store.formats.read_records`.
+    replace : bool, default False
+        Replace stored answers that the file changes (the old values go into the ingest
+        record). Without it, any changed answer refuses the whole file.
+    db_path : str or Path, optional
+        Default ``<experiment dir>/study.sqlite``.
+
+    Returns
+    -------
+    IngestResult
+
+    Raises
+    ------
+    IngestError
+        Bad values (all listed, also in ``<stem>.rejects.csv`` beside the input), changed
+        answers without ``replace``, no schedule for responses/identification. The database
+        is unchanged.
+    StoreError
+        The database is unreadable, newer, or of another study.
+
+    Examples
+    --------
+    >>> ingest_file("responses.csv", study, kind="responses")  # doctest: +SKIP
+    """
+    path = Path(path)
+    if kind not in SPECS:
+        raise IngestError(f"unknown kind '{kind}'; expected one of {', '.join(SPECS)}")
+    exp = _experiment_dir(study.name, experiment_dir)
+    db = Path(db_path) if db_path is not None else exp / DATABASE_NAME
+    records = read_records(
+        path, kind, fmt=fmt, mapping=mapping, participant_column=participant_column, sheet=sheet
+    )
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    provenance = _read_provenance(path)
+    simulated = bool(provenance and provenance.get("simulated"))
+    gait_ids = _gait_ids(exp) if kind == "ratings" else None
+
+    if not db.exists():  # check before creating the file, so a bad file leaves no database
+        trials, plan = _schedule_files(exp, kind)
+        _validate_or_fail(records, study, _context(trials, plan, gait_ids), path)
+
+    conn = open_database(db)
+    try:
+        with transaction(conn):
+            check_study(conn, study, db)
+            recorded = None
+            if kind != "ratings" and get_meta(conn, "schedule_sha256") is None:
+                trials, plan = _schedule_files(exp, kind)
+                recorded = record_schedule_in(conn, study, trials, plan, path=db)
+            if get_meta(conn, "study") is None:
+                set_meta(conn, "study", study.name)
+            context = _db_context(conn, kind, gait_ids)
+            rows = _validate_or_fail(records, study, context, path)
+            result = _write(conn, records, rows, digest, provenance, replace, path, db)
+            result.schedule = recorded
+            result.simulated = simulated
+            if not result.noop:
+                _pause_for_tests()
+    finally:
+        conn.close()
+    stale = rejects_path(path)
+    if stale.exists():
+        stale.unlink()
+    return result
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def _read_provenance(path: Path) -> dict[str, Any] | None:
+    sidecar = path.with_name(path.name + ".provenance.json")
+    if not sidecar.is_file():
+        return None
+    try:
+        data = json.loads(sidecar.read_text(encoding="utf-8"))
+    except ValueError as exc:
+        raise IngestError(f"{sidecar}: not valid JSON ({exc})") from exc
+    if not isinstance(data, dict):
+        raise IngestError(f"{sidecar}: expected a JSON object with a 'simulated' key")
+    return data
+
+
+def _gait_ids(exp: Path) -> set[str] | None:
+    if not (exp / "gaits" / "index.csv").is_file():
+        return None
+    from evakit.gait.library import read_index
+
+    return set(read_index(exp / "gaits")["gait_id"].astype(str))
+
+
+def _schedule_files(exp: Path, kind: str):
+    """Trials and identification plan from ``schedule.csv`` / ``identification.csv``."""
+    if kind == "ratings":
+        return None, None
+    import pandas as pd
+
+    sched = exp / "schedule.csv"
+    if not sched.is_file():
+        raise IngestError(
+            f"{exp}: no schedule recorded in the database and no schedule.csv; answers are "
+            "checked against the schedule, so run 'evakit schedule CONFIG' first"
+        )
+    trials = pd.read_csv(sched, dtype={"participant": str})
+    ident = exp / "identification.csv"
+    plan = pd.read_csv(ident, dtype={"participant": str, "agent": str}) if ident.is_file() else None
+    return trials, plan
+
+
+def _context(trials, plan, gait_ids) -> Context:
+    if trials is None:
+        return Context(set(), (), {}, gait_ids)
+    t = {(str(p), str(s), str(c)) for p, s, c in
+         trials[["participant", "scenario", "condition"]].itertuples(index=False, name=None)}
+    parts = tuple(dict.fromkeys(str(p) for p in trials["participant"]))
+    pl = {}
+    if plan is not None:
+        pl = {(str(p), str(a)): str(e) for p, a, e in
+              plan[["participant", "agent", "emotion"]].itertuples(index=False, name=None)}
+    return Context(t, parts, pl, gait_ids)
+
+
+def _db_context(conn: sqlite3.Connection, kind: str, gait_ids) -> Context:
+    trials = {tuple(r) for r in conn.execute(
+        "SELECT participant, scenario, condition FROM schedule")}
+    parts = tuple(r[0] for r in conn.execute("SELECT id FROM participants ORDER BY ordinal"))
+    plan = {(r[0], r[1]): r[2] for r in conn.execute(
+        "SELECT participant, agent, emotion FROM identification_plan")}
+    return Context(trials, parts, plan, gait_ids)
+
+
+def _validate_or_fail(records: Records, study: Study, context: Context, path: Path) -> list:
+    rows, rejects = validate_records(records, study, context)
+    if rejects:
+        _fail(path, rejects, f"{len(rejects)} bad value(s); nothing was ingested")
+    if not rows:
+        raise IngestError(f"{path}: no {records.kind} answers in this file; nothing was ingested")
+    return rows
+
+
+def _fail(path: Path, rejects: list[Reject], what: str, hint: str = "") -> None:
+    out = write_rejects(rejects, rejects_path(path))
+    raise IngestError(
+        f"{path}: {what} (all of them are listed in {out}){hint}:\n  " + format_rejects(rejects)
+    )
+
+
+def _write(
+    conn: sqlite3.Connection,
+    records: Records,
+    rows: list[tuple],
+    digest: str,
+    provenance: dict[str, Any] | None,
+    replace: bool,
+    path: Path,
+    db: Path,
+) -> IngestResult:
+    kind = records.kind
+    table, keys, value_col = _TABLES[kind]
+    n_keys = len(keys)
+    stored = {
+        tuple(r[:n_keys]): (r[n_keys], r[n_keys + 1], r[n_keys + 2])
+        for r in conn.execute(
+            f"SELECT {', '.join(keys)}, {value_col}, t.ingest_id, g.file_name "
+            f"FROM {table} t JOIN ingests g ON g.id = t.ingest_id"
+        )
+    }
+    added, unchanged, changed = [], 0, []
+    for row in rows:
+        key, answer = row[:n_keys], row[-3]
+        old = stored.get(key)
+        if old is None:
+            added.append(row)
+        elif old[0] == answer:
+            unchanged += 1
+        else:
+            changed.append((row, old))
+    result = IngestResult(
+        path=path, kind=kind, format=records.format, db_path=db, ingest_id=None,
+        rows_read=len(rows), added=len(added), unchanged=unchanged, replaced=len(changed),
+        skipped=dict(records.skipped), ignored_columns=list(records.ignored_columns),
+    )
+    if changed and not replace:
+        rejects = [
+            Reject(
+                path.name, row[-2], row[-1], str(row[-3]),
+                f"the stored answer {old[0]} (ingest #{old[1]}, {Path(old[2]).name}); "
+                "pass --replace to change it",
+            )
+            for row, old in changed
+        ]
+        _fail(
+            path, rejects, f"{len(changed)} answer(s) differ from those already stored; "
+            "nothing was ingested",
+            hint="; pass --replace to replace them (the old values are kept in the ingest log)",
+        )
+    if not added and not changed:
+        prev = conn.execute(
+            "SELECT max(id) FROM ingests WHERE sha256 = ?", (digest,)
+        ).fetchone()[0]
+        result.previous_ingest = prev
+        return result
+    replaced_json = json.dumps([
+        {
+            "key": dict(zip(keys, row[:n_keys], strict=True)),
+            "old": old[0], "old_ingest": old[1], "new": row[-3], "row": row[-2],
+            "column": row[-1],
+        }
+        for row, old in changed
+    ])
+    cur = conn.execute(
+        "INSERT INTO ingests(file_name, sha256, format, kind, rows_added, rows_unchanged, "
+        "rows_replaced, rows_skipped, replaced_json, simulated, provenance, time) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        (
+            str(path.resolve()), digest, records.format, kind, len(added), unchanged,
+            len(changed), sum(records.skipped.values()), replaced_json,
+            int(bool(provenance and provenance.get("simulated"))),
+            json.dumps(provenance) if provenance is not None else None,
+            datetime.now(UTC).isoformat(timespec="seconds"),
+        ),
+    )
+    ingest_id = cur.lastrowid
+    columns = [*keys, "emotion"] if kind == "identification" else list(keys)
+    columns += [value_col, "ingest_id"]
+    conflict = ", ".join(keys)
+    updates = ", ".join(f"{c} = excluded.{c}" for c in columns if c not in keys)
+    conn.executemany(
+        f"INSERT INTO {table}({', '.join(columns)}) VALUES ({', '.join('?' * len(columns))}) "
+        f"ON CONFLICT({conflict}) DO UPDATE SET {updates}",
+        [(*row[:-2], ingest_id) for row in added] + [(*row[:-2], ingest_id) for row, _ in changed],
+    )
+    result.ingest_id = ingest_id
+    return result
+
+
+def _pause_for_tests() -> None:
+    seconds = os.environ.get(PAUSE_ENV)
+    if not seconds:
+        return
+    print(f"evakit: {PAUSE_ENV}: pausing {seconds} s inside the ingest transaction",
+          file=sys.stderr, flush=True)
+    time.sleep(float(seconds))

@@ -1,0 +1,190 @@
+"""What a study database holds: participants, answers present and missing per cell, ingests."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from evakit.store.database import get_meta, open_database, schema_version
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+
+
+@dataclass
+class StudyStatus:
+    """The state of a study database.
+
+    Attributes
+    ----------
+    cells : DataFrame
+        ``scenario, condition, item, expected, present, missing``: one row per questionnaire
+        cell; ``expected`` = participants scheduled for that trial.
+    participants : DataFrame
+        ``participant, expected, present, identification_expected, identification_present``.
+    identification : tuple of int
+        (present, expected) identification answers.
+    ratings : tuple of int
+        (ratings, gaits, raters).
+    ingests : DataFrame
+        ``id, time, file, format, kind, added, unchanged, replaced, skipped, simulated``.
+    """
+
+    path: Path
+    study: str
+    version: int
+    cells: pd.DataFrame
+    participants: pd.DataFrame
+    identification: tuple[int, int]
+    ratings: tuple[int, int, int]
+    ingests: pd.DataFrame
+
+    @property
+    def complete_participants(self) -> int:
+        """Participants with every scheduled answer and identification answer."""
+        p = self.participants
+        done = (p["present"] == p["expected"]) & (
+            p["identification_present"] == p["identification_expected"]
+        )
+        return int(done.sum())
+
+    def format(self) -> str:
+        """The status as text, for ``evakit status``."""
+        lines = [f"study {self.study}: {self.path} (schema v{self.version})"]
+        p = self.participants
+        lines.append(
+            f"participants: {len(p)} scheduled, {int((p['present'] > 0).sum())} with answers, "
+            f"{self.complete_participants} complete"
+        )
+        c = self.cells
+        exp, pres = int(c["expected"].sum()), int(c["present"].sum())
+        lines.append(f"questionnaire answers: {pres} of {exp} ({exp - pres} missing)")
+        if not c.empty:
+            items = list(dict.fromkeys(c["item"]))
+            table = c.assign(text=c["present"].astype(str) + "/" + c["expected"].astype(str))
+            wide = table.pivot_table(
+                index=["scenario", "condition"], columns="item", values="text",
+                aggfunc="first", sort=False,
+            )[items]
+            w0 = max(len("scenario"), *(len(s) for s, _ in wide.index))
+            w1 = max(len("condition"), *(len(k) for _, k in wide.index))
+            cw = max(5, *(len(v) for v in table["text"]), *(len(i) for i in items))
+            lines.append(
+                "  " + "scenario".ljust(w0) + "  " + "condition".ljust(w1) + "  "
+                + "  ".join(i.rjust(cw) for i in items)
+            )
+            for (s, k), vals in wide.iterrows():
+                lines.append(
+                    "  " + s.ljust(w0) + "  " + k.ljust(w1) + "  "
+                    + "  ".join(str(v).rjust(cw) for v in vals)
+                )
+        ip, ie = self.identification
+        lines.append(f"identification answers: {ip} of {ie} ({ie - ip} missing)")
+        n, g, r = self.ratings
+        lines.append(f"perception ratings: {n} ({g} gaits, {r} raters)")
+        if self.ingests.empty:
+            lines.append("ingests: none yet")
+        else:
+            lines.append(f"ingests: {len(self.ingests)}")
+            for row in self.ingests.itertuples(index=False):
+                lines.append(
+                    f"  #{row.id} {row.time} {Path(row.file).name} ({row.format}, {row.kind}"
+                    f"{', simulated' if row.simulated else ''}): +{row.added} "
+                    f"={row.unchanged} ~{row.replaced} skipped {row.skipped}"
+                )
+        return "\n".join(lines)
+
+
+def study_status(path: str | Path, study: Study | None = None) -> StudyStatus:
+    """Summarise a study database.
+
+    Parameters
+    ----------
+    path : str or Path
+        The database (must exist).
+    study : Study, optional
+        Gives the item order; without it the item ids recorded with the schedule are used.
+
+    Returns
+    -------
+    StudyStatus
+    """
+    import pandas as pd
+
+    path = Path(path)
+    conn = open_database(path, create=False)
+    try:
+        name = get_meta(conn, "study") or (study.name if study else "?")
+        items = list(study.item_ids) if study else json.loads(get_meta(conn, "items") or "[]")
+        scen_order = json.loads(get_meta(conn, "scenarios") or "[]")
+        cond_order = json.loads(get_meta(conn, "conditions") or "[]")
+        trials = pd.DataFrame(
+            [tuple(r) for r in conn.execute(
+                "SELECT s.participant, s.scenario, s.condition FROM schedule s")],
+            columns=["participant", "scenario", "condition"],
+        )
+        answers = pd.DataFrame(
+            [tuple(r) for r in conn.execute(
+                "SELECT participant, scenario, condition, item FROM responses")],
+            columns=["participant", "scenario", "condition", "item"],
+        )
+        part = pd.DataFrame(
+            [tuple(r) for r in conn.execute("SELECT id FROM participants ORDER BY ordinal")],
+            columns=["participant"],
+        )
+        plan_n = dict(conn.execute(
+            "SELECT participant, count(*) FROM identification_plan GROUP BY participant"
+        ).fetchall())
+        ident_n = dict(conn.execute(
+            "SELECT participant, count(*) FROM identification GROUP BY participant"
+        ).fetchall())
+        ratings = conn.execute(
+            "SELECT count(*), count(DISTINCT gait_id), count(DISTINCT rater) FROM ratings"
+        ).fetchone()
+        ingests = pd.DataFrame(
+            [tuple(r) for r in conn.execute(
+                "SELECT id, time, file_name, format, kind, rows_added, rows_unchanged, "
+                "rows_replaced, rows_skipped, simulated FROM ingests ORDER BY id")],
+            columns=["id", "time", "file", "format", "kind", "added", "unchanged", "replaced",
+                     "skipped", "simulated"],
+        )
+        version = schema_version(conn)
+    finally:
+        conn.close()
+    ingests["simulated"] = ingests["simulated"].astype(bool)
+    if not answers.empty:
+        items += [i for i in dict.fromkeys(answers["item"]) if i not in items]
+    cells = (
+        trials.groupby(["scenario", "condition"], sort=False).size().rename("expected")
+        .reset_index()
+    )
+    cells = cells.merge(pd.DataFrame({"item": items}), how="cross")
+    scheduled = answers.merge(trials, on=["participant", "scenario", "condition"])
+    present = scheduled.groupby(["scenario", "condition", "item"]).size().rename("present")
+    cells = cells.merge(present.reset_index(), on=["scenario", "condition", "item"], how="left")
+    cells["present"] = cells["present"].fillna(0).astype(int)
+    cells["missing"] = cells["expected"] - cells["present"]
+    cells["_s"] = cells["scenario"].map({s: i for i, s in enumerate(scen_order)})
+    cells["_c"] = cells["condition"].map({c: i for i, c in enumerate(cond_order)})
+    cells["_i"] = cells["item"].map({c: i for i, c in enumerate(items)})
+    cells = cells.sort_values(["_s", "_c", "_i"]).drop(columns=["_s", "_c", "_i"])
+    per_expected = trials.groupby("participant").size() * len(items)
+    per_present = scheduled.groupby("participant").size()
+    part["expected"] = part["participant"].map(per_expected).fillna(0).astype(int)
+    part["present"] = part["participant"].map(per_present).fillna(0).astype(int)
+    part["identification_expected"] = part["participant"].map(plan_n).fillna(0).astype(int)
+    part["identification_present"] = part["participant"].map(ident_n).fillna(0).astype(int)
+    return StudyStatus(
+        path=path,
+        study=name,
+        version=version,
+        cells=cells.reset_index(drop=True),
+        participants=part,
+        identification=(int(sum(ident_n.values())), int(sum(plan_n.values()))),
+        ratings=(int(ratings[0]), int(ratings[1]), int(ratings[2])),
+        ingests=ingests,
+    )

@@ -1,0 +1,276 @@
+"""Check answers read from a file against the study config and the recorded schedule.
+
+Every problem becomes a :class:`Reject` (file, spreadsheet row, column, value, what was
+expected); validation never stops at the first one, so a researcher fixes a file in one pass.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from evakit.store.formats import SPECS, Records
+
+if TYPE_CHECKING:  # pragma: no cover
+    from evakit.config.schema import Scale, Study
+
+REJECT_COLUMNS: tuple[str, ...] = ("file", "row", "column", "value", "expected")
+MESSAGE_LIMIT = 20
+"""Rejects listed in an error message; the rest are counted (all are in the rejects file)."""
+
+
+@dataclass(frozen=True)
+class Reject:
+    """One bad value: where it is and what was expected instead."""
+
+    file: str
+    row: int
+    column: str
+    value: str
+    expected: str
+
+    def line(self) -> str:
+        """``file:row: column 'c': 'value': expected ...``."""
+        return f"{self.file}:{self.row}: column '{self.column}': '{self.value}': {self.expected}"
+
+
+@dataclass
+class Context:
+    """What answers are checked against, besides the config."""
+
+    trials: set[tuple[str, str, str]]
+    """(participant, scenario, condition) of every scheduled trial."""
+    participants: tuple[str, ...]
+    """Scheduled participants, in order."""
+    plan: dict[tuple[str, str], str]
+    """(participant, agent) -> desired emotion of the identification plan."""
+    gait_ids: set[str] | None = None
+    """Known gait ids (from the experiment's gait library), or None to accept any."""
+
+
+def norm(text: str) -> str:
+    """Case- and space-insensitive label: ``' Strongly  Agree'`` -> ``'stronglyagree'``."""
+    return "".join(str(text).split()).casefold()
+
+
+def parse_scale(text: str, scale: Scale) -> int | None:
+    """An answer on an ordinal scale: an integer in range, or one of the scale's labels.
+
+    Returns None when the text is neither (``'5.0'`` counts as 5; ``'5.5'`` does not).
+    """
+    t = text.strip()
+    try:
+        number = float(t)
+    except ValueError:
+        number = None
+    if number is not None:
+        if number.is_integer() and scale.min <= number <= scale.max:
+            return int(number)
+        return None
+    key = norm(t)
+    for offset, label in enumerate(scale.labels):
+        if norm(label) == key:
+            return scale.min + offset
+    return None
+
+
+def scale_expected(scale: Scale) -> str:
+    """What a valid answer on ``scale`` looks like, for messages."""
+    text = f"an integer from {scale.min} to {scale.max}"
+    if scale.labels:
+        text += f" or a label ({_choices(scale.labels, limit=10)})"
+    return text
+
+
+def _choices(values: Iterable[str], limit: int = 8) -> str:
+    values = list(values)
+    if len(values) <= limit:
+        return ", ".join(values)
+    return f"{', '.join(values[:3])}, ..., {values[-1]} ({len(values)} ids)"
+
+
+def _lookup(pairs: Iterable[tuple[str, str]]) -> dict[str, str]:
+    """norm(id or display name) -> id."""
+    table: dict[str, str] = {}
+    for ident, display in pairs:
+        table.setdefault(norm(ident), ident)
+        if display:
+            table.setdefault(norm(display), ident)
+    return table
+
+
+def validate_records(
+    records: Records, study: Study, context: Context
+) -> tuple[list[tuple], list[Reject]]:
+    """Check every record; return the clean rows and every reject.
+
+    Parameters
+    ----------
+    records : Records
+        As read by :func:`evakit.store.formats.read_records`.
+    study : Study
+        Ids, scales and labels come from here.
+    context : Context
+        The schedule, identification plan and gait ids to check against.
+
+    Returns
+    -------
+    rows : list of tuple
+        ``(*key values, answer, row, column)`` for each good record: ``(participant,
+        scenario, condition, item, response, row, column)``; ``(participant, agent, emotion,
+        response, row, column)``; ``(gait_id, rater, emotion, rating, row, column)``, where
+        row and column locate the answer's cell.
+    rejects : list of Reject
+        Header problems first, then the records' problems in file order.
+    """
+    file = records.path.name
+    rejects = [Reject(file, r, c, v, e) for r, c, v, e in records.header_problems]
+    spec = SPECS[records.kind]
+    scen = _lookup((s.id, s.name) for s in study.scenarios)
+    cond = _lookup((c.id, c.name) for c in study.conditions)
+    items = _lookup((q.id, "") for q in study.questionnaire)
+    emotions = _lookup((e, "") for e in study.emotions)
+    participants = set(context.participants)
+    part_text = (
+        f"a participant of the schedule ({_choices(context.participants)})"
+        if context.participants else "a participant of the schedule (none is recorded)"
+    )
+    agents_of: dict[str, list[str]] = {}
+    for p, a in context.plan:
+        agents_of.setdefault(p, []).append(a)
+    perception_scale = study.scales[study.perception.scale]
+    seen: dict[tuple, int] = {}
+    rows: list[tuple] = []
+    bad_header_cells: set[tuple[int, str]] = {(r.row, r.column) for r in rejects}
+
+    bad = False
+
+    def reject(cell, expected: str) -> None:
+        nonlocal bad
+        bad = True
+        if (cell.row, cell.column) in bad_header_cells and cell.row != record.row:
+            return  # a bad header cell is reported once, not again for every row
+        if cell.row != record.row:
+            bad_header_cells.add((cell.row, cell.column))
+        rejects.append(Reject(file, cell.row, cell.column, cell.value, expected))
+
+    for record in records.records:
+        f = record.fields
+        bad = False
+        resolved: dict[str, str] = {}
+        if "participant" in f:
+            p = f["participant"].value
+            if p in participants:
+                resolved["participant"] = p
+            else:
+                reject(f["participant"], part_text)
+        if records.kind == "responses":
+            for name, table, what in (
+                ("scenario", scen, study.scenario_ids),
+                ("condition", cond, study.condition_ids),
+                ("item", items, study.item_ids),
+            ):
+                value = table.get(norm(f[name].value))
+                if value is None:
+                    reject(f[name], f"a {name} of the study ({', '.join(what)})")
+                else:
+                    resolved[name] = value
+            if len(resolved) == 4:
+                trial = (resolved["participant"], resolved["scenario"], resolved["condition"])
+                if trial not in context.trials:
+                    bad = True
+                    rejects.append(Reject(
+                        file, record.row, f["condition"].column,
+                        f"{resolved['scenario']}/{resolved['condition']}",
+                        f"a trial of {trial[0]}'s schedule",
+                    ))
+            if "item" in resolved:
+                scale = study.item_scale(resolved["item"])
+                answer = parse_scale(record.value.value, scale)
+                if answer is None:
+                    reject(record.value, scale_expected(scale))
+        elif records.kind == "identification":
+            agent = f["agent"].value
+            if "participant" in resolved:
+                desired = context.plan.get((resolved["participant"], agent))
+                if desired is None:
+                    reject(f["agent"], (
+                        f"an agent of {resolved['participant']}'s identification plan "
+                        f"({_choices(agents_of.get(resolved['participant'], []))})"
+                    ))
+                else:
+                    resolved["agent"] = agent
+                    if "emotion" in f:
+                        given = emotions.get(norm(f["emotion"].value))
+                        if given != desired:
+                            reject(f["emotion"], (
+                                f"'{desired}', the emotion the plan shows "
+                                f"{resolved['participant']} as {agent}"
+                            ))
+                    resolved["emotion"] = desired
+            answer = emotions.get(norm(record.value.value))
+            if answer is None:
+                reject(record.value, f"an emotion ({', '.join(study.emotions)})")
+        else:  # ratings
+            gait = f["gait_id"].value
+            if not gait:
+                reject(f["gait_id"], "a gait id")
+            elif context.gait_ids is not None and gait not in context.gait_ids:
+                reject(f["gait_id"], "a gait id of the experiment's gait library (gaits/index.csv)")
+            else:
+                resolved["gait_id"] = gait
+            rater = f["rater"].value
+            if not rater:
+                reject(f["rater"], "a rater id")
+            else:
+                resolved["rater"] = rater
+            emotion = emotions.get(norm(f["emotion"].value))
+            if emotion is None:
+                reject(f["emotion"], f"an emotion ({', '.join(study.emotions)})")
+            else:
+                resolved["emotion"] = emotion
+            answer = parse_scale(record.value.value, perception_scale)
+            if answer is None:
+                reject(record.value, scale_expected(perception_scale))
+        if bad:
+            continue
+        key = tuple(resolved[k] for k in spec.keys)
+        first = seen.get(key)
+        if first is not None:
+            rejects.append(Reject(
+                file, record.row, record.value.column, record.value.value,
+                f"one answer per {', '.join(spec.keys)} (this one is also on row {first})",
+            ))
+            continue
+        seen[key] = record.row
+        if records.kind == "identification":
+            rows.append((*key, resolved["emotion"], answer, record.row, record.value.column))
+        else:
+            rows.append((*key, answer, record.row, record.value.column))
+    return rows, rejects
+
+
+def write_rejects(rejects: list[Reject], path: Path) -> Path:
+    """Write rejects as CSV (``file, row, column, value, expected``)."""
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(REJECT_COLUMNS)
+        for r in rejects:
+            writer.writerow([r.file, r.row, r.column, r.value, r.expected])
+    return path
+
+
+def rejects_path(input_path: Path) -> Path:
+    """``<input stem>.rejects.csv`` beside the input."""
+    return input_path.with_name(input_path.stem + ".rejects.csv")
+
+
+def format_rejects(rejects: list[Reject], limit: int = MESSAGE_LIMIT) -> str:
+    """The first ``limit`` rejects, one a line, and a count of the rest."""
+    lines = [r.line() for r in rejects[:limit]]
+    if len(rejects) > limit:
+        lines.append(f"... and {len(rejects) - limit} more")
+    return "\n  ".join(lines)
