@@ -1,0 +1,137 @@
+"""``evakit gait synth``: write a library of procedural emotional gaits."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import click
+
+from evakit.errors import GaitError
+
+DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
+
+
+@click.command("synth")
+@click.option(
+    "--n",
+    "n",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Number of gaits [default: the config's gaits.library_size, else 342].",
+)
+@click.option(
+    "--seed", type=int, default=None, help="Random seed [default: the config's seed, else 0]."
+)
+@click.option(
+    "-o",
+    "--output",
+    "output",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Library folder [default: <experiment dir>/gaits].",
+)
+@click.option(
+    "--config",
+    "config",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Study config: takes seed, library size and experiment dir.",
+)
+@click.option(
+    "-e",
+    "--experiment-dir",
+    "experiment_dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Experiment directory [default: experiments/<study name>/, else experiments/eva2019/].",
+)
+@click.option(
+    "--fps",
+    type=click.FloatRange(min=1.0, max=1000.0),
+    default=30.0,
+    show_default=True,
+    help="Frame rate.",
+)
+@click.option(
+    "--strides",
+    "n_strides",
+    type=click.IntRange(min=1, max=20),
+    default=2,
+    show_default=True,
+    help="Whole strides per looping clip.",
+)
+def synth_command(
+    n: int | None,
+    seed: int | None,
+    output: Path | None,
+    config: Path | None,
+    experiment_dir: Path | None,
+    fps: float,
+    n_strides: int,
+) -> None:
+    """Synthesise a library of emotional walking gaits (index.csv + one .npz a gait).
+
+    Each gait walks along +Z for a whole number of strides and loops seamlessly; styles follow
+    docs/gait-synthesis.md (happy, angry, sad, neutral prototypes, blends and weak gaits).
+
+    \b
+    Examples:
+      evakit gait synth
+      evakit gait synth --n 40 --seed 3 -o /tmp/gaits
+      evakit gait synth --config configs/eva2019.yaml
+    """
+    from evakit.gait.library import save_library
+    from evakit.gait.synth import synthesize_library
+
+    study = None
+    if config is not None:
+        from evakit.config import load_study
+
+        study = load_study(config)
+    if n is None:
+        n = study.gaits.library_size if study is not None else 342
+    if seed is None:
+        seed = study.seed if study is not None else 0
+    if experiment_dir is None:
+        experiment_dir = (
+            Path("experiments") / study.name if study is not None else (DEFAULT_EXPERIMENT)
+        )
+    out = output if output is not None else experiment_dir / "gaits"
+    if out.exists() and not out.is_dir():
+        raise GaitError(f"{out}: exists and is not a folder", bad_input=True)
+
+    start = time.perf_counter()
+    gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
+    elapsed = time.perf_counter() - start
+    index = save_library(gaits, out)
+    provenance = {
+        "simulated": True,
+        "generator": "evakit.gait.synth.synthesize_library",
+        "seed": seed,
+        "model": {
+            "n": n,
+            "fps": fps,
+            "n_strides": n_strides,
+            "config": str(config) if config is not None else None,
+        },
+    }
+    index.with_name(index.name + ".provenance.json").write_text(
+        json.dumps(provenance, indent=2) + "\n", encoding="utf-8"
+    )
+
+    click.echo(f"synthesised {len(gaits)} gaits in {elapsed:.2f} s (seed {seed}) -> {out}")
+    click.echo(
+        f"{'emotion':<8} {'gaits':>5} {'proto':>5} {'blend':>5} {'weak':>5} {'speed m/s':>9}"
+    )
+    for emotion in ("happy", "angry", "sad", "neutral"):
+        sub = [g.meta for g in gaits if g.meta["intended_emotion"] == emotion]
+        if not sub:
+            continue
+        kinds = [m["kind"] for m in sub]
+        speed = sum(m["speed_mps"] for m in sub) / len(sub)
+        click.echo(
+            f"{emotion:<8} {len(sub):>5} {kinds.count('prototype'):>5} "
+            f"{kinds.count('blend'):>5} {kinds.count('weak'):>5} {speed:>9.2f}"
+        )
