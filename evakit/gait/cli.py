@@ -1,0 +1,113 @@
+"""``evakit gait import`` and ``evakit gait export`` (BVH in and out of a gait library)."""
+
+from __future__ import annotations
+
+import click
+
+EMOTIONS = ("happy", "angry", "sad", "neutral")
+GENDERS = ("female", "male", "unknown")
+
+
+@click.command("import")
+@click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
+@click.option("-o", "--output", "output", type=click.Path(file_okay=False), default="gaits",
+              show_default=True, help="Library folder to write (index.csv + one .npz a gait).")
+@click.option("--skeleton", default=None, metavar="PRESET|MAPPING.yaml",
+              help="Skeleton preset (bandai-namco, cmu, mixamo, evakit) or a mapping YAML "
+                   "file; default: detect the preset from the joint names.")
+@click.option("--gender", type=click.Choice(GENDERS, case_sensitive=False), default=None,
+              help="Gender of the walker(s) (default: unknown).")
+@click.option("--emotion", type=click.Choice(EMOTIONS, case_sensitive=False), default=None,
+              help="Intended (acted) emotion of every file (default: read from the file name, "
+                   "e.g. dataset-1_walk_angry_001 -> angry, normal -> neutral).")
+@click.option("--subject", default=None, help="Subject id of every file (default: file stem).")
+@click.option("--append", is_flag=True,
+              help="Add to the library in OUTPUT instead of replacing its index.")
+def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
+                   gender: str | None, emotion: str | None, subject: str | None,
+                   append: bool) -> None:
+    """Import BVH files into a gait library.
+
+    Each file is read with full forward kinematics, mapped to the 16 canonical joints,
+    converted to metres, Y up, facing +Z, and its walk cycle is measured (speed, cycle time,
+    stride length go into index.csv). See docs/mocap.md for presets and mapping files.
+
+    \b
+    Example:
+      evakit gait import ../shared/data/mocap/bandai-namco-1/*.bvh -o experiments/mocap/gaits
+      evakit gait import walk.bvh --skeleton my_rig.yaml --gender female --emotion sad
+    """
+    from pathlib import Path
+
+    from evakit.errors import GaitError
+    from evakit.gait.bvh import import_bvh
+    from evakit.gait.library import load_library, read_index, save_library
+
+    gaits = import_bvh(
+        files,
+        skeleton=skeleton,
+        gender=gender.lower() if gender else None,
+        emotion=emotion.lower() if emotion else None,
+        subject=subject,
+    )
+    existing = []
+    if append and (Path(output) / "index.csv").is_file():
+        read_index(output)
+        existing = load_library(output)
+    seen = {g.gait_id for g in existing}
+    for g in gaits:
+        if g.gait_id in seen:
+            raise GaitError(
+                f"{g.meta['file']}: gait id {g.gait_id} is already in the library {output} "
+                "(gait ids are file stems: rename the file)",
+                bad_input=True,
+            )
+        seen.add(g.gait_id)
+    index = save_library(existing + gaits, output)
+    for g in gaits:
+        m = g.meta
+        click.echo(
+            f"{g.gait_id}: {g.frames} frames at {g.fps:g} fps, {m['skeleton']}, "
+            f"emotion {m['intended_emotion'] or '-'}, speed {m['speed_mps']:.2f} m/s, "
+            f"cycle {m['cycle_s']:.2f} s, stride {m['stride_m']:.2f} m"
+        )
+    click.echo(f"wrote {len(existing) + len(gaits)} gait(s) to {index}")
+
+
+@click.command("export")
+@click.argument("library", type=click.Path(exists=True, file_okay=False))
+@click.option("--format", "fmt", type=click.Choice(["bvh"]), default="bvh", show_default=True,
+              help="Output format.")
+@click.option("-o", "--output", "output", type=click.Path(file_okay=False), required=True,
+              help="Folder for the exported files (one <gait_id>.bvh a gait).")
+@click.option("--gait", "gait_ids", multiple=True, metavar="GAIT_ID",
+              help="Export only this gait (repeatable; default: every gait).")
+def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...]) -> None:
+    """Export a gait library as BVH (canonical skeleton, metres, Y up).
+
+    The files read back with 'evakit gait import' (preset evakit) to the same joint
+    positions.
+
+    \b
+    Example:
+      evakit gait export experiments/eva2019/gaits --format bvh -o exported/
+    """
+    from pathlib import Path
+
+    from evakit.errors import GaitError
+    from evakit.gait.bvh import write_bvh
+    from evakit.gait.library import load_gait, read_index
+
+    index = read_index(library)
+    ids = list(index["gait_id"])
+    if gait_ids:
+        unknown = [g for g in gait_ids if g not in ids]
+        if unknown:
+            raise GaitError(
+                f"{library}: no gait {', '.join(unknown)} in index.csv", bad_input=True
+            )
+        ids = list(gait_ids)
+    out = Path(output)
+    for gait_id in ids:
+        write_bvh(load_gait(Path(library) / f"{gait_id}.npz"), out / f"{gait_id}.{fmt}")
+    click.echo(f"wrote {len(ids)} {fmt.upper()} file(s) to {out}")
