@@ -1,0 +1,244 @@
+"""Emotion labels and the gait-emotion association GEA(e) (paper Section 3.4).
+
+A gait's label is the emotion whose mean rating (eq. 1) exceeds the threshold theta (3.5 in the
+paper, ``study.perception.threshold``); when several do, the one with the highest mean (ties go
+to the first in emotion order happy, angry, sad, neutral). A gait with no mean above theta is
+not expressive: it stays in ``gea.csv`` with an empty label and is left out of GEA(e).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from evakit.errors import GeaError
+from evakit.gea.ratings import EMOTIONS, mean_ratings
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+GEA_COLUMNS: tuple[str, ...] = (
+    "gait_id",
+    "label",
+    "mean_happy",
+    "mean_angry",
+    "mean_sad",
+    "mean_neutral",
+    "n_ratings",
+)
+"""Columns of ``gea.csv``."""
+
+
+def label_gaits(
+    ratings: pd.DataFrame,
+    *,
+    threshold: float = 3.5,
+    emotions: tuple[str, ...] = EMOTIONS,
+) -> pd.DataFrame:
+    """Label every rated gait from its mean ratings.
+
+    Parameters
+    ----------
+    ratings : DataFrame
+        Validated ratings (``gait_id, rater, emotion, rating``).
+    threshold : float, default 3.5
+        theta: a mean must be strictly greater than it for the emotion to be perceived.
+    emotions : tuple of str
+        Emotion ids, in tie-breaking order.
+
+    Returns
+    -------
+    DataFrame
+        The ``gea.csv`` table (:data:`GEA_COLUMNS`), one row per gait; ``label`` is NaN for
+        gaits that are not expressive.
+    """
+    import pandas as pd
+
+    means = mean_ratings(ratings, emotions=emotions)
+    values = means[[f"mean_{e}" for e in emotions]].to_numpy(dtype=float)
+    above = np.where(np.nan_to_num(values, nan=-np.inf) > threshold, values, -np.inf)
+    best = np.argmax(above, axis=1)  # first maximum = emotion order on ties
+    expressive = np.isfinite(above.max(axis=1))
+    labels = np.where(expressive, np.array(emotions, dtype=object)[best], None)
+    out = means.reset_index()
+    out.insert(1, "label", pd.Series(labels, dtype=object).where(expressive, np.nan))
+    for e in EMOTIONS:
+        if f"mean_{e}" not in out.columns:  # custom emotion sets keep the file layout
+            out[f"mean_{e}"] = np.nan
+    extra = [c for c in out.columns if c not in GEA_COLUMNS]
+    return out[list(GEA_COLUMNS) + extra]
+
+
+def read_gea(path: str | Path) -> pd.DataFrame:
+    """Read ``gea.csv``.
+
+    Returns
+    -------
+    DataFrame
+        :data:`GEA_COLUMNS`; ``gait_id`` as str, ``label`` as str or NaN (not expressive).
+
+    Raises
+    ------
+    GeaError
+        (bad input) The file is missing, lacks a column, or holds an unknown label or a
+        repeated gait (the message names the file, line and column).
+    """
+    import pandas as pd
+
+    path = Path(path)
+    if not path.is_file():
+        raise GeaError(
+            f"{path}: no such gea file; make one with 'evakit gea label RATINGS'", bad_input=True
+        )
+    try:
+        frame = pd.read_csv(path, dtype={"gait_id": str, "label": str})
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
+    missing = [c for c in GEA_COLUMNS if c not in frame.columns]
+    if missing:
+        raise GeaError(
+            f"{path}: missing column(s) {', '.join(missing)}; expected {', '.join(GEA_COLUMNS)}",
+            bad_input=True,
+        )
+    labels = frame["label"]
+    bad = labels.notna() & ~labels.isin(EMOTIONS)
+    if bad.any():
+        i = int(bad.to_numpy().argmax())
+        raise GeaError(
+            f"{path}, line {i + 2}, column 'label': expected one of {', '.join(EMOTIONS)} or "
+            f"empty (not expressive), got {labels.iloc[i]!r}",
+            bad_input=True,
+        )
+    dup = frame["gait_id"].duplicated()
+    if dup.any():
+        i = int(dup.to_numpy().argmax())
+        raise GeaError(
+            f"{path}, line {i + 2}, column 'gait_id': gait '{frame['gait_id'].iloc[i]}' is "
+            "listed twice",
+            bad_input=True,
+        )
+    return frame
+
+
+def gea_sets(gea: pd.DataFrame, *, emotions: tuple[str, ...] = EMOTIONS) -> dict[str, list[str]]:
+    """GEA(e): the gaits labelled with each emotion.
+
+    Parameters
+    ----------
+    gea : DataFrame
+        A ``gea.csv`` table (:func:`label_gaits` or :func:`read_gea`).
+
+    Returns
+    -------
+    dict of str to list of str
+        Every emotion of ``emotions`` (in that order) -> its gait ids in table order; an
+        emotion with no gait maps to an empty list. Non-expressive gaits are in no set.
+    """
+    sets: dict[str, list[str]] = {e: [] for e in emotions}
+    for gait_id, label in zip(gea["gait_id"].astype(str), gea["label"], strict=True):
+        if isinstance(label, str) and label in sets:
+            sets[label].append(gait_id)
+    return sets
+
+
+def emotion_distribution(
+    gea: pd.DataFrame, *, emotions: tuple[str, ...] = EMOTIONS
+) -> pd.DataFrame:
+    """The distribution of labels (the paper's Fig. 4).
+
+    Returns
+    -------
+    DataFrame
+        Columns ``label, n, percent``: one row per emotion (percent of the expressive gaits)
+        and a last row ``not_expressive`` (percent of all gaits).
+    """
+    import pandas as pd
+
+    labels = gea["label"]
+    expressive = int(labels.notna().sum())
+    total = len(gea)
+    rows = []
+    for e in emotions:
+        n = int((labels == e).sum())
+        rows.append({"label": e, "n": n, "percent": 100.0 * n / expressive if expressive else 0.0})
+    rows.append(
+        {
+            "label": "not_expressive",
+            "n": total - expressive,
+            "percent": 100.0 * (total - expressive) / total if total else 0.0,
+        }
+    )
+    return pd.DataFrame(rows)
+
+
+def response_correlation(
+    gea: pd.DataFrame, *, emotions: tuple[str, ...] = EMOTIONS
+) -> pd.DataFrame:
+    """Pearson correlation between the emotions' mean responses over gaits (Table 1).
+
+    Parameters
+    ----------
+    gea : DataFrame
+        A ``gea.csv`` table; every gait (expressive or not) enters with its means r_i^e.
+
+    Returns
+    -------
+    DataFrame
+        Square, indexed and labelled by emotion (index name ``emotion``).
+
+        Pairs use the gaits rated on both emotions (NaN where an emotion is constant).
+
+    Raises
+    ------
+    GeaError
+        Fewer than three gaits with all means present.
+    """
+    cols = [f"mean_{e}" for e in emotions]
+    values = gea[cols].astype(float)
+    n = int(values.notna().all(axis=1).sum())
+    if n < 3:
+        raise GeaError(f"need at least 3 gaits rated on every emotion, got {n}")
+    corr = values.corr(method="pearson", min_periods=3)
+    corr.index = list(emotions)
+    corr.columns = list(emotions)
+    corr.index.name = "emotion"
+    return corr
+
+
+def write_association(
+    gea: pd.DataFrame, directory: str | Path, *, gea_name: str = "gea.csv"
+) -> dict[str, Path]:
+    """Write ``gea.csv``, the Fig. 4 distribution and the Table 1 correlation (CSV + PNG).
+
+    Returns
+    -------
+    dict of str to Path
+        ``gea``, ``distribution_csv``, ``distribution_png``, ``correlation_csv``,
+        ``correlation_png`` (the last two only where at least 3 gaits are rated on every
+        emotion).
+    """
+    from evakit.gea.figures import plot_correlation, plot_distribution
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = {
+        "gea": directory / gea_name,
+        "distribution_csv": directory / "emotion_distribution.csv",
+        "distribution_png": directory / "emotion_distribution.png",
+        "correlation_csv": directory / "emotion_correlation.csv",
+        "correlation_png": directory / "emotion_correlation.png",
+    }
+    gea.to_csv(paths["gea"], index=False, float_format="%.6g")
+    dist = emotion_distribution(gea)
+    dist.to_csv(paths["distribution_csv"], index=False, float_format="%.4f")
+    plot_distribution(dist, paths["distribution_png"])
+    try:
+        corr = response_correlation(gea)
+    except GeaError:  # too few gaits: the labels still stand, Table 1 is left out
+        del paths["correlation_csv"], paths["correlation_png"]
+        return paths
+    corr.to_csv(paths["correlation_csv"], float_format="%.4f")
+    plot_correlation(corr, paths["correlation_png"])
+    return paths

@@ -1,0 +1,598 @@
+"""Perceived-emotion prediction (PEP, paper Section 3.5.3): an RBF SVM on the 29 gait features.
+
+The model is a scikit-learn :class:`~sklearn.pipeline.Pipeline`: ``MinMaxScaler((-1, 1))`` (the
+paper's normalisation to [-1, 1]) followed by ``SVC(kernel="rbf",
+decision_function_shape="ovr")``. The scaler is part of the pipeline, so in cross-validation it
+is fitted on each training fold only. The class probabilities that ``gea predict`` prints come
+from the same SVM with Platt scaling (``CalibratedClassifierCV(..., ensemble=False)``, an
+internal seeded stratified 5-fold split; scikit-learn 1.9 deprecated ``SVC(probability=True)``,
+which did the same). The predicted label is the SVM decision, which in rare borderline cases
+can differ from the most probable class.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from evakit.errors import GeaError
+from evakit.gait.features import FEATURES, MOVEMENT_FEATURES, POSTURE_FEATURES
+from evakit.gea.ratings import EMOTIONS
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+DEFAULT_GRID: dict[str, tuple[float, ...]] = {
+    "svm__C": (0.1, 1.0, 10.0, 100.0),
+    "svm__gamma": (0.001, 0.01, 0.1, 1.0),
+}
+"""Hyper-parameter grid of the optional nested grid search (``gamma`` on [-1, 1] features)."""
+
+
+def make_pipeline(*, seed: int = 0, C: float = 1.0, gamma: float | str = "scale"):
+    """The PEP pipeline: scale to [-1, 1], then an RBF SVM with a one-vs-rest decision function.
+
+    Parameters
+    ----------
+    seed : int, default 0
+        ``random_state`` of the SVC.
+    C, gamma : default 1.0, "scale"
+        SVC hyper-parameters.
+    """
+    from sklearn.pipeline import Pipeline
+    from sklearn.preprocessing import MinMaxScaler
+    from sklearn.svm import SVC
+
+    return Pipeline(
+        [
+            ("scale", MinMaxScaler(feature_range=(-1, 1))),
+            (
+                "svm",
+                SVC(
+                    kernel="rbf",
+                    C=C,
+                    gamma=gamma,
+                    decision_function_shape="ovr",
+                    random_state=seed,
+                ),
+            ),
+        ]
+    )
+
+
+def make_proba_pipeline(
+    *, seed: int = 0, C: float = 1.0, gamma: float | str = "scale", n_splits: int = 5
+):
+    """The same SVM with Platt-calibrated class probabilities.
+
+    ``CalibratedClassifierCV(SVC(...), method="sigmoid", ensemble=False)`` with a seeded
+    stratified ``n_splits``-fold split: the SVC itself is fitted on all training data, its
+    decision values calibrated on out-of-fold predictions. (This is what scikit-learn >= 1.9
+    recommends instead of the deprecated ``SVC(probability=True)``; it is the same Platt
+    scaling.)
+    """
+    from sklearn.calibration import CalibratedClassifierCV
+    from sklearn.model_selection import StratifiedKFold
+    from sklearn.pipeline import Pipeline
+    from sklearn.preprocessing import MinMaxScaler
+    from sklearn.svm import SVC
+
+    svc = SVC(kernel="rbf", C=C, gamma=gamma, decision_function_shape="ovr", random_state=seed)
+    return Pipeline(
+        [
+            ("scale", MinMaxScaler(feature_range=(-1, 1))),
+            (
+                "calibrated",
+                CalibratedClassifierCV(
+                    svc,
+                    method="sigmoid",
+                    ensemble=False,
+                    cv=StratifiedKFold(n_splits=n_splits, shuffle=True, random_state=seed),
+                ),
+            ),
+        ]
+    )
+
+
+def training_data(
+    features: pd.DataFrame, gea: pd.DataFrame, *, feature_names: tuple[str, ...] = FEATURES
+) -> tuple[pd.DataFrame, np.ndarray]:
+    """Join features and labels: the expressive gaits present in both tables.
+
+    Parameters
+    ----------
+    features : DataFrame
+        ``features.csv`` content, indexed by ``gait_id`` (or with a ``gait_id`` column).
+    gea : DataFrame
+        ``gea.csv`` content.
+
+    Returns
+    -------
+    X : DataFrame
+        Feature rows of the labelled gaits, columns ``feature_names``.
+    y : ndarray of str
+        Their labels.
+
+    Raises
+    ------
+    GeaError
+        Missing feature columns, non-finite values, fewer than two labelled classes, or no
+        labelled gait with features (bad input).
+    """
+    if "gait_id" in features.columns:
+        features = features.set_index("gait_id")
+    features.index = features.index.astype(str)
+    missing = [c for c in feature_names if c not in features.columns]
+    if missing:
+        raise GeaError(
+            f"features table lacks column(s) {', '.join(missing)}; make it with "
+            "'evakit gait features LIBRARY'",
+            bad_input=True,
+        )
+    labelled = gea[gea["label"].notna()]
+    ids = labelled["gait_id"].astype(str)
+    present = ids.isin(features.index)
+    if not present.any():
+        raise GeaError(
+            "no labelled gait of the gea table has features (do the two files come from the "
+            "same library?)",
+            bad_input=True,
+        )
+    X = features.loc[ids[present].to_list(), list(feature_names)].astype(float)
+    if not np.all(np.isfinite(X.to_numpy())):
+        row = X.index[~np.isfinite(X.to_numpy()).all(axis=1)][0]
+        raise GeaError(f"features of gait '{row}' are not all finite", bad_input=True)
+    y = labelled["label"][present.to_numpy()].astype(str).to_numpy()
+    if len(set(y)) < 2:
+        raise GeaError(
+            f"need at least two emotion labels to train, got {sorted(set(y))}", bad_input=True
+        )
+    return X, y
+
+
+@dataclass(frozen=True)
+class PepModel:
+    """A trained PEP classifier, as saved in ``model.joblib``.
+
+    Attributes
+    ----------
+    pipeline : sklearn Pipeline
+        Scaler + SVC: the predicted label (the SVM decision).
+    proba_pipeline : sklearn Pipeline
+        Scaler + Platt-calibrated SVC: the class probabilities.
+    feature_names : tuple of str
+        Columns the pipeline expects, in order.
+    labels : tuple of str
+        The classes, in the order of the probability columns.
+    info : dict
+        Seed, number of training gaits per label, hyper-parameters, evakit version.
+    """
+
+    pipeline: Any
+    proba_pipeline: Any
+    feature_names: tuple[str, ...]
+    labels: tuple[str, ...]
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def predict(self, features: pd.DataFrame) -> pd.DataFrame:
+        """Predicted label and class probabilities of each row of ``features``.
+
+        Returns
+        -------
+        DataFrame
+            Indexed like ``features``; columns ``predicted`` and ``p_<emotion>`` for every
+            emotion of :data:`EMOTIONS` (0 for emotions the model was not trained on).
+        """
+        import pandas as pd
+
+        missing = [c for c in self.feature_names if c not in features.columns]
+        if missing:
+            raise GeaError(f"features lack column(s) {', '.join(missing)}", bad_input=True)
+        X = features[list(self.feature_names)].astype(float)
+        predicted = self.pipeline.predict(X)
+        proba = self.proba_pipeline.predict_proba(X)
+        classes = [str(c) for c in self.proba_pipeline.classes_]
+        out = pd.DataFrame({"predicted": predicted.astype(str)}, index=features.index)
+        for e in EMOTIONS:
+            out[f"p_{e}"] = proba[:, classes.index(e)] if e in classes else 0.0
+        return out
+
+
+def train_model(
+    features: pd.DataFrame,
+    gea: pd.DataFrame,
+    *,
+    seed: int = 0,
+    grid: bool = False,
+    n_splits: int = 10,
+) -> PepModel:
+    """Fit the PEP classifier on every labelled gait.
+
+    Parameters
+    ----------
+    features, gea : DataFrame
+        See :func:`training_data`.
+    seed : int, default 0
+    grid : bool, default False
+        Choose ``C`` and ``gamma`` from :data:`DEFAULT_GRID` by a stratified cross-validated
+        grid search on the training data first.
+    n_splits : int, default 10
+        Folds of that grid search.
+    """
+    import sklearn
+
+    from evakit import __version__
+
+    X, y = training_data(features, gea)
+    params: dict[str, Any] = {"C": 1.0, "gamma": "scale"}
+    if grid:
+        params = _grid_search(X, y, seed=seed, n_splits=n_splits)
+    pipeline = make_pipeline(seed=seed, **params)
+    pipeline.fit(X, y)
+    _, class_counts = np.unique(y, return_counts=True)
+    proba_pipeline = make_proba_pipeline(
+        seed=seed, n_splits=int(max(2, min(5, class_counts.min()))), **params
+    )
+    proba_pipeline.fit(X, y)
+    counts = {str(k): int(v) for k, v in zip(*np.unique(y, return_counts=True), strict=True)}
+    info = {
+        "seed": seed,
+        "params": params,
+        "n_train": int(len(y)),
+        "counts": counts,
+        "evakit_version": __version__,
+        "sklearn_version": sklearn.__version__,
+    }
+    return PepModel(
+        pipeline=pipeline,
+        proba_pipeline=proba_pipeline,
+        feature_names=tuple(X.columns),
+        labels=tuple(str(c) for c in pipeline.classes_),
+        info=info,
+    )
+
+
+def save_model(model: PepModel, path: str | Path) -> Path:
+    """Write ``model.joblib`` (a dict: pipeline, proba_pipeline, feature_names, labels, info)."""
+    import joblib
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    joblib.dump(
+        {
+            "pipeline": model.pipeline,
+            "proba_pipeline": model.proba_pipeline,
+            "feature_names": list(model.feature_names),
+            "labels": list(model.labels),
+            "info": model.info,
+        },
+        path,
+    )
+    return path
+
+
+KEYS = frozenset({"pipeline", "proba_pipeline", "feature_names", "labels"})
+"""Keys of the dict stored in ``model.joblib``."""
+
+
+def load_model(path: str | Path) -> PepModel:
+    """Read a model written by :func:`save_model`.
+
+    Raises
+    ------
+    GeaError
+        (bad input) The file is missing or is not a PEP model.
+    """
+    import joblib
+
+    path = Path(path)
+    if not path.is_file():
+        raise GeaError(
+            f"{path}: no such model file; make one with 'evakit gea train'", bad_input=True
+        )
+    try:
+        data = joblib.load(path)
+    except Exception as exc:  # joblib raises many kinds on a foreign file
+        raise GeaError(f"{path}: not a joblib file ({exc})", bad_input=True) from exc
+    if not isinstance(data, dict) or not set(data) >= KEYS:
+        raise GeaError(
+            f"{path}: not an evakit PEP model (expected keys {', '.join(sorted(KEYS))})",
+            bad_input=True,
+        )
+    return PepModel(
+        pipeline=data["pipeline"],
+        proba_pipeline=data["proba_pipeline"],
+        feature_names=tuple(data["feature_names"]),
+        labels=tuple(data["labels"]),
+        info=dict(data.get("info", {})),
+    )
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Cross-validated accuracy of PEP and its baselines on the same folds.
+
+    Attributes
+    ----------
+    accuracy : DataFrame
+        ``method, features, n_features, accuracy, accuracy_sd`` (mean and SD over folds,
+        fractions): ``pep`` (all 29 features), ``posture_only``, ``movement_only``, ``majority``.
+    folds : DataFrame
+        ``method, fold, n_test, accuracy``.
+    per_class : DataFrame
+        PEP's ``emotion, precision, recall, f1, support`` from the pooled out-of-fold
+        predictions.
+    confusion_counts, confusion_percent : DataFrame
+        Rows = label, columns = PEP's out-of-fold prediction (row percentages).
+    predictions : DataFrame
+        ``gait_id, label, predicted, fold``.
+    n_splits : int
+    notes : list of str
+    """
+
+    accuracy: pd.DataFrame
+    folds: pd.DataFrame
+    per_class: pd.DataFrame
+    confusion_counts: pd.DataFrame
+    confusion_percent: pd.DataFrame
+    predictions: pd.DataFrame
+    n_splits: int
+    notes: list[str]
+
+
+def evaluate_model(
+    features: pd.DataFrame,
+    gea: pd.DataFrame,
+    *,
+    seed: int = 0,
+    n_splits: int = 10,
+    grid: bool = False,
+) -> Evaluation:
+    """Stratified k-fold cross-validation of PEP and of three baselines on the same folds.
+
+    Parameters
+    ----------
+    features, gea : DataFrame
+        See :func:`training_data`.
+    seed : int, default 0
+        Shuffling of the folds and the SVC's ``random_state``.
+    n_splits : int, default 10
+        Folds; lowered (with a note) to the size of the smallest class when that is smaller,
+        but at least 2.
+    grid : bool, default False
+        Nested grid search: inside every training fold, ``C`` and ``gamma`` are chosen by an
+        inner stratified cross-validation over :data:`DEFAULT_GRID`.
+
+    Returns
+    -------
+    Evaluation
+    """
+    import pandas as pd
+    from sklearn.dummy import DummyClassifier
+    from sklearn.metrics import confusion_matrix, precision_recall_fscore_support
+    from sklearn.model_selection import StratifiedKFold
+
+    X, y = training_data(features, gea)
+    notes: list[str] = []
+    _, counts = np.unique(y, return_counts=True)
+    k = int(min(n_splits, counts.min()))
+    if k < 2:
+        raise GeaError(
+            f"cross-validation needs at least 2 gaits of every label; the smallest class has "
+            f"{counts.min()}",
+            bad_input=True,
+        )
+    if k < n_splits:
+        notes.append(f"{n_splits} folds asked, {k} used (the smallest class has {k} gaits)")
+    splitter = StratifiedKFold(n_splits=k, shuffle=True, random_state=seed)
+    folds = list(splitter.split(X, y))
+    methods: dict[str, tuple[tuple[str, ...], str]] = {
+        "pep": (FEATURES, "all 29 features"),
+        "posture_only": (POSTURE_FEATURES, "13 posture features"),
+        "movement_only": (MOVEMENT_FEATURES, "16 movement features"),
+        "majority": ((), "none (most frequent training label)"),
+    }
+    fold_rows = []
+    oof = np.empty(len(y), dtype=object)
+    oof_fold = np.zeros(len(y), dtype=int)
+    for f, (train, test) in enumerate(folds, start=1):
+        for name, (cols, _) in methods.items():
+            if name == "majority":
+                est = DummyClassifier(strategy="most_frequent")
+                Xtr, Xte = np.zeros((len(train), 1)), np.zeros((len(test), 1))
+            else:
+                Xtr = X.iloc[train][list(cols)]
+                Xte = X.iloc[test][list(cols)]
+                params = {"C": 1.0, "gamma": "scale"}
+                if grid:
+                    params = _grid_search(Xtr, y[train], seed=seed, n_splits=min(5, k))
+                est = make_pipeline(seed=seed, **params)
+            est.fit(Xtr, y[train])
+            pred = est.predict(Xte)
+            fold_rows.append(
+                {
+                    "method": name,
+                    "fold": f,
+                    "n_test": len(test),
+                    "accuracy": float(np.mean(pred == y[test])),
+                }
+            )
+            if name == "pep":
+                oof[test] = pred
+                oof_fold[test] = f
+    fold_df = pd.DataFrame(fold_rows)
+    acc_rows = []
+    for name, (cols, desc) in methods.items():
+        accs = fold_df.loc[fold_df["method"] == name, "accuracy"]
+        acc_rows.append(
+            {
+                "method": name,
+                "features": desc,
+                "n_features": len(cols),
+                "accuracy": float(accs.mean()),
+                "accuracy_sd": float(accs.std(ddof=1)),
+            }
+        )
+    labels = [e for e in EMOTIONS if e in set(y)]
+    oof = oof.astype(str)
+    prec, rec, f1, sup = precision_recall_fscore_support(y, oof, labels=labels, zero_division=0)
+    per_class = pd.DataFrame(
+        {"emotion": labels, "precision": prec, "recall": rec, "f1": f1, "support": sup}
+    )
+    cm = confusion_matrix(y, oof, labels=labels)
+    counts_df = pd.DataFrame(cm, index=pd.Index(labels, name="label"), columns=labels)
+    percent_df = counts_df.div(counts_df.sum(axis=1), axis=0) * 100.0
+    predictions = pd.DataFrame(
+        {"gait_id": X.index.to_list(), "label": y, "predicted": oof, "fold": oof_fold}
+    )
+    if grid:
+        grid_text = ", ".join(f"{k}={v}" for k, v in DEFAULT_GRID.items())
+        notes.append(f"nested grid search over {grid_text}")
+    return Evaluation(
+        accuracy=pd.DataFrame(acc_rows),
+        folds=fold_df,
+        per_class=per_class,
+        confusion_counts=counts_df,
+        confusion_percent=percent_df,
+        predictions=predictions,
+        n_splits=k,
+        notes=notes,
+    )
+
+
+PAPER_METHOD_NAMES: dict[str, str] = {
+    "pep": "PEP, this library (all 29 features)",
+    "posture_only": "Baseline: posture features only (this library)",
+    "movement_only": "Baseline: movement features only (this library)",
+    "majority": "Baseline: majority class (this library)",
+}
+
+
+def table2(
+    evaluation: Evaluation, paper_table: str | Path | None
+) -> tuple[pd.DataFrame, list[str]]:
+    """The evaluation in the layout of the paper's Table 2 (``method, accuracy_percent``).
+
+    Parameters
+    ----------
+    evaluation : Evaluation
+    paper_table : path or None
+        ``table2_pep_accuracy.csv`` of the paper's published accuracies; when absent those
+        rows are left out and a note says so.
+
+    Returns
+    -------
+    table : DataFrame
+        ``method, accuracy_percent, source`` (``paper`` or ``this library``).
+    notes : list of str
+    """
+    import pandas as pd
+
+    notes = []
+    rows = []
+    if paper_table is not None and Path(paper_table).is_file():
+        published = pd.read_csv(paper_table)
+        for _, r in published.iterrows():
+            rows.append(
+                {
+                    "method": str(r["method"]),
+                    "accuracy_percent": float(r["accuracy_percent"]),
+                    "source": "paper",
+                }
+            )
+    else:
+        notes.append(
+            f"published accuracies not found at {paper_table}: the paper's rows are left out"
+        )
+    for _, r in evaluation.accuracy.iterrows():
+        rows.append(
+            {
+                "method": PAPER_METHOD_NAMES[r["method"]],
+                "accuracy_percent": 100.0 * float(r["accuracy"]),
+                "source": "this library",
+            }
+        )
+    return pd.DataFrame(rows), notes
+
+
+def _grid_search(X, y, *, seed: int, n_splits: int) -> dict[str, Any]:
+    from sklearn.model_selection import GridSearchCV, StratifiedKFold
+
+    _, counts = np.unique(y, return_counts=True)
+    k = int(max(2, min(n_splits, counts.min())))
+    search = GridSearchCV(
+        make_pipeline(seed=seed),
+        {k_: list(v) for k_, v in DEFAULT_GRID.items()},
+        cv=StratifiedKFold(n_splits=k, shuffle=True, random_state=seed),
+        scoring="accuracy",
+    )
+    search.fit(X, y)
+    return {
+        "C": float(search.best_params_["svm__C"]),
+        "gamma": float(search.best_params_["svm__gamma"]),
+    }
+
+
+def write_evaluation(
+    evaluation: Evaluation, directory: str | Path, *, paper_table: str | Path | None = None
+) -> dict[str, Path]:
+    """Write the evaluation tables and the confusion figure into ``directory``.
+
+    Files: ``table2_pep_accuracy.csv`` (Table 2 layout, paper rows beside this library's),
+    ``pep_accuracy.csv``, ``pep_folds.csv``, ``pep_per_class.csv``, ``confusion_counts.csv``,
+    ``confusion.csv`` (row %), ``confusion.png``, ``cv_predictions.csv`` and ``evaluation.md``.
+
+    Returns
+    -------
+    dict of str to Path
+    """
+    from evakit.gea.figures import plot_confusion
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    table, notes = table2(evaluation, paper_table)
+    notes = evaluation.notes + notes
+    paths = {
+        "table2": directory / "table2_pep_accuracy.csv",
+        "accuracy": directory / "pep_accuracy.csv",
+        "folds": directory / "pep_folds.csv",
+        "per_class": directory / "pep_per_class.csv",
+        "confusion_counts": directory / "confusion_counts.csv",
+        "confusion": directory / "confusion.csv",
+        "confusion_png": directory / "confusion.png",
+        "predictions": directory / "cv_predictions.csv",
+        "summary": directory / "evaluation.md",
+    }
+    table.to_csv(paths["table2"], index=False, float_format="%.2f")
+    evaluation.accuracy.to_csv(paths["accuracy"], index=False, float_format="%.4f")
+    evaluation.folds.to_csv(paths["folds"], index=False, float_format="%.4f")
+    evaluation.per_class.to_csv(paths["per_class"], index=False, float_format="%.4f")
+    evaluation.confusion_counts.to_csv(paths["confusion_counts"])
+    evaluation.confusion_percent.to_csv(paths["confusion"], float_format="%.2f")
+    plot_confusion(evaluation.confusion_percent, paths["confusion_png"])
+    evaluation.predictions.to_csv(paths["predictions"], index=False)
+    lines = [
+        "# Perceived-emotion prediction (PEP): cross-validated accuracy",
+        "",
+        f"{evaluation.n_splits}-fold stratified cross-validation; every method uses the same "
+        "folds.",
+        "",
+        "| method | accuracy (%) | source |",
+        "|---|---:|---|",
+    ]
+    lines += [f"| {r.method} | {r.accuracy_percent:.2f} | {r.source} |" for r in table.itertuples()]
+    lines += ["", "| emotion | precision | recall | support |", "|---|---:|---:|---:|"]
+    lines += [
+        f"| {r.emotion} | {r.precision:.3f} | {r.recall:.3f} | {r.support} |"
+        for r in evaluation.per_class.itertuples()
+    ]
+    if notes:
+        lines += ["", "Notes:", *[f"- {n}" for n in notes]]
+    paths["summary"].write_text("\n".join(lines) + "\n")
+    return paths

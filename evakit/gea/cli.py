@@ -1,0 +1,339 @@
+"""Commands of the gait-emotion association and PEP: ``gait features``, ``gea label | train |
+evaluate | predict`` and ``simulate ratings``. Heavy imports happen inside the commands."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from evakit.errors import GeaError
+
+EMOTIONS = ("happy", "angry", "sad", "neutral")
+
+_REPO = Path(__file__).resolve().parents[2]
+DEFAULT_PAPER_TABLE = _REPO.parent / "shared" / "data" / "paper_tables" / "table2_pep_accuracy.csv"
+
+_path_in = click.Path(exists=True, path_type=Path)
+_file_in = click.Path(exists=True, dir_okay=False, path_type=Path)
+
+
+def _perception(config: Path | None):
+    """The perception settings (and the study, or None) from ``--config``."""
+    from evakit.config.schema import Perception
+
+    if config is None:
+        return Perception(), None
+    from evakit.config import load_study
+
+    study = load_study(config)
+    return study.perception, study
+
+
+def _scale(study, perception) -> tuple[int, int]:
+    if study is None:
+        return (1, 5)
+    sc = study.scales[perception.scale]
+    return (sc.min, sc.max)
+
+
+def _is_simulated(path: Path) -> bool:
+    """Whether ``path`` has a provenance sidecar that marks it as simulated."""
+    import json
+
+    side = Path(str(path) + ".provenance.json")
+    try:
+        return bool(json.loads(side.read_text()).get("simulated", False))
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def _read_features(path: Path):
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(path, dtype={"gait_id": str})
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
+    if "gait_id" not in frame.columns:
+        raise GeaError(
+            f"{path}: no 'gait_id' column; expected a features table written by "
+            "'evakit gait features'",
+            bad_input=True,
+        )
+    return frame.set_index("gait_id")
+
+
+@click.command("features")
+@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Output CSV (default: features.csv beside the library folder).",
+)
+def features_command(library: Path, output: Path | None) -> None:
+    """Compute the paper's 29 gait features over each gait's walk cycle.
+
+    \b
+    Posture (13) and movement (16) features, one row per gait; definitions
+    and units in docs/features.md.
+    Example:
+      evakit gait features experiments/eva2019/gaits
+      evakit gait features my_gaits -o my_features.csv
+    """
+    import time
+
+    from evakit.gait.features import compute_features, find_cycles
+    from evakit.gait.library import load_library
+
+    gaits = load_library(library)
+    if not gaits:
+        raise GeaError(f"{library}: the library holds no gaits", bad_input=True)
+    cycles = find_cycles(gaits)
+    t0 = time.perf_counter()
+    features = compute_features(gaits, cycles=cycles)
+    elapsed = time.perf_counter() - t0
+    output = output or library.parent / "features.csv"
+    output.parent.mkdir(parents=True, exist_ok=True)
+    features.to_csv(output, float_format="%.8g")
+    click.echo(
+        f"{len(features)} gaits x {features.shape[1]} features in {elapsed * 1e3:.1f} ms "
+        f"-> {output}"
+    )
+
+
+@click.command("label")
+@click.argument("ratings", type=_file_in)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="gea.csv to write (default: gea.csv beside RATINGS); figures go beside it.",
+)
+@click.option(
+    "-c",
+    "--config",
+    type=_file_in,
+    default=None,
+    help="Study config: threshold (perception.threshold) and rating scale.",
+)
+@click.option(
+    "--threshold",
+    type=float,
+    default=None,
+    help="Override the threshold theta (default: the config's, or 3.5).",
+)
+def label_command(
+    ratings: Path, output: Path | None, config: Path | None, threshold: float | None
+) -> None:
+    """Label gaits from perception ratings (paper eq. 1 and Section 3.4).
+
+    \b
+    RATINGS is a CSV (gait_id, rater, emotion, rating) or a study.sqlite.
+    Writes gea.csv, emotion_distribution.csv/.png (Fig. 4) and
+    emotion_correlation.csv/.png (Table 1).
+    Example:
+      evakit gea label experiments/eva2019/ratings.csv
+      evakit gea label ratings.csv -c configs/eva2019.yaml -o out/gea.csv
+    """
+    from evakit.gea.association import label_gaits, write_association
+    from evakit.gea.ratings import read_ratings
+
+    perception, study = _perception(config)
+    theta = perception.threshold if threshold is None else threshold
+    frame = read_ratings(ratings, scale=_scale(study, perception))
+    gea = label_gaits(frame, threshold=theta)
+    output = output or ratings.parent / "gea.csv"
+    paths = write_association(gea, output.parent, gea_name=output.name)
+    n_expr = int(gea["label"].notna().sum())
+    counts = gea["label"].value_counts()
+    summary = ", ".join(f"{e} {int(counts.get(e, 0))}" for e in EMOTIONS)
+    prefix = "SIMULATED ratings: " if _is_simulated(ratings) else ""
+    click.echo(
+        f"{prefix}{len(gea)} gaits, {n_expr} expressive (theta = {theta:g}): {summary}; "
+        f"{len(gea) - n_expr} not expressive -> {paths['gea']}"
+    )
+    if "correlation_csv" not in paths:
+        click.echo("note: fewer than 3 gaits rated on every emotion; no correlation table")
+
+
+@click.command("train")
+@click.argument("features", type=_file_in)
+@click.argument("gea", type=_file_in)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Model file (default: pep/model.joblib beside GEA).",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="SVC random_state.")
+@click.option("--grid", is_flag=True, help="Choose C and gamma by a cross-validated grid search.")
+def train_command(features: Path, gea: Path, output: Path | None, seed: int, grid: bool) -> None:
+    """Train the PEP classifier (RBF SVM on features scaled to [-1, 1]).
+
+    \b
+    Example:
+      evakit gea train experiments/eva2019/features.csv experiments/eva2019/gea.csv
+      evakit gea train features.csv gea.csv -o model.joblib --grid
+    """
+    from evakit.gea.association import read_gea
+    from evakit.gea.classifier import save_model, train_model
+
+    model = train_model(_read_features(features), read_gea(gea), seed=seed, grid=grid)
+    output = output or gea.parent / "pep" / "model.joblib"
+    save_model(model, output)
+    counts = ", ".join(f"{k} {v}" for k, v in model.info["counts"].items())
+    click.echo(f"trained on {model.info['n_train']} gaits ({counts}) -> {output}")
+
+
+@click.command("evaluate")
+@click.argument("features", type=_file_in)
+@click.argument("gea", type=_file_in)
+@click.option(
+    "-o",
+    "--output-dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Folder for the tables and figures (default: pep/ beside GEA).",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Fold shuffling and SVC.")
+@click.option("--folds", type=click.IntRange(min=2), default=10, show_default=True)
+@click.option("--grid", is_flag=True, help="Nested grid search over C and gamma.")
+@click.option(
+    "--paper-table",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=DEFAULT_PAPER_TABLE,
+    show_default=True,
+    help="The paper's published Table 2 (rows left out when absent).",
+)
+def evaluate_command(
+    features: Path,
+    gea: Path,
+    output_dir: Path | None,
+    seed: int,
+    folds: int,
+    grid: bool,
+    paper_table: Path,
+) -> None:
+    """10-fold stratified cross-validation of PEP beside baselines and Table 2.
+
+    \b
+    Baselines on the same folds: majority class, posture-only, movement-only.
+    Example:
+      evakit gea evaluate experiments/eva2019/features.csv experiments/eva2019/gea.csv
+      evakit gea evaluate features.csv gea.csv -o pep_eval --grid --seed 1
+    """
+    from evakit.gea.association import read_gea
+    from evakit.gea.classifier import evaluate_model, write_evaluation
+
+    evaluation = evaluate_model(
+        _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid
+    )
+    output_dir = output_dir or gea.parent / "pep"
+    paths = write_evaluation(evaluation, output_dir, paper_table=paper_table)
+    acc = evaluation.accuracy.set_index("method")["accuracy"] * 100
+    click.echo(
+        f"{evaluation.n_splits}-fold CV accuracy: PEP {acc['pep']:.1f}%, posture only "
+        f"{acc['posture_only']:.1f}%, movement only {acc['movement_only']:.1f}%, majority "
+        f"{acc['majority']:.1f}% -> {paths['table2']}"
+    )
+    if not Path(paper_table).is_file():
+        click.echo(f"note: {paper_table} not found; the paper's rows are left out")
+
+
+@click.command("predict")
+@click.option("--model", "model_path", type=_file_in, required=True, help="model.joblib")
+@click.argument("gaits", nargs=-1, required=True, type=_path_in)
+@click.option("--strides", is_flag=True, help="Also predict every complete stride of each gait.")
+def predict_command(model_path: Path, gaits: tuple[Path, ...], strides: bool) -> None:
+    """Predict the perceived emotion of gaits (library folders, .npz or .bvh files).
+
+    \b
+    Prints CSV: gait, predicted, p_happy, p_angry, p_sad, p_neutral.
+    Example:
+      evakit gea predict --model experiments/eva2019/pep/model.joblib walk.bvh
+      evakit gea predict --model model.joblib experiments/eva2019/gaits --strides
+    """
+    import pandas as pd
+
+    from evakit.gea.classifier import load_model
+    from evakit.gea.predict import load_gaits, predict_gaits, predict_strides
+
+    model = load_model(model_path)
+    loaded = load_gaits(gaits)
+    if not loaded:
+        raise GeaError("no gaits to predict", bad_input=True)
+    table = predict_gaits(model, loaded)
+    click.echo(table.to_csv(index=False, float_format="%.3f"), nl=False)
+    if strides:
+        per = pd.concat([predict_strides(model, g) for g in loaded], ignore_index=True)
+        click.echo("")
+        click.echo(per.to_csv(index=False, float_format="%.3f"), nl=False)
+
+
+@click.command("ratings")
+@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Ratings CSV (default: ratings.csv beside the library folder).",
+)
+@click.option("--seed", type=int, default=None, help="Seed (default: the config's seed, or 0).")
+@click.option(
+    "-c",
+    "--config",
+    type=_file_in,
+    default=None,
+    help="Study config: ratings_per_gait and rating scale (perception section), seed.",
+)
+def ratings_command(
+    library: Path, output: Path | None, seed: int | None, config: Path | None
+) -> None:
+    """Simulate perception-study raters for a gait library (marked as simulated).
+
+    \b
+    Each rater rates 10 random gaits on all four emotions (1..5); see
+    docs/gea.md for the perception model. Writes a provenance sidecar.
+    Example:
+      evakit simulate ratings experiments/eva2019/gaits
+      evakit simulate ratings my_gaits -o my_ratings.csv --seed 7 -c configs/eva2019.yaml
+    """
+    from evakit.gait.library import load_library
+    from evakit.participants.raters import PerceptionModel, simulate_ratings, write_provenance
+
+    perception, study = _perception(config)
+    if seed is None:
+        seed = study.seed if study is not None else 0
+    gaits = load_library(library)
+    model = PerceptionModel()
+    frame = simulate_ratings(
+        gaits,
+        seed=seed,
+        ratings_per_gait=perception.ratings_per_gait,
+        scale=_scale(study, perception),
+        model=model,
+    )
+    output = output or library.parent / "ratings.csv"
+    output.parent.mkdir(parents=True, exist_ok=True)
+    frame.to_csv(output, index=False)
+    write_provenance(
+        output,
+        seed=seed,
+        model=model,
+        extra={
+            "library": str(library),
+            "n_gaits": len(gaits),
+            "ratings_per_gait": perception.ratings_per_gait,
+            "gaits_per_rater": 10,
+        },
+    )
+    click.echo(
+        f"SIMULATED: {frame['rater'].nunique()} raters, {len(frame)} ratings of "
+        f"{frame['gait_id'].nunique()} gaits (seed {seed}) -> {output}"
+    )

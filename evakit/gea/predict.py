@@ -1,0 +1,133 @@
+"""Perceived-emotion prediction of new gaits: loading inputs, per-clip and per-stride labels."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from evakit.errors import GaitError, GeaError
+from evakit.gea.classifier import PepModel
+from evakit.gea.ratings import EMOTIONS
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.gait.library import Gait
+
+PREDICTION_COLUMNS: tuple[str, ...] = ("gait", "predicted", *(f"p_{e}" for e in EMOTIONS))
+"""Columns printed by ``evakit gea predict``."""
+
+
+def load_gaits(paths: Sequence[str | Path]) -> list[Gait]:
+    """Load gaits from library folders, ``.npz`` gait files and ``.bvh`` files.
+
+    Raises
+    ------
+    GeaError
+        (bad input) A path is missing or of an unknown kind.
+    """
+    from evakit.gait.library import load_gait, load_library
+
+    gaits: list[Gait] = []
+    for raw in paths:
+        path = Path(raw)
+        if path.is_dir():
+            gaits.extend(load_library(path))
+        elif path.suffix.lower() == ".npz" and path.is_file():
+            gaits.append(load_gait(path))
+        elif path.suffix.lower() == ".bvh" and path.is_file():
+            from evakit.gait.bvh import read_bvh
+
+            gaits.append(read_bvh(path))
+        elif not path.exists():
+            raise GeaError(f"{path}: no such file or folder", bad_input=True)
+        else:
+            raise GeaError(
+                f"{path}: expected a gait library folder, a .npz gait file or a .bvh file",
+                bad_input=True,
+            )
+    return gaits
+
+
+def predict_gaits(model: PepModel, gaits: Sequence[Gait]) -> pd.DataFrame:
+    """Predict the perceived emotion of each gait from the features of its walk cycle.
+
+    Returns
+    -------
+    DataFrame
+        Columns :data:`PREDICTION_COLUMNS`, one row per gait (``gait`` = gait id).
+    """
+    from evakit.gait.features import compute_features
+
+    features = compute_features(gaits)
+    out = model.predict(features).reset_index().rename(columns={"gait_id": "gait"})
+    return out[list(PREDICTION_COLUMNS)]
+
+
+def predict_strides(model: PepModel, gait: Gait) -> pd.DataFrame:
+    """Predict the perceived emotion of every complete stride of a gait (both feet).
+
+    Returns
+    -------
+    DataFrame
+        ``gait, foot, start, end, predicted, p_happy, p_angry, p_sad, p_neutral``, in time
+        order.
+
+    Raises
+    ------
+    GaitError
+        The gait holds no complete stride.
+    """
+    from evakit.gait.cycle import find_strides
+    from evakit.gait.features import compute_features
+
+    strides = find_strides(gait.positions, gait.fps, "left") + find_strides(
+        gait.positions, gait.fps, "right"
+    )
+    strides.sort(key=lambda s: (s.start, s.foot))
+    if not strides:
+        raise GaitError(f"gait '{gait.gait_id}' holds no complete stride")
+    ids = [f"{gait.gait_id}:{s.foot}:{s.start}" for s in strides]
+    features = compute_features([gait] * len(strides), cycles=strides, ids=ids)
+    pred = model.predict(features).reset_index(drop=True)
+    pred.insert(0, "end", [s.end for s in strides])
+    pred.insert(0, "start", [s.start for s in strides])
+    pred.insert(0, "foot", [s.foot for s in strides])
+    pred.insert(0, "gait", gait.gait_id)
+    return pred
+
+
+def clip_predictions(model: PepModel, gaits: Sequence[Gait]) -> pd.DataFrame:
+    """Per-clip summary: the walk-cycle prediction and the vote and mean over all strides.
+
+    Returns
+    -------
+    DataFrame
+        ``gait, predicted`` (walk cycle, what ``gea predict`` prints), ``stride_vote`` (most
+        frequent stride label, ties to the higher mean probability), ``stride_mean`` (highest
+        mean stride probability), ``n_strides`` and ``stride_agreement`` (share of strides
+        labelled like ``predicted``).
+    """
+    import pandas as pd
+
+    cycle = predict_gaits(model, gaits).set_index("gait")
+    rows = []
+    for gait in gaits:
+        strides = predict_strides(model, gait)
+        probs = strides[[f"p_{e}" for e in EMOTIONS]].mean()
+        counts = strides["predicted"].value_counts()
+        top = counts[counts == counts.max()].index
+        vote = max(top, key=lambda e: probs[f"p_{e}"])
+        predicted = cycle.at[gait.gait_id, "predicted"]
+        rows.append(
+            {
+                "gait": gait.gait_id,
+                "predicted": predicted,
+                "stride_vote": vote,
+                "stride_mean": str(probs.idxmax()).removeprefix("p_"),
+                "n_strides": len(strides),
+                "stride_agreement": float((strides["predicted"] == predicted).mean()),
+            }
+        )
+    return pd.DataFrame(rows)

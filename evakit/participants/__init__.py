@@ -1,0 +1,1 @@
+"""Simulated participants and raters (for demos, tests and power analysis)."""

@@ -1,0 +1,309 @@
+"""Simulated perception-study raters (a stand-in for the paper's Section 3.3 web study).
+
+Each simulated rater watches ``gaits_per_rater`` (10) randomly chosen gaits and rates every one
+of them on all four emotions on the perception scale (1..5). The model (documented in
+``docs/gea.md``) is driven only by what a viewer can see in a gait, never by its intended
+emotion:
+
+1. *Cues* over the gait's walk cycle: walking speed (m/s), head pitch (degrees, + = head down),
+   arm swing (forward-backward range of the hands relative to the root, / body height), arm
+   expansion (hands-neck triangle area, / height^2), elbow bend (1 - hand-shoulder distance /
+   arm length), movement energy (mean acceleration magnitude of hands and feet, m/s^2).
+2. *Standardised cues*: speed against a fixed norm (``speed_ref`` +- ``speed_sd``), the others as
+   z-scores about the median (in standard deviations, clipped to +-3) within
+   the rated library: viewers calibrate to the
+   stimulus set.
+3. *Appraisals*: arousal ``A = w_speed z_speed + w_energy z_energy``, posture valence
+   ``P = -z_pitch`` (head up = positive), expansion ``X = (z_swing + z_area) / 2``, bend ``B``.
+4. *Evidence* per emotion (linear in the appraisals, coefficients in :class:`PerceptionModel`);
+   neutral evidence is ``neutral_base`` minus the distance of (A, P, X, B) from the origin
+   (an ordinary walk looks neutral).
+5. A gait's expected rating of emotion e is ``1 + 4 * sigmoid(slope * (s_e - offset))``; a
+   rater's rating is ``round(3 + gain_r * (mu_e - 3) + bias_r + noise)`` clipped to the scale,
+   with a per-rater bias ``bias_r ~ N(0, bias_sd)``, a per-rater gain
+   ``gain_r ~ LogNormal(0, gain_sd)`` and per-rating noise ``N(0, noise_sd)``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from evakit.errors import GeaError
+from evakit.gait.skeleton import (
+    HEAD,
+    L_ELBOW,
+    L_FOOT,
+    L_HAND,
+    L_SHOULDER,
+    NECK,
+    R_ELBOW,
+    R_FOOT,
+    R_HAND,
+    R_SHOULDER,
+    ROOT,
+    UP,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.gait.library import Gait
+
+EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
+
+CUES: tuple[str, ...] = (
+    "speed_mps",
+    "head_pitch_deg",
+    "arm_swing",
+    "arm_area",
+    "elbow_bend",
+    "energy_mps2",
+)
+"""Columns of :func:`perception_cues`."""
+
+
+@dataclass(frozen=True)
+class PerceptionModel:
+    """Parameters of the simulated raters (defaults: evakit's choice, tuned so the synthetic
+    library gives a Table-1-like correlation structure; not values from the paper)."""
+
+    speed_ref: float = 1.3
+    """Walking speed that looks ordinary (m/s; normative comfortable speed)."""
+    speed_sd: float = 0.3
+    """Speed difference (m/s) that counts as one standard unit."""
+    w_speed: float = 0.7
+    w_energy: float = 0.3
+    happy: tuple[float, float, float, float] = (0.55, 0.9, 0.5, -0.3)
+    """Evidence weights of happy on (A, P, X, B)."""
+    angry: tuple[float, float, float, float] = (0.8, -0.25, 0.1, 0.7)
+    sad: tuple[float, float, float, float] = (-0.7, -0.9, -0.4, 0.0)
+    neutral_base: float = 1.4
+    neutral_spread: float = 0.6
+    slope: float = 1.6
+    offset: float = 0.7
+    bias_sd: float = 0.35
+    gain_sd: float = 0.2
+    noise_sd: float = 0.75
+    z_clip: float = 3.0
+    """Standardised cues are clipped to +- this many standard deviations."""
+
+
+def perception_cues(gaits: Sequence[Gait], cycles: Sequence[Any] | None = None) -> pd.DataFrame:
+    """The visible cues the simulated raters respond to, over each gait's walk cycle.
+
+    Parameters
+    ----------
+    gaits : sequence of Gait
+    cycles : sequence, optional
+        Walk cycles (``Stride`` or ``(start, end)``); default ``walk_cycle`` of each gait.
+
+    Returns
+    -------
+    DataFrame
+        Indexed by ``gait_id``, columns :data:`CUES`.
+    """
+    import pandas as pd
+
+    from evakit.gait.features import cycle_bounds, find_cycles
+
+    gaits = list(gaits)
+    if cycles is None:
+        cycles = find_cycles(gaits)
+    starts, ends = cycle_bounds(gaits, cycles)
+    rows = []
+    for g, s, e in zip(gaits, starts, ends, strict=True):
+        p = np.asarray(g.positions[s : e + 1], dtype=np.float64)
+        c = p[:-1]
+        disp = p[-1, ROOT] - p[0, ROOT]
+        disp[1] = 0.0
+        dur = (e - s) / g.fps
+        speed = float(np.linalg.norm(disp) / dur)
+        fwd = disp / np.linalg.norm(disp) if np.linalg.norm(disp) > 1e-6 else np.array([0, 0, 1.0])
+        height = float(np.median(c[:, HEAD, 1] - np.minimum(c[:, L_FOOT, 1], c[:, R_FOOT, 1])))
+        height = max(height, 1e-3)
+        h = c[:, HEAD] - c[:, NECK]
+        pitch = float(np.degrees(np.arctan2(h @ fwd, h @ UP)).mean())
+        rel = c[:, [L_HAND, R_HAND]] - c[:, [ROOT]]
+        along = rel @ fwd  # (F, 2)
+        swing = float((along.max(axis=0) - along.min(axis=0)).mean() / height)
+        area = 0.5 * np.linalg.norm(
+            np.cross(c[:, L_HAND] - c[:, NECK], c[:, R_HAND] - c[:, NECK]), axis=-1
+        )
+        bends = []
+        for sh, el, ha in ((L_SHOULDER, L_ELBOW, L_HAND), (R_SHOULDER, R_ELBOW, R_HAND)):
+            arm = np.linalg.norm(c[:, el] - c[:, sh], axis=-1) + np.linalg.norm(
+                c[:, ha] - c[:, el], axis=-1
+            )
+            reach = np.linalg.norm(c[:, ha] - c[:, sh], axis=-1)
+            bends.append(1.0 - reach / np.maximum(arm, 1e-6))
+        q = np.asarray(g.positions[s : min(e + 2, g.frames)], dtype=np.float64)
+        q = q[:, [L_HAND, R_HAND, L_FOOT, R_FOOT]]
+        acc = np.diff(q, n=2, axis=0) * g.fps**2
+        energy = float(np.linalg.norm(acc, axis=-1).mean()) if len(acc) else 0.0
+        rows.append(
+            {
+                "gait_id": g.gait_id,
+                "speed_mps": speed,
+                "head_pitch_deg": pitch,
+                "arm_swing": swing,
+                "arm_area": float(area.mean() / height**2),
+                "elbow_bend": float(np.mean(bends)),
+                "energy_mps2": energy,
+            }
+        )
+    return pd.DataFrame(rows).set_index("gait_id")
+
+
+def expected_ratings(cues: pd.DataFrame, model: PerceptionModel = PerceptionModel()):
+    """Expected (noise-free, bias-free) rating of every gait on every emotion.
+
+    Returns
+    -------
+    DataFrame
+        Indexed like ``cues``, one column per emotion, values in [1, 5].
+    """
+    import pandas as pd
+
+    def robust_z(x: pd.Series) -> np.ndarray:
+        v = x.to_numpy(dtype=float)
+        sd = float(np.std(v))
+        return np.clip((v - np.median(v)) / (sd if sd > 1e-9 else 1.0), -model.z_clip, model.z_clip)
+
+    z_speed = (cues["speed_mps"].to_numpy(dtype=float) - model.speed_ref) / model.speed_sd
+    A = model.w_speed * z_speed + model.w_energy * robust_z(cues["energy_mps2"])
+    P = -robust_z(cues["head_pitch_deg"])
+    X = 0.5 * (robust_z(cues["arm_swing"]) + robust_z(cues["arm_area"]))
+    B = robust_z(cues["elbow_bend"])
+    appraisal = np.column_stack([A, P, X, B])
+    evidence = {
+        "happy": appraisal @ np.array(model.happy),
+        "angry": appraisal @ np.array(model.angry),
+        "sad": appraisal @ np.array(model.sad),
+        "neutral": model.neutral_base - model.neutral_spread * np.linalg.norm(appraisal, axis=1),
+    }
+    out = pd.DataFrame(index=cues.index)
+    for e in EMOTIONS:
+        out[e] = 1.0 + 4.0 / (1.0 + np.exp(-model.slope * (evidence[e] - model.offset)))
+    return out
+
+
+def assign_gaits(
+    n_gaits: int, *, ratings_per_gait: int, gaits_per_rater: int, rng: np.random.Generator
+) -> list[np.ndarray]:
+    """Which gaits each rater sees: every gait at least ``ratings_per_gait`` times.
+
+    ``ratings_per_gait`` rounds; in each, the gaits are shuffled and dealt out
+    ``gaits_per_rater`` at a time; a last, short hand is topped up with other random gaits.
+    No rater sees a gait twice.
+
+    Returns
+    -------
+    list of ndarray of int
+        Gait indices seen by each rater.
+    """
+    per = min(gaits_per_rater, n_gaits)
+    hands = []
+    for _ in range(ratings_per_gait):
+        order = rng.permutation(n_gaits)
+        for k in range(0, n_gaits, per):
+            hand = order[k : k + per]
+            if len(hand) < per:
+                rest = np.setdiff1d(np.arange(n_gaits), hand)
+                hand = np.concatenate([hand, rng.choice(rest, per - len(hand), replace=False)])
+            hands.append(hand)
+    return hands
+
+
+def simulate_ratings(
+    gaits: Sequence[Gait],
+    *,
+    seed: int = 0,
+    ratings_per_gait: int = 10,
+    gaits_per_rater: int = 10,
+    scale: tuple[int, int] = (1, 5),
+    model: PerceptionModel = PerceptionModel(),
+    cycles: Sequence[Any] | None = None,
+) -> pd.DataFrame:
+    """Simulate a perception study of ``gaits``.
+
+    Parameters
+    ----------
+    gaits : sequence of Gait
+        At least 3 gaits (the cue standardisation needs a spread).
+    seed : int, default 0
+        Seed of the ``numpy.random.Generator`` behind every random choice.
+    ratings_per_gait : int, default 10
+        Minimum number of raters per gait (``study.perception.ratings_per_gait``).
+    gaits_per_rater : int, default 10
+        Gaits each rater sees (the paper: 10 randomly chosen videos).
+    scale : (int, int), default (1, 5)
+    model : PerceptionModel
+    cycles : sequence, optional
+        Walk cycles; default ``walk_cycle`` of each gait.
+
+    Returns
+    -------
+    DataFrame
+        ``gait_id, rater, emotion, rating`` (rater ids ``R0001``...), sorted by rater, gait
+        (in the order seen) and emotion.
+    """
+    import pandas as pd
+
+    gaits = list(gaits)
+    if len(gaits) < 3:
+        raise GeaError(f"simulated raters need at least 3 gaits, got {len(gaits)}", bad_input=True)
+    if ratings_per_gait < 1 or gaits_per_rater < 1:
+        raise GeaError(
+            "The 'ratings_per_gait' and 'gaits_per_rater' parameters of simulate_ratings must be "
+            f"positive. Got {ratings_per_gait} and {gaits_per_rater} instead.",
+            bad_input=True,
+        )
+    rng = np.random.default_rng(seed)
+    mu = expected_ratings(perception_cues(gaits, cycles), model).to_numpy()  # (n, 4)
+    hands = assign_gaits(
+        len(gaits),
+        ratings_per_gait=ratings_per_gait,
+        gaits_per_rater=gaits_per_rater,
+        rng=rng,
+    )
+    n_raters = len(hands)
+    bias = rng.normal(0.0, model.bias_sd, n_raters)
+    gain = rng.lognormal(0.0, model.gain_sd, n_raters)
+    seen = np.concatenate(hands)
+    who = np.repeat(np.arange(n_raters), [len(h) for h in hands])
+    latent = 3.0 + gain[who, None] * (mu[seen] - 3.0) + bias[who, None]
+    latent = latent + rng.normal(0.0, model.noise_sd, latent.shape)
+    lo, hi = scale
+    rating = np.clip(np.rint(latent), lo, hi).astype(int)
+    width = len(str(n_raters))
+    rater_ids = np.array([f"R{i + 1:0{max(4, width)}d}" for i in range(n_raters)])
+    ids = np.array([g.gait_id for g in gaits])
+    return pd.DataFrame(
+        {
+            "gait_id": np.repeat(ids[seen], len(EMOTIONS)),
+            "rater": np.repeat(rater_ids[who], len(EMOTIONS)),
+            "emotion": np.tile(EMOTIONS, len(seen)),
+            "rating": rating.reshape(-1),
+        }
+    )
+
+
+def write_provenance(
+    path: str | Path, *, seed: int, model: PerceptionModel, extra: dict[str, Any] | None = None
+) -> Path:
+    """Write the ``<path>.provenance.json`` sidecar marking ``path`` as simulated."""
+    side = Path(str(path) + ".provenance.json")
+    payload = {
+        "simulated": True,
+        "generator": "evakit.participants.raters.simulate_ratings",
+        "seed": seed,
+        "model": {**asdict(model), **(extra or {})},
+    }
+    side.write_text(json.dumps(payload, indent=2, sort_keys=True) + "\n")
+    return side

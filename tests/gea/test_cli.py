@@ -1,0 +1,144 @@
+"""The commands through click's CliRunner on the root group: happy paths and bad input."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+from click.testing import CliRunner
+
+from evakit.cli import cli
+from evakit.gait.features import FEATURES
+from evakit.gait.library import save_gait, save_library
+
+
+@pytest.fixture(scope="module")
+def study_dir(tmp_path_factory, toy_gaits):
+    root = tmp_path_factory.mktemp("study")
+    save_library(toy_gaits[::2], root / "gaits")  # 24 gaits, 6 per emotion
+    return root
+
+
+def run(*args):
+    result = CliRunner().invoke(cli, [str(a) for a in args], catch_exceptions=False)
+    return result
+
+
+def test_full_flow(study_dir, eva_config_path):
+    r = run("gait", "features", study_dir / "gaits")
+    assert r.exit_code == 0, r.output
+    features = pd.read_csv(study_dir / "features.csv", dtype={"gait_id": str})
+    assert list(features.columns) == ["gait_id", *FEATURES] and len(features) == 24
+
+    r = run("simulate", "ratings", study_dir / "gaits", "--seed", 3, "-c", eva_config_path)
+    assert r.exit_code == 0, r.output
+    assert r.output.startswith("SIMULATED")
+    ratings = pd.read_csv(study_dir / "ratings.csv")
+    assert ratings.groupby("gait_id")["rater"].nunique().min() >= 10  # ratings_per_gait: 10
+    side = json.loads((study_dir / "ratings.csv.provenance.json").read_text())
+    assert side["simulated"] is True and side["seed"] == 3 and side["model"]["n_gaits"] == 24
+
+    r = run("gea", "label", study_dir / "ratings.csv", "-c", eva_config_path)
+    assert r.exit_code == 0, r.output
+    assert "SIMULATED ratings" in r.output and "theta = 3.5" in r.output
+    for name in ("gea.csv", "emotion_distribution.png", "emotion_correlation.csv"):
+        assert (study_dir / name).is_file()
+
+    r = run("gea", "train", study_dir / "features.csv", study_dir / "gea.csv")
+    assert r.exit_code == 0, r.output
+    model = study_dir / "pep" / "model.joblib"
+    assert model.is_file()
+
+    r = run(
+        "gea", "evaluate", study_dir / "features.csv", study_dir / "gea.csv", "--folds", 3,
+        "--paper-table", study_dir / "absent.csv",
+    )  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert "PEP" in r.output and "left out" in r.output
+    table = pd.read_csv(study_dir / "pep" / "table2_pep_accuracy.csv")
+    assert (table["source"] == "this library").all() and len(table) == 4
+
+    r = run("gea", "predict", "--model", model, study_dir / "gaits" / "sad_00.npz")
+    assert r.exit_code == 0, r.output
+    lines = r.output.strip().splitlines()
+    assert lines[0] == "gait,predicted,p_happy,p_angry,p_sad,p_neutral"
+    assert lines[1].startswith("sad_00,")
+
+    r = run("gea", "predict", "--model", model, study_dir / "gaits", "--strides")
+    assert r.exit_code == 0, r.output
+    assert "gait,foot,start,end,predicted" in r.output
+
+
+def test_threshold_override(study_dir, tmp_path):
+    pd.DataFrame(
+        {"gait_id": ["a", "a", "b", "b"], "rater": ["r"] * 4, "emotion": ["happy", "sad"] * 2,
+         "rating": [4, 1, 3, 1]}
+    ).to_csv(tmp_path / "r.csv", index=False)  # fmt: skip
+    r = run("gea", "label", tmp_path / "r.csv", "--threshold", 3.5)
+    assert r.exit_code == 0 and "no correlation table" in r.output  # 2 gaits, no angry ratings
+    assert not (tmp_path / "emotion_correlation.csv").exists()
+    pd.DataFrame(
+        {"gait_id": list("aabbcc"), "rater": ["r"] * 6, "emotion": ["happy", "sad"] * 3,
+         "rating": [4, 1, 3, 1, 1, 5]}
+    ).to_csv(tmp_path / "r.csv", index=False)  # fmt: skip
+    r = run("gea", "label", tmp_path / "r.csv", "--threshold", 2.5, "-o", tmp_path / "o" / "g.csv")
+    assert r.exit_code == 0, r.output
+    gea = pd.read_csv(tmp_path / "o" / "g.csv")
+    assert list(gea["label"]) == ["happy", "happy", "sad"]
+    assert "not expressive" in r.output and "SIMULATED" not in r.output
+
+
+def test_bad_inputs_exit_2(study_dir, tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("gait_id,rater,emotion,rating\ng,r,happy,9\n")
+    r = run("gea", "label", bad)
+    assert r.exit_code == 2 and "line 2, column 'rating'" in r.output
+
+    junk = tmp_path / "model.joblib"
+    junk.write_text("x")
+    r = run("gea", "predict", "--model", junk, study_dir / "gaits")
+    assert r.exit_code == 2 and "not a joblib file" in r.output
+
+    txt = tmp_path / "walk.txt"
+    txt.write_text("x")
+    (tmp_path / "pep").mkdir()
+    r = run("gea", "train", study_dir / "features.csv", study_dir / "gea.csv", "-o",
+            tmp_path / "pep" / "m.joblib")  # fmt: skip
+    assert r.exit_code == 0
+    r = run("gea", "predict", "--model", tmp_path / "pep" / "m.joblib", txt)
+    assert r.exit_code == 2 and "expected a gait library folder" in r.output
+
+    nofeat = tmp_path / "f.csv"
+    nofeat.write_text("id,x\n1,2\n")
+    r = run("gea", "train", nofeat, study_dir / "gea.csv")
+    assert r.exit_code == 2 and "no 'gait_id' column" in r.output
+
+    r = run("gait", "features", tmp_path)
+    assert r.exit_code == 2 and "not a gait library" in r.output
+
+
+def test_features_of_a_standing_gait_fail_cleanly(tmp_path, walker):
+    g = walker("short", cycles=0.5)
+    save_library([g], tmp_path / "lib")
+    r = run("gait", "features", tmp_path / "lib")
+    assert r.exit_code == 1 and "short" in r.output and "no complete stride" in r.output
+
+
+def test_help_has_examples():
+    for args in (
+        ("gait", "features"),
+        ("gea", "label"),
+        ("gea", "train"),
+        ("gea", "evaluate"),
+        ("gea", "predict"),
+        ("simulate", "ratings"),
+    ):
+        r = run(*args, "--help")
+        assert r.exit_code == 0 and "Example:" in r.output and "evakit " in r.output
+
+
+def test_predict_single_npz_without_library(tmp_path, study_dir, toy_gaits):
+    save_gait(toy_gaits[1], tmp_path / "one.npz")
+    r = run("gea", "predict", "--model", study_dir / "pep" / "model.joblib", tmp_path / "one.npz")
+    assert r.exit_code == 0 and r.output.splitlines()[1].startswith(toy_gaits[1].gait_id)
