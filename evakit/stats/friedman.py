@@ -89,9 +89,9 @@ def friedman(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
     if n == 0:
         return FriedmanResult(np.nan, k - 1, np.nan, np.nan, 0, k, _describe())
     stat = friedman_statistic(x[None, :, :])[0]
-    from scipy.stats import chi2 as chi2_dist
+    from scipy.special import chdtrc  # = scipy.stats.chi2.sf, without importing scipy.stats
 
-    p = float(chi2_dist.sf(stat, k - 1)) if np.isfinite(stat) else np.nan
+    p = float(chdtrc(k - 1, stat)) if np.isfinite(stat) else np.nan
     w = stat / (n * (k - 1)) if np.isfinite(stat) else np.nan
     return FriedmanResult(float(stat), k - 1, p, float(w), n, k, _describe())
 

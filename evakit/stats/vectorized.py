@@ -20,6 +20,10 @@ from evakit.stats.signrank import signrank_cdf_counts
 from evakit.stats.wilcoxon import EXACT_MAX_N
 
 VECTOR_METHODS = ("r", "spss")
+PAIRWISE_MAX_K = 8
+"""Up to this many treatments, within-row ranks come from pairwise comparisons (no sort)."""
+COUNTING_MAX_VALUE = 64
+"""Integer differences up to this size are ranked by counting (no sort)."""
 
 
 @dataclass(frozen=True)
@@ -72,6 +76,59 @@ def sorted_runs(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return order, ranks, runs
 
 
+def _pairwise_rank_sums(x: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Column rank sums and the tie term of ``x[R, n, k]`` by comparing column pairs, no sort.
+
+    Within a row, ``rank_j = 1 + #{l : x_l < x_j} + (e_j - 1) / 2`` with ``e_j = #{l : x_l ==
+    x_j}`` (the size of ``x_j``'s tie group, itself included), and the row's ``sum(t^3 - t)``
+    over tie groups equals ``sum_j (e_j^2 - 1)``. Rows with ``valid`` False count nowhere.
+    Exact: every sum is of small integers and halves.
+    """
+    k = x.shape[-1]
+    cols = [x[..., j] for j in range(k)]
+    w = valid.astype(np.int64)
+    less = [np.zeros(valid.shape, dtype=np.int64) for _ in range(k)]
+    equal = [w.copy() for _ in range(k)]
+    for j in range(k):
+        for l in range(j + 1, k):
+            lt = cols[j] < cols[l]
+            gt = cols[j] > cols[l]
+            eq = ~(lt | gt)
+            less[l] += lt * w
+            less[j] += gt * w
+            e = eq * w
+            equal[j] += e
+            equal[l] += e
+    nvalid = w.sum(axis=-1)
+    rank_sums = np.stack(
+        [nvalid + less[j].sum(axis=-1) + (equal[j].sum(axis=-1) - nvalid) / 2.0
+         for j in range(k)], axis=-1)
+    ties = sum((equal[j] ** 2 - w).sum(axis=-1) for j in range(k)).astype(float)
+    return rank_sums.astype(float), ties
+
+
+def _counting_signed_ranks(d: np.ndarray, nonzero: np.ndarray, top: int):
+    """V and the tie term of integer differences ``|d| <= top`` by counting, no sort.
+
+    The values ``1..top`` of ``|d|`` are counted per replicate; a value with ``c_v``
+    occurrences and ``c_<`` smaller ones has average rank ``c_< + (c_v + 1) / 2``.
+    """
+    reps = d.shape[0]
+    a = np.where(nonzero, np.abs(d), 0).astype(np.int64)
+    offset = (np.arange(reps, dtype=np.int64) * (top + 1))[:, None]
+    size = reps * (top + 1)
+    counts = np.bincount((a + offset).ravel(), minlength=size).reshape(reps, top + 1)
+    pos = np.where(nonzero & (d > 0), a, 0)
+    pos_counts = np.bincount((pos + offset).ravel(), minlength=size).reshape(reps, top + 1)
+    counts = counts[:, 1:].astype(float)  # value 0 holds the dropped pairs
+    pos_counts = pos_counts[:, 1:].astype(float)
+    below = np.cumsum(counts, axis=-1) - counts
+    avg = below + (counts + 1.0) / 2.0
+    v = (pos_counts * avg).sum(axis=-1)
+    ties = (counts**3 - counts).sum(axis=-1)
+    return v, ties
+
+
 def friedman_batch(x: np.ndarray) -> FriedmanBatch:
     """Friedman tests of ``x[r]`` (``n`` blocks x ``k`` treatments) for every replicate ``r``.
 
@@ -85,7 +142,7 @@ def friedman_batch(x: np.ndarray) -> FriedmanBatch:
     FriedmanBatch
         NaN statistic and p where no block is left or every block is constant.
     """
-    from scipy.stats import chi2
+    from scipy.special import chdtrc
 
     x = np.asarray(x, dtype=float)
     if x.ndim != 3 or x.shape[-1] < 2:
@@ -93,18 +150,20 @@ def friedman_batch(x: np.ndarray) -> FriedmanBatch:
     k = x.shape[-1]
     valid = ~np.isnan(x).any(axis=-1)  # (R, n)
     filled = np.where(valid[..., None], x, 0.0)
-    _, ranks, runs = sorted_runs(filled)
-    ranks = np.where(valid[..., None], ranks, 0.0)
     n = valid.sum(axis=-1).astype(float)
-    ties = np.where(valid[..., None], runs**2 - 1.0, 0.0).sum(axis=(-2, -1))
-    rank_sums = ranks.sum(axis=-2)  # (R, k)
+    if k <= PAIRWISE_MAX_K:
+        rank_sums, ties = _pairwise_rank_sums(filled, valid)
+    else:
+        _, ranks, runs = sorted_runs(filled)
+        rank_sums = np.where(valid[..., None], ranks, 0.0).sum(axis=-2)  # (R, k)
+        ties = np.where(valid[..., None], runs**2 - 1.0, 0.0).sum(axis=(-2, -1))
     num = 12.0 * np.sum((rank_sums - n[:, None] * (k + 1) / 2.0) ** 2, axis=-1)
     den = n * k * (k + 1) - ties / (k - 1)
     ok = den > 0
     stat = np.full(n.shape, np.nan)
     stat[ok] = num[ok] / den[ok]
     p = np.full(n.shape, np.nan)
-    p[ok] = chi2.sf(stat[ok], k - 1)
+    p[ok] = chdtrc(k - 1, stat[ok])
     w = np.full(n.shape, np.nan)
     w[ok] = stat[ok] / (n[ok] * (k - 1))
     return FriedmanBatch(stat, p, n.astype(np.int64), w)
@@ -160,12 +219,17 @@ def wilcoxon_batch(x: np.ndarray, y: np.ndarray, method: str = "r") -> WilcoxonB
     present = ~np.isnan(d)
     nonzero = present & (d != 0)
     n_zero = (present & (d == 0)).sum(axis=-1)
-    a = np.where(nonzero, np.abs(d), np.inf)
-    _, ranks, runs = sorted_runs(a)
     n = nonzero.sum(axis=-1)
     nf = n.astype(float)
-    v = np.where(nonzero & (d > 0), ranks, 0.0).sum(axis=-1)
-    ties = np.where(nonzero, runs**2 - 1.0, 0.0).sum(axis=-1)
+    finite = np.where(nonzero, d, 0.0)
+    top = int(np.max(np.abs(finite))) if finite.size else 0
+    if top <= COUNTING_MAX_VALUE and np.array_equal(finite, np.round(finite)):
+        v, ties = _counting_signed_ranks(finite, nonzero, max(top, 1))
+    else:
+        a = np.where(nonzero, np.abs(d), np.inf)
+        _, ranks, runs = sorted_runs(a)
+        v = np.where(nonzero & (d > 0), ranks, 0.0).sum(axis=-1)
+        ties = np.where(nonzero, runs**2 - 1.0, 0.0).sum(axis=-1)
     centred = v - nf * (nf + 1) / 4.0
     var = nf * (nf + 1) * (2 * nf + 1) / 24.0 - ties / 48.0
     # R's continuity correction sign(centred) * 0.5; none for SPSS
