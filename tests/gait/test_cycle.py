@@ -240,3 +240,50 @@ def test_bad_arguments():
         walking_speed(p, 60.0, 10, 10)
     with pytest.raises(GaitError, match="empty frame range"):
         stride_length(p, 5, 5)
+
+
+# ---------------------------------------------------------------------------------------------
+# the shared Bandai-Namco walks (read with evakit.gait.bvh)
+
+REAL = ["angry", "happy", "normal", "sad"]
+
+
+@pytest.fixture(scope="module")
+def real_walks(mocap_dir):
+    from evakit.gait.bvh import read_bvh
+
+    return {e: read_bvh(mocap_dir / f"dataset-1_walk_{e}_001.bvh") for e in REAL}
+
+
+@pytest.mark.parametrize("emotion", REAL)
+def test_real_walk_strikes_alternate_and_strides_are_regular(real_walks, emotion):
+    gait = real_walks[emotion]
+    left = find_foot_strikes(gait.positions, gait.fps, "left")
+    right = find_foot_strikes(gait.positions, gait.fps, "right")
+    assert len(left) >= 5 and len(right) >= 4  # 143..347 frames of steady walking
+    # exactly one right strike between consecutive left strikes (and vice versa)
+    for a, b in zip(left[:-1], left[1:], strict=True):
+        assert np.sum((right > a) & (right < b)) == 1
+    for a, b in zip(right[:-1], right[1:], strict=True):
+        assert np.sum((left > a) & (left < b)) == 1
+    durations = np.array([s.duration_s for s in find_strides(gait.positions, gait.fps, "left")])
+    assert np.all(np.abs(durations / np.median(durations) - 1) < 0.1)
+    assert 0.6 < np.median(durations) < 2.0
+
+
+@pytest.mark.parametrize("emotion", REAL)
+def test_real_walk_cut_mid_stride_and_noisy(real_walks, emotion):
+    gait = real_walks[emotion]
+    p, fps = gait.positions.astype(float), gait.fps
+    full = find_foot_strikes(p, fps, "left")
+    for cut in (3, 8, 13):  # frames dropped at the start: the clip now starts mid-stride
+        strikes = find_foot_strikes(p[cut:], fps, "left")
+        # a strike in the first 0.1 s shows too little swing to be certain: either is fine
+        strikes = strikes[strikes >= 4]
+        expected = full[full - cut >= 4] - cut
+        assert len(strikes) == len(expected)
+        assert np.max(np.abs(strikes - expected)) <= 1
+    noisy = p + np.random.default_rng(1).normal(0, 0.005, p.shape)
+    strikes = find_foot_strikes(noisy, fps, "left")
+    assert len(strikes) == len(full) and np.max(np.abs(strikes - full)) <= 2
+    assert mean_speed(noisy, fps) == pytest.approx(mean_speed(p, fps), rel=0.02)
