@@ -6,8 +6,10 @@ measured in the world (ground) frame so that they do not depend on the walking d
 
 - its height above the ground (Y; the ground level is estimated from the lowest foot heights
   of the clip, so a floor offset does not matter), and
-- its horizontal speed (norm of the X/Z velocity), which is close to zero in stance whichever
-  way the walker faces or turns.
+- its horizontal speed relative to the ground (norm of the X/Z velocity minus the ground's),
+  which is close to zero in stance whichever way the walker faces or turns. The ground's
+  velocity is the median velocity of the feet while they are low: zero for a walk over the
+  floor, the belt velocity for a treadmill or in-place (root-fixed) clip.
 
 Both signals are smoothed (Gaussian, ``sigma = 0.04 s``) before thresholding, and the
 thresholds adapt to the clip (a fraction of the range between low and high percentiles), so
@@ -151,16 +153,23 @@ def contact_mask(positions: np.ndarray, fps: float, foot: str) -> np.ndarray:
     """
     p = _check(positions, fps)
     j = _foot_index(foot)
+    if p.shape[0] < 3:
+        return np.zeros(p.shape[0], dtype=bool)
     feet = _smooth(p[:, [L_FOOT, R_FOOT], :], fps)
     ground = float(np.percentile(feet[:, :, 1], 2))
-    height = feet[:, 0 if j == L_FOOT else 1, 1] - ground
-    xz = feet[:, 0 if j == L_FOOT else 1, :][:, [0, 2]]
-    if xz.shape[0] < 2:
-        return np.zeros(xz.shape[0], dtype=bool)
-    speed = np.linalg.norm(np.gradient(xz, axis=0), axis=1) * fps
-    h_lo, h_hi = np.percentile(height, [5, 95])
+    heights = feet[:, :, 1] - ground
+    velocity = np.gradient(feet[:, :, [0, 2]], axis=0) * fps  # (T, 2 feet, 2)
+    h_lo, h_hi = np.percentile(heights, [5, 95], axis=0)
+    h_thr = h_lo + 0.35 * np.maximum(h_hi - h_lo, 1e-3)
+    # the ground's own horizontal velocity, as the median velocity of low feet: zero for a walk
+    # over the floor, the belt speed for a treadmill or in-place clip
+    low = heights <= h_thr
+    ground_velocity = np.median(velocity[low], axis=0) if np.any(low) else np.zeros(2)
+    k = 0 if j == L_FOOT else 1
+    height = heights[:, k]
+    speed = np.linalg.norm(velocity[:, k] - ground_velocity, axis=1)
     v_lo, v_hi = np.percentile(speed, [5, 95])
-    h_thr = h_lo + 0.35 * max(h_hi - h_lo, 1e-3)
+    h_thr = h_thr[k]
     v_thr = v_lo + 0.25 * max(v_hi - v_lo, 1e-3)
     contact = (height <= h_thr) & (speed <= v_thr)
     return _clean(contact, max(1, int(round(MIN_RUN_S * fps))))

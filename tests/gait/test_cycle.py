@@ -183,6 +183,18 @@ def test_recording_starting_mid_stride(phase):
     assert_strikes(find_foot_strikes(p, fps, "right"), truth["right"], fps, tol_s=0.05)
 
 
+def test_in_place_walk():
+    # root-fixed (treadmill-like) clip: the stance foot slides back at the walking speed
+    fps = 30.0
+    p, truth = make_walk(fps=fps, duration=5.0)
+    p[:, :, [0, 2]] -= p[:, :1, [0, 2]]
+    for foot in ("left", "right"):
+        assert_strikes(find_foot_strikes(p, fps, foot), truth[foot], fps, tol_s=0.05)
+    cycle = walk_cycle(p, fps)
+    assert cycle.duration_s == pytest.approx(1.1, abs=1.5 / fps)
+    assert cycle.speed_mps == pytest.approx(0.0, abs=1e-9)  # eq. 5: the root does not move
+
+
 def test_all_strides_of_a_long_clip_are_found():
     fps, cycle = 30.0, 1.0
     p, truth = make_walk(fps=fps, cycle=cycle, duration=12.0, phase=0.3)
