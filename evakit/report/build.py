@@ -1,0 +1,458 @@
+"""Run the analyses and write every report file into one folder.
+
+:func:`build_report` is the core: answers (long-format DataFrames) + a :class:`ReportSpec` ->
+CSV tables, figures, ``report.md``, ``report.html`` and ``report.json`` in ``out_dir``, and a
+:class:`ReportSummary` back. :func:`analyze_files` (``evakit analyze``) reads long-format CSV
+files; :func:`report_study` (``evakit report``) reads a study's database.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from evakit.errors import AnalysisError
+from evakit.report.spec import ReportSpec, check_against_spec, spec_from_data, spec_from_study
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+
+CSV_FILES = (
+    "friedman.csv",
+    "wilcoxon.csv",
+    "descriptives.csv",
+    "confusion.csv",
+    "confusion_counts.csv",
+    "identification_accuracy.csv",
+)
+"""The CSV tables of the design brief (the last three only with identification answers)."""
+
+
+@dataclass(frozen=True)
+class InputSource:
+    """One input behind a report: what it is, its SHA-256 and whether it was simulated."""
+
+    label: str
+    sha256: str
+    simulated: bool = False
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class ReportSummary:
+    """What :func:`build_report` wrote and found.
+
+    Attributes
+    ----------
+    out_dir : Path
+        The report folder.
+    files : tuple of Path
+        Every file written, in writing order.
+    participants : int
+        Distinct participants in the questionnaire answers.
+    friedman_tests, friedman_significant : int
+        Number of scenario x item cells tested, and significant at ``alpha``.
+    wilcoxon_tests, wilcoxon_significant : int
+        Number of pairs tested, and significant after the correction (and the omnibus gate).
+    identification_accuracy : float or None
+        Overall identification accuracy in [0, 1], None without identification answers.
+    simulated : bool
+        True when any input was simulated (the report says so on its first line).
+    paper_compared : bool
+        True when the paper's tables were put beside this study's.
+    paper_note : str
+        Why the paper's tables are not shown, when asked for but absent; else empty.
+    seconds : float
+        Wall time of the whole build.
+    """
+
+    out_dir: Path
+    files: tuple[Path, ...]
+    participants: int
+    friedman_tests: int
+    friedman_significant: int
+    wilcoxon_tests: int
+    wilcoxon_significant: int
+    identification_accuracy: float | None
+    simulated: bool
+    paper_compared: bool
+    paper_note: str = ""
+    seconds: float = 0.0
+
+
+@dataclass
+class _Results:
+    """Everything the assembler needs (internal)."""
+
+    spec: ReportSpec
+    responses: pd.DataFrame
+    friedman: pd.DataFrame
+    wilcoxon: pd.DataFrame
+    descriptives: pd.DataFrame
+    methods: pd.DataFrame
+    identification: object | None
+    counts: pd.DataFrame | None
+    sources: tuple[InputSource, ...]
+    simulated: bool
+    figures: list = field(default_factory=list)
+    comparison: object | None = None
+    paper_note: str = ""
+    versions: dict = field(default_factory=dict)
+
+
+def software_versions() -> dict[str, str]:
+    """Versions of python, numpy, scipy, pandas, matplotlib and evakit."""
+    import platform
+
+    import matplotlib
+    import numpy
+    import pandas
+    import scipy
+
+    from evakit import __version__
+
+    return {
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "pandas": pandas.__version__,
+        "matplotlib": matplotlib.__version__,
+        "evakit": __version__,
+    }
+
+
+def frame_sha256(df: pd.DataFrame) -> str:
+    """SHA-256 of a DataFrame's canonical CSV text (columns in order, no index, repr floats)."""
+    text = df.to_csv(index=False, lineterminator="\n")
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _order(df: pd.DataFrame, spec: ReportSpec) -> pd.DataFrame:
+    """Rows sorted by the spec's scenario, item and condition order (stable, others last)."""
+    import numpy as np
+
+    keys = []
+    for col, order in (
+        ("scenario", spec.scenarios),
+        ("item", spec.items),
+        ("condition", spec.conditions),
+    ):
+        if col in df.columns:
+            rank = {v: i for i, v in enumerate(order)}
+            keys.append(df[col].astype(str).map(lambda v, r=rank: r.get(v, len(r))).to_numpy())
+    if not keys:
+        return df.reset_index(drop=True)
+    idx = np.lexsort(tuple(reversed(keys)))
+    return df.iloc[idx].reset_index(drop=True)
+
+
+def _run_statistics(responses, identification, spec: ReportSpec):
+    from evakit.stats.analysis import analyze_responses
+
+    ra = analyze_responses(
+        responses,
+        conditions=list(spec.conditions),
+        scenarios=list(spec.scenarios),
+        items=list(spec.items),
+        alpha=spec.alpha,
+        correction=spec.correction,
+        p_method=spec.p_method,
+        posthoc_requires_omnibus=spec.posthoc_requires_omnibus,
+        bootstrap_resamples=spec.bootstrap_resamples,
+        seed=spec.seed,
+    )
+    ia = None
+    if identification is not None:
+        from evakit.stats.identification import analyze_identification
+
+        ia = analyze_identification(identification, labels=list(spec.emotions))
+    return ra, ia
+
+
+def run_statistics(responses, identification, spec: ReportSpec):
+    """The statistics of a report alone (no files): ``(ResponseAnalysis, IdentificationAnalysis
+    or None)``. Used as the baseline of ``benchmarks/bench_report.py``."""
+    return _run_statistics(responses, identification, spec)
+
+
+def build_report(
+    responses: pd.DataFrame,
+    identification: pd.DataFrame | None = None,
+    *,
+    spec: ReportSpec | None = None,
+    out_dir: str | Path,
+    sources: tuple[InputSource, ...] | list[InputSource] = (),
+    paper_tables_dir: str | Path | None = None,
+    source_name: str = "responses",
+) -> ReportSummary:
+    """Analyse the answers and write the whole report into ``out_dir``.
+
+    Parameters
+    ----------
+    responses : DataFrame
+        Long format ``participant, scenario, condition, item, response`` (NaN = missing).
+    identification : DataFrame, optional
+        ``participant, agent, emotion, response``; None: no identification section.
+    spec : ReportSpec, optional
+        Labels, order, names and settings; default :func:`spec_from_data`.
+    out_dir : str or Path
+        Report folder (created).
+    sources : sequence of InputSource
+        The inputs (for the provenance section); any ``simulated`` one marks the report.
+    paper_tables_dir : str or Path, optional
+        Folder of the paper's tables (default :func:`evakit.report.paper.default_paper_tables_dir`);
+        used when ``spec.replicates == "eva2019"``.
+    source_name : str
+        How the inputs are named in error messages.
+
+    Returns
+    -------
+    ReportSummary
+
+    Raises
+    ------
+    AnalysisError
+        Ids in the data unknown to the spec (bad input), or an analysis that cannot be computed.
+    """
+    from evakit.report import assemble, figures, paper
+
+    t0 = time.perf_counter()
+    if spec is None:
+        spec = spec_from_data(responses, identification)
+    check_against_spec(responses, identification, spec, source_name)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+
+    ra, ia = _run_statistics(responses, identification, spec)
+    res = _Results(
+        spec=spec,
+        responses=responses,
+        friedman=_order(ra.friedman, spec),
+        wilcoxon=_order(ra.wilcoxon, spec),
+        descriptives=_order(ra.descriptives, spec),
+        methods=ra.methods.reset_index(drop=True),
+        identification=ia,
+        counts=None,
+        sources=tuple(sources),
+        simulated=any(s.simulated for s in sources),
+        versions=software_versions(),
+    )
+    files: list[Path] = []
+
+    def write_csv(df, name, **kw):
+        path = out / name
+        df.to_csv(path, lineterminator="\n", **kw)
+        files.append(path)
+
+    write_csv(res.friedman, "friedman.csv", index=False)
+    write_csv(res.wilcoxon, "wilcoxon.csv", index=False)
+    write_csv(res.descriptives, "descriptives.csv", index=False)
+    write_csv(res.methods, "p_methods.csv", index=False)
+    if ia is not None:
+        labels = list(spec.emotions)
+        res.counts = ia.counts.reindex(index=labels, columns=labels, fill_value=0)
+        percent = ia.percent.reindex(index=labels, columns=labels)
+        write_csv(percent.rename_axis("desired"), "confusion.csv")
+        write_csv(res.counts.rename_axis("desired"), "confusion_counts.csv")
+        write_csv(ia.accuracy, "identification_accuracy.csv", index=False)
+
+    res.figures.append(figures.responses_figure(res.descriptives, res.wilcoxon, spec, out))
+    if res.counts is not None:
+        res.figures.append(figures.confusion_figure(res.counts, spec, out))
+    for f in res.figures:
+        files += [f.png, f.svg]
+
+    if spec.replicates == paper.PAPER_ID:
+        tables = paper.load_paper_tables(paper_tables_dir)
+        if tables is None:
+            where = paper_tables_dir or paper.default_paper_tables_dir()
+            res.paper_note = (
+                f"This study replicates {paper.PAPER_ID}, but the paper's tables were not found "
+                f"at {where}; the comparison with the published values is left out."
+            )
+        else:
+            res.comparison = paper.compare(
+                spec, tables, friedman=res.friedman, wilcoxon=res.wilcoxon, counts=res.counts
+            )
+            write_csv(res.comparison.long, "paper_comparison.csv", index=False)
+
+    files += assemble.write_documents(res, out)
+    n_w = int(len(res.wilcoxon))
+    summary = ReportSummary(
+        out_dir=out,
+        files=tuple(files),
+        participants=int(responses["participant"].nunique()),
+        friedman_tests=int(len(res.friedman)),
+        friedman_significant=int(res.friedman["significant"].astype(bool).sum()),
+        wilcoxon_tests=n_w,
+        wilcoxon_significant=int(res.wilcoxon["significant"].astype(bool).sum()) if n_w else 0,
+        identification_accuracy=(
+            _overall_accuracy(res.counts, spec) if res.counts is not None else None
+        ),
+        simulated=res.simulated,
+        paper_compared=res.comparison is not None,
+        paper_note=res.paper_note,
+        seconds=time.perf_counter() - t0,
+    )
+    return summary
+
+
+def _overall_accuracy(counts, spec: ReportSpec) -> float:
+    total = int(counts.to_numpy().sum())
+    correct = sum(int(counts.loc[e, e]) for e in spec.emotions)
+    return correct / total if total else float("nan")
+
+
+# --------------------------------------------------------------------------- entry points
+
+
+def analyze_files(
+    responses_path: str | Path,
+    identification_path: str | Path | None = None,
+    *,
+    out_dir: str | Path | None = None,
+    alpha: float | None = None,
+    correction: str | None = None,
+    p_method: str | None = None,
+    seed: int | None = None,
+) -> ReportSummary:
+    """Report on long-format CSV files, without a study config (``evakit analyze``).
+
+    Scenarios, conditions, items and emotions are taken from the data in order of first
+    appearance. Default ``out_dir``: ``reports/<stem of responses_path>/``. A sidecar
+    ``<file>.provenance.json`` saying ``"simulated": true`` marks the report as simulated.
+    """
+    from evakit.report.longformat import (
+        file_sha256,
+        read_identification_csv,
+        read_provenance,
+        read_responses_csv,
+    )
+
+    rpath = Path(responses_path)
+    responses = read_responses_csv(rpath)
+    ident = None
+    paths = [rpath]
+    if identification_path is not None:
+        ipath = Path(identification_path)
+        ident = read_identification_csv(ipath)
+        paths.append(ipath)
+    spec = spec_from_data(responses, ident, name=rpath.stem).with_settings(
+        alpha=alpha, correction=correction, p_method=p_method, seed=seed
+    )
+    sources = []
+    for p in paths:
+        prov = read_provenance(p)
+        detail = ""
+        if prov.simulated:
+            detail = f"generator {prov.generator or 'unknown'}" + (
+                f", seed {prov.seed}" if prov.seed is not None else ""
+            )
+        sources.append(InputSource(str(p), file_sha256(p), prov.simulated, detail))
+    from evakit.paths import report_dir
+
+    out = report_dir(rpath.stem, out_dir)
+    return build_report(
+        responses, ident, spec=spec, out_dir=out, sources=sources, source_name=str(rpath)
+    )
+
+
+def database_sources(db_path: str | Path) -> list[InputSource]:
+    """The ingests recorded in a study database, as :class:`InputSource` rows.
+
+    An ingest counts as simulated when its file was marked simulated and it added or replaced
+    answers (the rule of :func:`evakit.store.database.database_is_simulated`).
+    """
+    from evakit.store.database import read_ingests
+
+    out = []
+    for r in read_ingests(db_path).to_dict("records"):
+        changed = int(r.get("rows_added") or 0) + int(r.get("rows_replaced") or 0)
+        simulated = bool(r["simulated"]) and changed > 0
+        detail = ""
+        if simulated and r.get("provenance"):
+            detail = _provenance_detail(str(r["provenance"]))
+        out.append(
+            InputSource(
+                f"ingest {r['id']}: {r['kind']} from {r['file_name']} ({r['format']}, "
+                f"{int(r.get('rows_added') or 0)} rows added)",
+                str(r["sha256"]),
+                simulated,
+                detail,
+            )
+        )
+    return out
+
+
+def _provenance_detail(text: str) -> str:
+    import json
+
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return ""
+    if not isinstance(data, dict):
+        return ""
+    parts = [f"generator {data['generator']}"] if data.get("generator") else []
+    if data.get("seed") is not None:
+        parts.append(f"seed {data['seed']}")
+    return ", ".join(parts)
+
+
+def report_study(
+    study: Study,
+    *,
+    experiment_dir: str | Path | None = None,
+    out_dir: str | Path | None = None,
+    paper_tables_dir: str | Path | None = None,
+) -> ReportSummary:
+    """Report on a study from its database (``evakit report``).
+
+    Reads ``<experiment_dir>/study.sqlite`` (default ``experiments/<study.name>/``) through
+    :mod:`evakit.store.database` and reports with the config's labels, order and ``analysis``
+    settings into ``out_dir`` (default ``reports/<study.name>/``).
+    """
+    from evakit.paths import report_dir
+    from evakit.store.database import database_path, read_identification, read_responses
+
+    db = database_path(study, experiment_dir)
+    if not db.is_file():
+        raise AnalysisError(
+            f"{db}: no study database; expected one made by 'evakit ingest responses' "
+            f"(or give the experiment folder with -e)",
+            bad_input=True,
+        )
+    responses = read_responses(db)
+    if responses is None or len(responses) == 0:
+        raise AnalysisError(
+            f"{db}: table 'responses' is empty; ingest questionnaire answers first "
+            "('evakit ingest responses')",
+            bad_input=True,
+        )
+    responses = responses.loc[:, ["participant", "scenario", "condition", "item", "response"]]
+    for col in ("participant", "scenario", "condition", "item"):
+        responses[col] = responses[col].astype(str)
+    responses["response"] = responses["response"].astype(float)
+    ident = read_identification(db)
+    if ident is not None and len(ident):
+        ident = ident.loc[:, ["participant", "agent", "emotion", "response"]].astype(str)
+        ident = ident[~ident["response"].isin(["", "nan", "None"])].reset_index(drop=True)
+    else:
+        ident = None
+    spec = spec_from_study(study)
+    sources = [
+        InputSource(f"{db} (questionnaire answers as read)", frame_sha256(responses)),
+    ]
+    if ident is not None:
+        sources.append(InputSource(f"{db} (identification answers as read)", frame_sha256(ident)))
+    sources += database_sources(db)
+    out = report_dir(study.name, out_dir)
+    return build_report(
+        responses, ident, spec=spec, out_dir=out, sources=sources,
+        paper_tables_dir=paper_tables_dir, source_name=str(db),
+    )

@@ -1,0 +1,98 @@
+"""``evakit analyze`` and ``evakit report``: thin commands over :mod:`evakit.report.build`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+
+def _print_summary(summary) -> None:
+    if summary.simulated:
+        click.echo("SIMULATED DATA: this report is on simulated answers.")
+    click.echo(
+        f"{summary.participants} participants; Friedman significant in "
+        f"{summary.friedman_significant}/{summary.friedman_tests} cells; post hoc pairs "
+        f"significant: {summary.wilcoxon_significant}/{summary.wilcoxon_tests}"
+    )
+    if summary.identification_accuracy is not None:
+        click.echo(f"identification accuracy: {100 * summary.identification_accuracy:.2f} %")
+    if summary.paper_compared:
+        click.echo("the paper's published values are shown beside this study's")
+    elif summary.paper_note:
+        click.echo(f"note: {summary.paper_note}")
+    click.echo(
+        f"wrote {len(summary.files)} files to {summary.out_dir} "
+        f"(open {Path(summary.out_dir) / 'report.html'}) in {summary.seconds:.1f} s"
+    )
+
+
+@click.command("analyze")
+@click.argument("responses", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--identification", "identification", type=click.Path(dir_okay=False,
+              path_type=Path), default=None,
+              help="Identification answers: participant, agent, emotion, response.")
+@click.option("-o", "--output-dir", "output_dir", type=click.Path(file_okay=False,
+              path_type=Path), default=None,
+              help="Report folder [default: reports/<RESPONSES stem>/].")
+@click.option("--alpha", type=click.FloatRange(0, 1, min_open=True, max_open=True),
+              default=0.05, show_default=True, help="Significance level.")
+@click.option("--correction", type=click.Choice(["bonferroni", "holm", "none"]),
+              default="bonferroni", show_default=True,
+              help="Correction over the condition pairs of a cell.")
+@click.option("--p-method", "p_method", type=click.Choice(["r", "scipy", "spss"]), default="r",
+              show_default=True, help="How p-values are computed (r: as R 4.2).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Bootstrap seed.")
+def analyze_command(responses, identification, output_dir, alpha, correction, p_method, seed):
+    """Analyse long-format answers without a study config.
+
+    RESPONSES is a CSV with columns participant, scenario, condition, item, response (one row
+    per answer; an empty response is a missing answer). Scenarios, conditions and items are
+    taken from the data in order of first appearance. Writes the CSV tables, figures (PNG and
+    SVG), report.md and a self-contained report.html.
+
+    \b
+    Example:
+      evakit analyze responses.csv --identification identification.csv -o reports/mine
+      evakit analyze responses.csv --correction holm --p-method spss
+    """
+    from evakit.report.build import analyze_files
+
+    summary = analyze_files(
+        responses, identification, out_dir=output_dir, alpha=alpha, correction=correction,
+        p_method=p_method, seed=seed,
+    )
+    _print_summary(summary)
+
+
+@click.command("report")
+@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-e", "--experiment-dir", "experiment_dir", type=click.Path(file_okay=False,
+              path_type=Path), default=None,
+              help="Experiment folder holding study.sqlite [default: experiments/<name>/].")
+@click.option("-o", "--output-dir", "output_dir", type=click.Path(file_okay=False,
+              path_type=Path), default=None, help="Report folder [default: reports/<name>/].")
+@click.option("--paper-tables", "paper_tables", type=click.Path(file_okay=False, path_type=Path),
+              default=None,
+              help="Folder of the paper's tables, for a config with analysis.replicates "
+              "[default: ../shared/data/paper_tables].")
+def report_command(config, experiment_dir, output_dir, paper_tables):
+    """Report a study from its database, with the config's labels and settings.
+
+    Reads the answers ingested into <experiment dir>/study.sqlite and writes the CSV tables,
+    figures (PNG and SVG), report.md and a self-contained report.html. For a config whose
+    analysis.replicates is eva2019 the paper's published values are shown beside.
+
+    \b
+    Example:
+      evakit report configs/eva2019.yaml
+      evakit report configs/eva2019.yaml -e experiments/pilot -o reports/pilot
+    """
+    from evakit.config import load_study
+    from evakit.report.build import report_study
+
+    study = load_study(config)
+    summary = report_study(
+        study, experiment_dir=experiment_dir, out_dir=output_dir, paper_tables_dir=paper_tables
+    )
+    _print_summary(summary)

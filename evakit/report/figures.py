@@ -1,0 +1,256 @@
+"""Report figures (matplotlib, no pyplot state, Agg/SVG output): the paper's Fig. 8 and Table 4.
+
+* :func:`responses_figure`: one panel per scenario, items on the x axis, one bar per condition
+  (the mean answer, drawn up from the bottom of the answer scale) with its 95 % confidence
+  interval, and a bracket with ``*`` over every significant post hoc pair.
+* :func:`confusion_figure`: the identification confusion matrix as a heatmap of row percentages,
+  each cell labelled with its percentage and count.
+
+Each figure is drawn once and saved as PNG (150 dpi) and SVG (text kept as text).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.report.spec import ReportSpec
+
+CONDITION_COLOURS = ("#9e9e9e", "#e69f00", "#0072b2", "#009e73", "#cc79a7", "#d55e00", "#56b4e9")
+"""Condition colours: grey for the first (the baseline), then Okabe-Ito colour-blind-safe hues."""
+
+
+@dataclass(frozen=True)
+class FigureFiles:
+    """The files of one figure."""
+
+    key: str
+    title: str
+    caption: str
+    png: Path
+    svg: Path
+
+
+def _rc() -> dict:
+    return {
+        "svg.fonttype": "none",
+        "font.size": 9,
+        "axes.titlesize": 10,
+        "axes.labelsize": 9,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "legend.frameon": False,
+    }
+
+
+def _save(fig, out_dir: Path, stem: str) -> tuple[Path, Path]:
+    png, svg = out_dir / f"{stem}.png", out_dir / f"{stem}.svg"
+    fig.savefig(png, dpi=150, metadata={"Software": None})
+    # The layout is settled by the first save: freeze it so the SVG costs one draw only.
+    fig.set_layout_engine("none")
+    fig.savefig(svg, metadata={"Date": None})
+    return png, svg
+
+
+def responses_figure(
+    descriptives: pd.DataFrame,
+    wilcoxon: pd.DataFrame | None,
+    spec: ReportSpec,
+    out_dir: str | Path,
+    *,
+    stem: str = "responses",
+) -> FigureFiles:
+    """Means with 95 % CIs per item and condition, one panel per scenario (the paper's Fig. 8).
+
+    Parameters
+    ----------
+    descriptives : DataFrame
+        ``descriptives.csv`` layout (``scenario, item, condition, n, mean, ..., ci_low,
+        ci_high``).
+    wilcoxon : DataFrame or None
+        ``wilcoxon.csv`` layout; its ``significant`` pairs get a bracket and ``*``.
+    spec : ReportSpec
+        Order, names and answer scale.
+    out_dir : str or Path
+        Folder for ``<stem>.png`` and ``<stem>.svg``.
+    """
+    import matplotlib as mpl
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    out_dir = Path(out_dir)
+    scen, items, conds = spec.scenarios, spec.items, spec.conditions
+    d = {
+        (str(r["scenario"]), str(r["item"]), str(r["condition"])): r
+        for r in descriptives.to_dict("records")
+    }
+    sig: dict[tuple[str, str], list[tuple[int, int]]] = {}
+    if wilcoxon is not None and len(wilcoxon):
+        for r in wilcoxon.to_dict("records"):
+            if not bool(r["significant"]):
+                continue
+            a, b = str(r["a"]), str(r["b"])
+            if a in conds and b in conds:
+                ia, ib = sorted((conds.index(a), conds.index(b)))
+                sig.setdefault((str(r["scenario"]), str(r["item"])), []).append((ia, ib))
+
+    lows = [r["ci_low"] for r in d.values()] + [r["mean"] for r in d.values()]
+    highs = [r["ci_high"] for r in d.values()] + [r["mean"] for r in d.values()]
+    lows = [v for v in lows if v is not None and math.isfinite(v)]
+    highs = [v for v in highs if v is not None and math.isfinite(v)]
+    if spec.scale is not None:
+        y0, y1 = spec.scale
+    else:
+        y0 = math.floor(min(lows)) if lows else 0.0
+        y1 = math.ceil(max(highs)) if highs else 1.0
+    span = max(y1 - y0, 1e-9)
+    step = 0.09 * span
+    # Brackets start just above the highest whisker of their item's bars and stack upwards.
+    base: dict[tuple[str, str], float] = {}
+    top = y1
+    for (s, it), pairs in sig.items():
+        tops = [
+            max(v for v in (r["ci_high"], r["mean"]) if v is not None and math.isfinite(v))
+            for c in conds
+            if (r := d.get((s, it, c))) is not None
+            and any(v is not None and math.isfinite(v) for v in (r["ci_high"], r["mean"]))
+        ]
+        base[(s, it)] = (max(tops) if tops else y0) + 0.45 * step
+        top = max(top, base[(s, it)] + step * (len(pairs) - 1) + 0.6 * step)
+
+    n = len(scen)
+    ncols = 2 if n in (2, 4) else min(n, 3)
+    nrows = math.ceil(n / ncols)
+    k = len(conds)
+    width = 0.8 / k
+    x = np.arange(len(items), dtype=float)
+    colours = [CONDITION_COLOURS[i % len(CONDITION_COLOURS)] for i in range(k)]
+
+    with mpl.rc_context(_rc()):
+        fig = Figure(figsize=(3.4 * ncols + 0.4, 2.7 * nrows + 0.6), layout="constrained")
+        axes = fig.subplots(nrows, ncols, squeeze=False, sharey=True)
+        for idx, s in enumerate(scen):
+            ax = axes[idx // ncols][idx % ncols]
+            for ci, c in enumerate(conds):
+                means, lo, hi = [], [], []
+                for it in items:
+                    r = d.get((s, it, c))
+                    m = r["mean"] if r is not None else float("nan")
+                    means.append(m)
+                    lo.append(r["ci_low"] if r is not None else float("nan"))
+                    hi.append(r["ci_high"] if r is not None else float("nan"))
+                means, lo, hi = (np.asarray(v, dtype=float) for v in (means, lo, hi))
+                pos = x + (ci - (k - 1) / 2) * width
+                ax.bar(pos, means - y0, width * 0.92, bottom=y0, color=colours[ci],
+                       label=spec.name(c), zorder=2)
+                err = np.vstack([np.clip(means - lo, 0, None), np.clip(hi - means, 0, None)])
+                ok = np.isfinite(means) & np.isfinite(lo) & np.isfinite(hi)
+                if ok.any():
+                    ax.errorbar(pos[ok], means[ok], yerr=err[:, ok], fmt="none", ecolor="#222222",
+                                elinewidth=0.9, capsize=2, zorder=3)
+            for ii, it in enumerate(items):
+                pairs = sorted(sig.get((s, it), []), key=lambda p: (p[1] - p[0], p[0]))
+                for level, (ia, ib) in enumerate(pairs):
+                    xa = x[ii] + (ia - (k - 1) / 2) * width
+                    xb = x[ii] + (ib - (k - 1) / 2) * width
+                    yb = base[(s, it)] + step * level
+                    ax.plot([xa, xa, xb, xb], [yb - step * 0.2, yb, yb, yb - step * 0.2],
+                            color="#222222", lw=0.8, zorder=4)
+                    ax.text((xa + xb) / 2, yb - step * 0.08, "*", ha="center", va="bottom",
+                            fontsize=9, zorder=4)
+            ax.set_title(spec.name(s), fontweight="bold")
+            ax.set_xticks(x, [spec.name(i) for i in items])
+            ax.set_ylim(y0, top)
+            if spec.scale is not None and span <= 10:
+                ax.set_yticks(np.arange(y0, y1 + 0.5, 1.0))
+            ax.grid(axis="y", color="#e5e5e5", lw=0.6, zorder=0)
+            ax.set_axisbelow(True)
+            if idx % ncols == 0:
+                ax.set_ylabel("Mean answer")
+        for idx in range(n, nrows * ncols):
+            axes[idx // ncols][idx % ncols].set_visible(False)
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside upper center", ncols=k)
+        png, svg = _save(fig, out_dir, stem)
+    scale_text = f" on the {y0:g}..{y1:g} scale" if spec.scale is not None else ""
+    return FigureFiles(
+        key=stem,
+        title="Figure 1. Mean answers per scenario, item and condition",
+        caption=(
+            f"Bars: mean answer{scale_text}; whiskers: 95 % bootstrap confidence interval of the "
+            "mean; brackets with * : condition pairs that differ significantly in the post hoc "
+            "Wilcoxon test (after correction, where the Friedman test is significant)."
+        ),
+        png=png,
+        svg=svg,
+    )
+
+
+def confusion_figure(
+    counts: pd.DataFrame, spec: ReportSpec, out_dir: str | Path, *, stem: str = "confusion"
+) -> FigureFiles:
+    """Heatmap of the identification confusion matrix (row percentages, counts in cells)."""
+    import matplotlib as mpl
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from evakit.report.tables import percent_text
+
+    out_dir = Path(out_dir)
+    labels = list(spec.emotions) or [str(c) for c in counts.index]
+    c = np.array(
+        [
+            [
+                int(counts.loc[a, b]) if (a in counts.index and b in counts.columns) else 0
+                for b in labels
+            ]
+            for a in labels
+        ]
+    )
+    totals = c.sum(axis=1)
+    pct = np.divide(100.0 * c, totals[:, None], out=np.zeros(c.shape, float),
+                    where=totals[:, None] > 0)
+    n = len(labels)
+    with mpl.rc_context(_rc()):
+        names = [spec.name(x) for x in labels]
+        # Fixed margins in inches (no layout engine: one draw per file, nothing clipped).
+        cell = 0.95
+        left = 0.55 + 0.075 * max(len(t) for t in names)
+        bottom, top, right = 0.62, 0.15, 1.05
+        side = cell * n
+        width, height = left + side + right, bottom + side + top
+        fig = Figure(figsize=(width, height))
+        ax = fig.add_axes((left / width, bottom / height, side / width, side / height))
+        cax = fig.add_axes(((left + side + 0.25) / width, (bottom + 0.1 * side) / height,
+                            0.16 / width, 0.8 * side / height))
+        im = ax.imshow(pct, cmap="Blues", vmin=0, vmax=100)
+        for i in range(n):
+            for j in range(n):
+                text = f"{percent_text(c[i, j], totals[i])} %\n({c[i, j]})"
+                ax.text(j, i, text, ha="center", va="center", fontsize=8,
+                        color="white" if pct[i, j] > 55 else "#111111")
+        ax.set_xticks(range(n), names)
+        ax.set_yticks(range(n), names)
+        ax.set_xlabel("Participant response")
+        ax.set_ylabel("Desired emotion")
+        ax.tick_params(length=0)
+        for side in ("top", "right", "left", "bottom"):
+            ax.spines[side].set_visible(False)
+        cb = fig.colorbar(im, cax=cax)
+        cb.set_label("% of the row")
+        png, svg = _save(fig, out_dir, stem)
+    return FigureFiles(
+        key=stem,
+        title="Figure 2. Emotion identification: confusion matrix",
+        caption=(
+            "Row percentages (count in parentheses): rows are the desired emotion shown, columns "
+            "the participants' responses."
+        ),
+        png=png,
+        svg=svg,
+    )

@@ -1,0 +1,295 @@
+"""The EVA paper's published tables beside this study's values, cell by cell.
+
+Reads the transcriptions in ``../shared/data/paper_tables/`` (``table3_friedman.csv``,
+``table4_confusion_percent.csv``, ``table5_wilcoxon.csv``), keeps the paper's numbers as the
+text it printed, and builds comparison tables whose cells read ``ours (paper)``. A cell is
+marked ``diff`` where the two disagree: the significance decision for Tables 3 and 5 (the paper's
+thresholds: p < 0.05 and p < 0.05/3), the printed two-decimal percentage for Table 4.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from evakit.errors import AnalysisError
+from evakit.report.tables import (
+    DASH,
+    NA,
+    PaperTable,
+    format_number,
+    format_p,
+    ordered_pairs,
+    pair_label,
+    percent_text,
+)
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.report.spec import ReportSpec
+
+PAPER_ID = "eva2019"
+"""The value of ``analysis.replicates`` that asks for the paper's tables."""
+PAPER_CITATION = (
+    "Randhavane et al., EVA: Generating Emotional Behavior of Virtual Agents using Expressive "
+    "Features of Gait and Gaze, SAP 2019"
+)
+PAPER_ALPHA = 0.05
+PAPER_POSTHOC_ALPHA = 0.05 / 3
+"""The paper's Bonferroni threshold for the three pairs of a cell (printed as 0.017)."""
+
+_FILES = {
+    "table3": ("table3_friedman.csv", ("scenario", "item", "chi2", "p")),
+    "table4": ("table4_confusion_percent.csv", ("desired",)),
+    "table5": ("table5_wilcoxon.csv", ("scenario", "item", "a", "b", "p")),
+}
+
+
+@dataclass(frozen=True)
+class PaperTables:
+    """The paper's Tables 3, 4 and 5 as printed (all cells kept as text)."""
+
+    directory: Path
+    table3: pd.DataFrame
+    table4: pd.DataFrame
+    table5: pd.DataFrame
+
+
+@dataclass(frozen=True)
+class PaperComparison:
+    """Comparison tables (``ours (paper)`` cells) and the long comparison frame."""
+
+    tables: tuple[PaperTable, ...]
+    long: pd.DataFrame
+    """``table, scenario, item, a, b, row, column, quantity, ours, paper, ours_text,
+    paper_text, agree`` (one row per compared cell)."""
+
+
+def default_paper_tables_dir() -> Path:
+    """Where the paper's tables are looked for.
+
+    ``$EVAKIT_PAPER_TABLES`` if set, else ``<repository>/../shared/data/paper_tables``.
+    """
+    env = os.environ.get("EVAKIT_PAPER_TABLES")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "paper_tables"
+
+
+def load_paper_tables(directory: str | Path | None = None) -> PaperTables | None:
+    """Read the paper's tables, or None when the folder is absent.
+
+    Raises
+    ------
+    AnalysisError
+        The folder exists but a table file is missing or lacks its columns.
+    """
+    import pandas as pd
+
+    directory = Path(directory) if directory is not None else default_paper_tables_dir()
+    if not directory.is_dir():
+        return None
+    frames = {}
+    for key, (name, columns) in _FILES.items():
+        path = directory / name
+        if not path.is_file():
+            raise AnalysisError(
+                f"{path}: missing; the paper-tables folder {directory} must hold {name}"
+            )
+        df = pd.read_csv(path, dtype=str, keep_default_na=False)
+        missing = [c for c in columns if c not in df.columns]
+        if missing:
+            raise AnalysisError(
+                f"{path}: line 1: missing column(s) {', '.join(missing)}; expected "
+                f"{', '.join(columns)}"
+            )
+        frames[key] = df.apply(lambda col: col.str.strip())
+    return PaperTables(directory=directory, **frames)
+
+
+def _float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return float("nan")
+
+
+def compare(
+    spec: ReportSpec,
+    paper: PaperTables,
+    *,
+    friedman: pd.DataFrame,
+    wilcoxon: pd.DataFrame,
+    counts: pd.DataFrame | None = None,
+) -> PaperComparison:
+    """Build the cell-by-cell comparison with the paper.
+
+    Parameters
+    ----------
+    spec : ReportSpec
+        Order and names (ids must match the paper's: ``crossing``, ``Q1``, ``eva-g``, ...).
+    paper : PaperTables
+        From :func:`load_paper_tables`.
+    friedman, wilcoxon : DataFrame
+        This study's ``friedman.csv`` and ``wilcoxon.csv`` tables.
+    counts : DataFrame, optional
+        This study's identification counts (desired x response).
+    """
+    import pandas as pd
+
+    long_rows: list[dict] = []
+    tables = [
+        _compare_friedman(spec, paper.table3, friedman, long_rows),
+        _compare_wilcoxon(spec, paper.table5, wilcoxon, long_rows),
+    ]
+    if counts is not None:
+        tables.append(_compare_confusion(spec, paper.table4, counts, long_rows))
+    return PaperComparison(tables=tuple(tables), long=pd.DataFrame(long_rows))
+
+
+def _compare_friedman(spec, paper3, friedman, long_rows) -> PaperTable:
+    ours = {(str(r["scenario"]), str(r["item"])): r for r in friedman.to_dict("records")}
+    theirs = {(r["scenario"], r["item"]): r for r in paper3.to_dict("records")}
+    rows, marks = [], []
+    for item in spec.items:
+        cells, mk = [], []
+        for s in spec.scenarios:
+            o, t = ours.get((s, item)), theirs.get((s, item))
+            o_chi = format_number(o["chi2"]) if o is not None else DASH
+            o_p = format_p(o["p"]) if o is not None else DASH
+            t_chi = t["chi2"] if t is not None else DASH
+            t_p = t["p"] if t is not None else DASH
+            agree = None
+            if o is not None and t is not None:
+                agree = bool(o["significant"]) == (_float(t["p"]) < PAPER_ALPHA)
+                for q, ov, tv, ot, tt in (
+                    ("chi2", o["chi2"], _float(t["chi2"]), o_chi, t_chi),
+                    ("p", o["p"], _float(t["p"]), o_p, t_p),
+                ):
+                    long_rows.append(_long("table3", s, item, "", "", q, ov, tv, ot, tt, agree))
+            cells += [f"{o_chi} ({t_chi})", f"{o_p} ({t_p})"]
+            mk += ["", "diff" if agree is False else ""]
+        rows.append(tuple(cells))
+        marks.append(tuple(mk))
+    return PaperTable(
+        key="table3-paper",
+        title="Table 3 beside the paper: Friedman χ² and p, this study (paper)",
+        caption=(
+            "Each cell: this study's value, the paper's in parentheses (the paper printed p to 2 "
+            "decimals). †: the significance decision at p < 0.05 differs."
+        ),
+        row_header="Item",
+        groups=tuple((spec.name(s), 2) for s in spec.scenarios),
+        columns=("χ²", "p") * len(spec.scenarios),
+        rows=tuple(spec.name(i) for i in spec.items),
+        cells=tuple(rows),
+        marks=tuple(marks),
+    )
+
+
+def _compare_wilcoxon(spec, paper5, wilcoxon, long_rows) -> PaperTable:
+    ours = {}
+    for r in wilcoxon.to_dict("records"):
+        key = (str(r["scenario"]), str(r["item"]))
+        ours[(*key, str(r["a"]), str(r["b"]))] = r
+        ours.setdefault((*key, str(r["b"]), str(r["a"])), r)
+    theirs = {}
+    for r in paper5.to_dict("records"):
+        theirs[(r["scenario"], r["item"], r["a"], r["b"])] = r
+        theirs.setdefault((r["scenario"], r["item"], r["b"], r["a"]), r)
+    pairs = ordered_pairs(spec, wilcoxon)
+    rows, marks = [], []
+    for item in spec.items:
+        cells, mk = [], []
+        for s in spec.scenarios:
+            for a, b in pairs:
+                o, t = ours.get((s, item, a, b)), theirs.get((s, item, a, b))
+                if o is None:
+                    o_text, o_sig = DASH, None
+                elif spec.posthoc_requires_omnibus and not bool(o["omnibus_significant"]):
+                    o_text, o_sig = NA, False
+                else:
+                    o_text, o_sig = format_p(o["p"]), bool(o["significant"])
+                t_text = t["p"] if t is not None else DASH
+                t_sig = None
+                if t is not None:
+                    t_sig = t_text != NA and _float(t_text) < PAPER_POSTHOC_ALPHA
+                agree = None if (o_sig is None or t_sig is None) else (o_sig == t_sig)
+                if o is not None and t is not None:
+                    long_rows.append(
+                        _long("table5", s, item, a, b, "p", o["p"], _float(t_text), o_text,
+                              t_text, agree)
+                    )
+                cells.append(f"{o_text} ({t_text})")
+                mk.append("diff" if agree is False else "")
+        rows.append(tuple(cells))
+        marks.append(tuple(mk))
+    return PaperTable(
+        key="table5-paper",
+        title="Table 5 beside the paper: Wilcoxon p, this study (paper)",
+        caption=(
+            "Each cell: this study's uncorrected p, the paper's in parentheses; NA where the "
+            "Friedman test is not significant. †: the decision at the paper's threshold "
+            "(p < 0.017) or this study's correction differs."
+        ),
+        row_header="Item",
+        groups=tuple((spec.name(s), len(pairs)) for s in spec.scenarios),
+        columns=tuple(pair_label(spec, a, b) for a, b in pairs) * len(spec.scenarios),
+        rows=tuple(spec.name(i) for i in spec.items),
+        cells=tuple(rows),
+        marks=tuple(marks),
+    )
+
+
+def _compare_confusion(spec, paper4, counts, long_rows) -> PaperTable:
+    theirs = {r["desired"]: r for r in paper4.to_dict("records")}
+    labels = list(spec.emotions) or [str(c) for c in counts.index]
+    rows, marks = [], []
+    for d in labels:
+        total = int(counts.loc[d].sum()) if d in counts.index else 0
+        cells, mk = [], []
+        for r in labels:
+            count = int(counts.loc[d, r]) if (d in counts.index and r in counts.columns) else 0
+            o_text = percent_text(count, total)
+            t = theirs.get(d)
+            t_text = t.get(r, DASH) if t is not None else DASH
+            agree = None if t_text == DASH else (o_text == t_text)
+            if agree is not None:
+                o_val = 100.0 * count / total if total else float("nan")
+                long_rows.append(
+                    _long("table4", "", "", "", "", "percent", o_val, _float(t_text), o_text,
+                          t_text, agree, row=d, column=r)
+                )
+            cells.append(f"{o_text} ({t_text})")
+            mk.append("diff" if agree is False else ("diag" if r == d else ""))
+        rows.append(tuple(cells))
+        marks.append(tuple(mk))
+    return PaperTable(
+        key="table4-paper",
+        title="Table 4 beside the paper: identification row percentages, this study (paper)",
+        caption=(
+            "Each cell: this study's percentage rounded half up from the exact counts, the "
+            "paper's printed value in parentheses. †: the printed values differ (the paper "
+            "printed 29/48 = 60.4166... % as 60.41, not rounded, while it printed 2/48 = "
+            "4.1666... % as 4.17, rounded; its row then sums to exactly 100.00)."
+        ),
+        row_header="Desired \\ Response",
+        groups=(),
+        columns=tuple(spec.name(x) for x in labels),
+        rows=tuple(spec.name(x) for x in labels),
+        cells=tuple(rows),
+        marks=tuple(marks),
+    )
+
+
+def _long(table, s, item, a, b, quantity, ours, paper, ours_text, paper_text, agree, *,
+          row="", column="") -> dict:
+    return {
+        "table": table, "scenario": s, "item": item, "a": a, "b": b, "row": row,
+        "column": column, "quantity": quantity, "ours": float(ours), "paper": float(paper),
+        "ours_text": ours_text, "paper_text": paper_text,
+        "agree": agree if agree is not None else "",
+    }

@@ -1,0 +1,182 @@
+"""What a report shows: labels, their order, display names and the statistical settings.
+
+A :class:`ReportSpec` comes either from a study config (:func:`spec_from_study`: the config's
+order, display names and ``analysis`` settings) or from the data alone (:func:`spec_from_data`:
+ids in order of first appearance, ids as display names, evakit's default settings).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
+
+from evakit.errors import AnalysisError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+
+CORRECTIONS = ("bonferroni", "holm", "none")
+P_METHODS = ("r", "scipy", "spss")
+
+
+@dataclass(frozen=True)
+class ReportSpec:
+    """Labels, order and settings of one report.
+
+    Attributes
+    ----------
+    title : str
+        Heading of the report.
+    scenarios, conditions, items, emotions : tuple of str
+        Ids in display order (``emotions`` orders the confusion matrix; empty classes kept).
+    names : dict of str to str
+        Display name of any id (scenario, condition, item, emotion); missing ids show as is.
+    item_text : dict of str to str
+        Question text of each item (shown under the tables when known).
+    scale : tuple of (float, float) or None
+        Answer scale (min, max) for the figures' y axes; None: from the data.
+    alpha, correction, p_method, posthoc_requires_omnibus, bootstrap_resamples, seed
+        Statistical settings passed to :func:`evakit.stats.analysis.analyze_responses`.
+    replicates : str or None
+        ``"eva2019"``: put the paper's published values beside this study's.
+    study_name : str
+        Study (or input) name, used for the default output folder.
+    """
+
+    title: str
+    scenarios: tuple[str, ...]
+    conditions: tuple[str, ...]
+    items: tuple[str, ...]
+    emotions: tuple[str, ...] = ()
+    names: dict[str, str] = field(default_factory=dict)
+    item_text: dict[str, str] = field(default_factory=dict)
+    scale: tuple[float, float] | None = None
+    alpha: float = 0.05
+    correction: str = "bonferroni"
+    p_method: str = "r"
+    posthoc_requires_omnibus: bool = True
+    bootstrap_resamples: int = 2000
+    seed: int = 0
+    replicates: str | None = None
+    study_name: str = "study"
+
+    def __post_init__(self) -> None:
+        if not 0 < self.alpha < 1:
+            raise AnalysisError(
+                f"The 'alpha' parameter of the report must be in (0, 1). Got {self.alpha!r} "
+                "instead.",
+                bad_input=True,
+            )
+        if self.correction not in CORRECTIONS:
+            raise AnalysisError(
+                f"The 'correction' parameter of the report must be one of "
+                f"{', '.join(CORRECTIONS)}. Got {self.correction!r} instead.",
+                bad_input=True,
+            )
+        if self.p_method not in P_METHODS:
+            raise AnalysisError(
+                f"The 'p_method' parameter of the report must be one of {', '.join(P_METHODS)}. "
+                f"Got {self.p_method!r} instead.",
+                bad_input=True,
+            )
+
+    def name(self, label: str) -> str:
+        """Display name of an id."""
+        return self.names.get(label, label)
+
+    def with_settings(self, **changes) -> ReportSpec:
+        """A copy with some settings changed (None values are ignored)."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+
+def spec_from_study(study: Study) -> ReportSpec:
+    """The report spec of a study config: its order, names and ``analysis`` settings."""
+    names: dict[str, str] = {}
+    for s in study.scenarios:
+        names[s.id] = s.display
+    for c in study.conditions:
+        names[c.id] = c.display
+    for e in study.emotions:
+        names[e] = e.capitalize()
+    for q in study.questionnaire:
+        names[q.id] = q.id
+    scales = {(study.item_scale(q).min, study.item_scale(q).max) for q in study.item_ids}
+    scale = next(iter(scales)) if len(scales) == 1 else None
+    a = study.analysis
+    return ReportSpec(
+        title=study.title or study.name,
+        scenarios=study.scenario_ids,
+        conditions=study.condition_ids,
+        items=study.item_ids,
+        emotions=tuple(study.emotions),
+        names=names,
+        item_text={q.id: (f"{q.name}: " if q.name else "") + q.text for q in study.questionnaire},
+        scale=(float(scale[0]), float(scale[1])) if scale else None,
+        alpha=a.alpha,
+        correction=a.correction,
+        p_method=a.p_method,
+        posthoc_requires_omnibus=a.posthoc_requires_omnibus,
+        bootstrap_resamples=a.bootstrap_resamples,
+        seed=study.seed,
+        replicates=a.replicates,
+        study_name=study.name,
+    )
+
+
+def spec_from_data(
+    responses: pd.DataFrame,
+    identification: pd.DataFrame | None = None,
+    *,
+    name: str = "study",
+) -> ReportSpec:
+    """A report spec from the data alone: ids in order of first appearance.
+
+    Emotions are the desired emotions in order of first appearance followed by any answer that
+    is not among them (so the confusion matrix is square over every label seen).
+    """
+    from evakit.report.longformat import first_appearance
+
+    emotions: tuple[str, ...] = ()
+    if identification is not None:
+        desired = first_appearance(identification["emotion"])
+        extra = tuple(r for r in first_appearance(identification["response"]) if r not in desired)
+        emotions = desired + extra
+    return ReportSpec(
+        title=f"Analysis of {name}",
+        scenarios=first_appearance(responses["scenario"]),
+        conditions=first_appearance(responses["condition"]),
+        items=first_appearance(responses["item"]),
+        emotions=emotions,
+        names={e: e.capitalize() for e in emotions},
+        study_name=name,
+    )
+
+
+def check_against_spec(
+    responses: pd.DataFrame, identification: pd.DataFrame | None, spec: ReportSpec, source: str
+) -> None:
+    """Every id in the data is one the spec knows.
+
+    Raises
+    ------
+    AnalysisError
+        (bad input) naming the column, the unknown value and the expected ids.
+    """
+    checks = [
+        (responses, "scenario", spec.scenarios),
+        (responses, "condition", spec.conditions),
+        (responses, "item", spec.items),
+    ]
+    if identification is not None:
+        checks += [(identification, "emotion", spec.emotions),
+                   (identification, "response", spec.emotions)]
+    for df, col, allowed in checks:
+        unknown = [v for v in dict.fromkeys(df[col].astype(str)) if v not in allowed]
+        if unknown:
+            raise AnalysisError(
+                f"{source}: column '{col}': unknown value(s) {', '.join(map(repr, unknown))}; "
+                f"expected one of {', '.join(allowed)}",
+                bad_input=True,
+            )
