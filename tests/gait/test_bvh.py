@@ -436,7 +436,7 @@ def test_user_mapping_file(mocap_dir, tmp_path):
     gait = read_bvh(mocap_dir / WALKS["sad"], skeleton=mapping)
     assert gait.meta["skeleton"] == "my-bandai"
     np.testing.assert_array_equal(gait.positions, read_bvh(mocap_dir / WALKS["sad"]).positions)
-    # a different joint choice changes the mapped position: head -> the head's End Site
+    # the mapping decides which joint is used: head mapped onto the chest joint
     other = write(tmp_path, "end.yaml", BANDAI_MAPPING.replace("  head: Head", "  head: Chest"))
     moved = read_bvh(mocap_dir / WALKS["sad"], skeleton=other)
     np.testing.assert_array_equal(moved.positions[:, sk.HEAD], moved.positions[:, sk.SPINE])
