@@ -1,0 +1,1 @@
+"""Power analysis by simulation for a study design (``evakit power``)."""
