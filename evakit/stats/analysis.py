@@ -157,17 +157,12 @@ def analyze_responses(
         )
     pairs = list(itertools.combinations(co, 2))
     fr_rows, wx_rows, de_rows, me_rows, p_adj = [], [], [], [], []
-    grouped = {key: g for key, g in df.groupby(["scenario", "item"], sort=False)}
+    cube = _cube(df, sc, it, co)  # [participants, scenarios, items, conditions], NaN = missing
     row_i = 0
-    for s in sc:
-        for q in it:
-            g = grouped.get((s, q))
-            if g is None:
-                wide = pd.DataFrame(columns=list(co), dtype=float)
-            else:
-                wide = g.pivot(index="participant", columns="condition", values="response")
-                wide = wide.reindex(columns=list(co))
-            complete = wide.dropna(how="any").to_numpy(dtype=float)
+    for si, s in enumerate(sc):
+        for qi, q in enumerate(it):
+            wide = cube[:, si, qi, :]
+            complete = wide[~np.isnan(wide).any(axis=1)]
             fr = friedman(complete) if complete.shape[0] else None
             if fr is None:
                 fr_vals = dict(n=0, chi2=np.nan, df=len(co) - 1, p=np.nan, kendall_w=np.nan)
@@ -181,9 +176,7 @@ def analyze_responses(
 
             cell = []
             for a, b in pairs:
-                res = wilcoxon_signed_rank(
-                    wide[a].to_numpy(dtype=float), wide[b].to_numpy(dtype=float), p_method
-                )
+                res = wilcoxon_signed_rank(wide[:, co.index(a)], wide[:, co.index(b)], p_method)
                 cell.append((a, b, res))
             ps = np.array([r.p for _, _, r in cell])
             m = len(pairs)
@@ -202,9 +195,9 @@ def analyze_responses(
                 p_adj.append(float(pa))
                 me_rows.append(dict(scenario=s, item=q, test="wilcoxon", a=a, b=b,
                                     method=res.method))
-            for c in co:
+            for ci, c in enumerate(co):
                 rng = np.random.default_rng([seed, row_i])
-                d = describe(wide[c].to_numpy(dtype=float), rng=rng,
+                d = describe(wide[:, ci], rng=rng,
                              resamples=bootstrap_resamples)
                 de_rows.append(dict(scenario=s, item=q, condition=c, n=d.n, mean=d.mean, sd=d.sd,
                                     median=d.median, q1=d.q1, q3=d.q3, ci_low=d.ci_low,
@@ -232,6 +225,21 @@ def analyze_responses(
         bootstrap_resamples=int(bootstrap_resamples),
         seed=int(seed),
     )
+
+
+def _cube(df, scenarios, items, conditions) -> np.ndarray:
+    """Answers as an array ``[participant, scenario, item, condition]`` (NaN where absent)."""
+    import pandas as pd
+
+    p_codes, participants = pd.factorize(df["participant"], sort=False)
+    idx = []
+    for col, order in (("scenario", scenarios), ("item", items), ("condition", conditions)):
+        idx.append(pd.Index(order).get_indexer(df[col]))
+    cube = np.full((len(participants), len(scenarios), len(items), len(conditions)), np.nan)
+    keep = np.all([i >= 0 for i in idx], axis=0)
+    cube[p_codes[keep], idx[0][keep], idx[1][keep], idx[2][keep]] = df["response"].to_numpy(
+        dtype=float)[keep]
+    return cube
 
 
 def _check_options(alpha, correction, p_method, resamples) -> None:
