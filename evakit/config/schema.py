@@ -421,6 +421,21 @@ class Prop(Model):
     color: tuple[float, float, float] | None = None
 
 
+class Surface(Model):
+    """A flat marking on the ground (road, sidewalk, crosswalk, path, lawn); agents ignore it."""
+
+    kind: str = "surface"
+    polygon: tuple[Point, ...]
+    color: tuple[float, float, float] | None = None
+
+    @field_validator("polygon")
+    @classmethod
+    def _polygon(cls, v):
+        if len(v) < 3:
+            raise ValueError(f"a polygon needs at least 3 points, got {len(v)}")
+        return v
+
+
 class Region(Model):
     """An axis-aligned rectangle on the ground where agents spawn or pick goals."""
 
@@ -448,6 +463,8 @@ class Layout(Model):
     ground_color: tuple[float, float, float] = (0.45, 0.45, 0.45)
     sky_color: tuple[float, float, float] = (0.62, 0.75, 0.90)
     participant: ParticipantView
+    surfaces: tuple[Surface, ...] = ()
+    """Flat ground markings drawn under everything else, in order."""
     obstacles: tuple[Obstacle, ...] = ()
     props: tuple[Prop, ...] = ()
     spawn: tuple[Region, ...]

@@ -1,0 +1,73 @@
+# Scifi: inside a residential pod of a space habitat (the paper's Section 5.2.2, 4 agents).
+# A 20 m square hall with walls; a round hub in the middle, sleeping pods along the east and
+# west walls, consoles by the north wall. The participant stands near the south wall looking
+# into the hall; residents walk between open spots of the floor (goals).
+# Units: metres; points are (x, z) on the ground, Y is up.
+id: scifi
+name: Scifi
+description: Residential pod interior with a central hub, sleeping pods and consoles.
+extent: {x: [-10, 10], z: [-10, 10]}
+ground_color: [0.22, 0.24, 0.29]          # metal deck
+sky_color: [0.05, 0.06, 0.12]             # space, seen over the walls
+duration_s: 30
+
+participant:
+  position: [0.0, -7.6]
+  eye_height: 1.65
+  look_at: [0.0, 2.0]
+
+surfaces:
+  - {kind: marking, color: [0.30, 0.60, 0.75], polygon: [[-0.6, -9.6], [0.6, -9.6], [0.6, -2.6], [-0.6, -2.6]]}
+  - {kind: marking, color: [0.28, 0.30, 0.36],
+     polygon: [[3.5, 1.0], [2.47, 3.47], [0.0, 4.5], [-2.47, 3.47], [-3.5, 1.0], [-2.47, -1.47],
+               [0.0, -2.5], [2.47, -1.47]]}
+
+obstacles:
+  # outer walls
+  - {kind: wall, height: 3.5, color: [0.55, 0.58, 0.64], polygon: [[-10, 9.6], [10, 9.6], [10, 10], [-10, 10]]}
+  - {kind: wall, height: 3.5, color: [0.55, 0.58, 0.64], polygon: [[-10, -10], [10, -10], [10, -9.6], [-10, -9.6]]}
+  - {kind: wall, height: 3.5, color: [0.55, 0.58, 0.64], polygon: [[-10, -9.6], [-9.6, -9.6], [-9.6, 9.6], [-10, 9.6]]}
+  - {kind: wall, height: 3.5, color: [0.55, 0.58, 0.64], polygon: [[9.6, -9.6], [10, -9.6], [10, 9.6], [9.6, 9.6]]}
+  # central hub
+  - {kind: pod, height: 3.0, color: [0.78, 0.82, 0.88],
+     polygon: [[1.6, 1.0], [1.13, 2.13], [0.0, 2.6], [-1.13, 2.13], [-1.6, 1.0], [-1.13, -0.13],
+               [0.0, -0.6], [1.13, -0.13]]}
+  # sleeping pods along the west and east walls
+  - {kind: pod, height: 2.2, polygon: [[-9.6, 4.0], [-7.2, 4.0], [-7.2, 7.0], [-9.6, 7.0]]}
+  - {kind: pod, height: 2.2, polygon: [[-9.6, -1.5], [-7.2, -1.5], [-7.2, 1.5], [-9.6, 1.5]]}
+  - {kind: pod, height: 2.2, polygon: [[-9.6, -7.0], [-7.2, -7.0], [-7.2, -4.0], [-9.6, -4.0]]}
+  - {kind: pod, height: 2.2, polygon: [[7.2, 4.0], [9.6, 4.0], [9.6, 7.0], [7.2, 7.0]]}
+  - {kind: pod, height: 2.2, polygon: [[7.2, -1.5], [9.6, -1.5], [9.6, 1.5], [7.2, 1.5]]}
+  - {kind: pod, height: 2.2, polygon: [[7.2, -7.0], [9.6, -7.0], [9.6, -4.0], [7.2, -4.0]]}
+  # consoles by the north wall and at the hub
+  - {kind: console, height: 1.1, color: [0.20, 0.24, 0.32], polygon: [[-5.0, 8.2], [-2.0, 8.2], [-2.0, 9.0], [-5.0, 9.0]]}
+  - {kind: console, height: 1.1, color: [0.20, 0.24, 0.32], polygon: [[2.0, 8.2], [5.0, 8.2], [5.0, 9.0], [2.0, 9.0]]}
+  - {kind: console, height: 1.0, color: [0.20, 0.24, 0.32], polygon: [[4.0, -3.2], [5.2, -3.2], [5.2, -2.0], [4.0, -2.0]]}
+
+props:
+  - {kind: light, position: [-6.0, 8.9], height: 3.4, radius: 0.12}
+  - {kind: light, position: [6.0, 8.9], height: 3.4, radius: 0.12}
+  - {kind: light, position: [-9.3, -9.3], height: 3.4, radius: 0.12}
+  - {kind: light, position: [9.3, -9.3], height: 3.4, radius: 0.12}
+  - {kind: light, position: [-9.3, 9.3], height: 3.4, radius: 0.12}
+  - {kind: light, position: [9.3, 9.3], height: 3.4, radius: 0.12}
+  - {kind: plant, position: [-3.0, -8.9], height: 1.0, radius: 0.35, color: [0.20, 0.55, 0.35]}
+  - {kind: plant, position: [3.0, -8.9], height: 1.0, radius: 0.35, color: [0.20, 0.55, 0.35]}
+
+spawn:
+  - {x: [-5.5, -2.5], z: [-5.0, 6.0]}
+  - {x: [2.5, 5.5], z: [-1.0, 6.0]}
+  - {x: [-2.0, 2.0], z: [4.0, 7.0]}
+
+goals:
+  - [-5.5, 6.5]
+  - [5.5, 6.5]
+  - [-5.0, 0.0]
+  - [5.5, 0.5]
+  - [-5.0, -5.5]
+  - [5.5, -5.5]
+  - [0.0, 6.5]
+  - [-2.5, -3.5]
+  - [2.5, -4.5]
+  - [-3.0, 3.0]
+  - [3.0, 3.5]

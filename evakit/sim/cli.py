@@ -1,0 +1,193 @@
+"""Commands ``evakit simulate trial`` and ``evakit bench sim`` (heavy imports inside)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import click
+
+
+@click.command("trial")
+@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--scenario", "scenario", help="Scenario id (e.g. crossing).")
+@click.option("--condition", "condition", help="Condition id (e.g. eva-g).")
+@click.option(
+    "--all", "all_trials", is_flag=True, help="Every scenario x condition into <exp>/trials/."
+)
+@click.option(
+    "--seed", type=int, default=None, help="Seed (default: from the study seed and scenario)."
+)
+@click.option(
+    "-e",
+    "--experiment-dir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Experiment directory (default experiments/<study name>/).",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Manifest to write (default <exp>/trials/<scenario>__<condition>.npz).",
+)
+@click.option(
+    "--library",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Gait library (default <exp>/gaits/).",
+)
+@click.option(
+    "--gea",
+    "gea",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Gait-emotion association (default <exp>/gea.csv).",
+)
+@click.option(
+    "--duration",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Seconds (default: the layout's duration_s).",
+)
+@click.option(
+    "--fps",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Recorded frames per second (default: render.fps of the study).",
+)
+@click.option(
+    "--participant",
+    default=None,
+    help="Participant id: per-participant stimuli (changes the default seed).",
+)
+def trial_command(
+    config: Path,
+    scenario: str | None,
+    condition: str | None,
+    all_trials: bool,
+    seed: int | None,
+    experiment_dir: Path | None,
+    output: Path | None,
+    library: Path | None,
+    gea: Path | None,
+    duration: float | None,
+    fps: float | None,
+    participant: str | None,
+) -> None:
+    """Simulate a trial: agents walking a scenario under a condition (RVO2, gaits, gaze).
+
+    Writes a trial manifest (.npz): per frame and agent the root position and heading, the
+    16 joint positions after gaze and the neck angles; per agent the emotion, gender and
+    gait id. The same seed gives the same bytes.
+
+    \b
+    Examples:
+      evakit simulate trial configs/eva2019.yaml --scenario crossing --condition eva-g
+      evakit simulate trial configs/eva2019.yaml --scenario garden --condition baseline \\
+          --seed 7 -o garden.npz
+      evakit simulate trial configs/eva2019.yaml --all
+    """
+    from evakit.config import load_study
+    from evakit.paths import experiment_dir as default_experiment_dir
+    from evakit.sim.trial import simulate_trial, trial_path
+
+    study = load_study(config)
+    exp = default_experiment_dir(study.name, experiment_dir)
+    library = exp / "gaits" if library is None else library
+    gea = exp / "gea.csv" if gea is None else gea
+    if all_trials:
+        if scenario or condition or output:
+            raise click.UsageError(
+                "--all writes every trial into <exp>/trials/; drop --scenario, --condition and -o"
+            )
+        if study.counterbalancing.per_participant_stimuli:
+            participants = [participant] if participant else study.participants.ids()
+        else:
+            participants = [participant]
+        jobs = [
+            (s, c, p) for p in participants for s in study.scenario_ids for c in study.condition_ids
+        ]
+    else:
+        missing = [n for n, v in (("--scenario", scenario), ("--condition", condition)) if not v]
+        if missing:
+            raise click.UsageError(f"missing {' and '.join(missing)} (or use --all)")
+        jobs = [(scenario, condition, participant)]
+    for s, c, p in jobs:
+        trial = simulate_trial(
+            study,
+            s,
+            c,
+            library_dir=library,
+            gea_path=gea,
+            seed=seed,
+            duration_s=duration,
+            fps=fps,
+            participant=p,
+        )
+        path = output if (output is not None and not all_trials) else trial_path(exp, s, c, p)
+        trial.save(path)
+        emotions = ", ".join(f"{a}={e}" for a, e in zip(trial.agent, trial.emotion, strict=True))
+        click.echo(
+            f"{path}: {s} x {c}{' (' + p + ')' if p else ''}, {trial.num_agents} agents, "
+            f"{trial.num_frames} frames at {trial.fps:g} fps, seed {trial.meta['seed']}; {emotions}"
+        )
+
+
+@click.command("sim")
+@click.option(
+    "--agents",
+    "-n",
+    type=click.IntRange(min=1),
+    multiple=True,
+    help="Crowd size (repeat for several; default 1000 and 2000).",
+)
+@click.option(
+    "--steps",
+    "-k",
+    type=click.IntRange(min=1),
+    default=300,
+    show_default=True,
+    help="Timed steps per crowd size.",
+)
+@click.option(
+    "--warmup",
+    type=click.IntRange(min=0),
+    default=20,
+    show_default=True,
+    help="Untimed steps first.",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="Crowd layout seed.")
+@click.option("--json", "as_json", is_flag=True, help="Print the results as JSON.")
+def bench_command(
+    agents: tuple[int, ...], steps: int, warmup: int, seed: int, as_json: bool
+) -> None:
+    """Time the full EVA-G step against the bare RVO2 do_step, in the same run.
+
+    The full step is steering + RVO2 + gait poses + gaze for all agents; the baseline is the
+    RVO2 do_step inside the same steps. Prints both medians, steps per second and the ratio.
+
+    \b
+    Examples:
+      evakit bench sim --agents 1000 --steps 300
+      evakit bench sim -n 500 -n 1000 -n 2000 --json
+    """
+    from evakit.sim.bench import bench_sim
+
+    sizes = agents or (1000, 2000)
+    rows = [bench_sim(n, steps, seed=seed, warmup=warmup).as_dict() for n in sizes]
+    if as_json:
+        click.echo(json.dumps(rows, indent=2))
+        return
+    click.echo(
+        f"{'agents':>7} {'full ms':>9} {'do_step ms':>11} {'ratio':>6} {'steps/s':>8}"
+        f" {'pref sent':>9}"
+    )
+    for r in rows:
+        click.echo(
+            f"{r['agents']:>7} {r['full_median_ms']:>9.3f} {r['rvo_do_step_median_ms']:>11.3f} "
+            f"{r['ratio']:>6.2f} {r['full_steps_per_s']:>8.1f} "
+            f"{r['pref_velocities_sent_per_step']:>9.1f}"
+        )
+    click.echo(f"medians over {steps} steps after {warmup} warm-up steps, one thread")

@@ -1,0 +1,218 @@
+"""Emotion-specific gaze (the paper's eqs. 6-11), for all agents at once.
+
+Angles (radians in code, degrees in configs and manifests):
+
+- **flexion** ``theta_flex``: pitch of the head about the neck, measured from the vertical in
+  the agent's sagittal plane. Positive = head down (flexion), negative = head up (extension).
+  The gait's own flexion is ``atan2(forward, up)`` of the neck->head vector in the agent's
+  frame.
+- **rotation** ``theta_rot``: yaw of the head about the vertical through the neck, relative to
+  the body heading. Positive turns the face from the agent's forward (+Z when facing +Z)
+  towards its left (+X), the same sense as the manifest's ``heading``; so the head faces the
+  world yaw ``heading + theta_rot``.
+
+Targets per desired emotion (``p_i`` the agent's head, ``p_u`` the participant's eyes):
+
+- happy (eqs. 6-7): ``flex = theta_happy`` (-5 deg), ``rot`` = signed angle from the agent's
+  forward to ``p_u - p_i`` on the ground plane;
+- angry (eqs. 8-9): ``flex = atan2(y_i - y_u, horizontal distance)``, the elevation angle of
+  the line of sight, and ``rot`` as for happy. The paper writes
+  ``arcsin((y_i - y_u) / horizontal distance)``, which is undefined once the height difference
+  exceeds the horizontal distance (above 45 deg); atan2 is the angle it describes;
+- sad (eqs. 10-11): ``flex = theta_sad`` (+10 deg), ``rot = 0``;
+- neutral: the gait's own head (``flex`` = the gait's, ``rot = 0``: a 16-point skeleton
+  carries no axial head rotation).
+
+Rotation is clamped to ``[-max_rotation, max_rotation]`` and flexion to
+``[-max_extension, max_flexion]``. Gaze is active only while the participant is within
+``max_distance_m`` (horizontal); otherwise the head relaxes back to the gait's own. Both angles
+move toward their targets by at most ``rate_deg_per_s`` per second.
+
+The head joint is moved by rotating it about the neck joint: first a pitch by
+``flex - gait_flex`` about the agent's lateral axis, then a yaw by ``rot`` about the vertical.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from evakit.config.schema import EMOTIONS
+from evakit.gait.skeleton import HEAD, NECK
+
+HAPPY, ANGRY, SAD, NEUTRAL = (EMOTIONS.index(e) for e in ("happy", "angry", "sad", "neutral"))
+"""Integer codes of the emotions (their index in :data:`evakit.config.schema.EMOTIONS`)."""
+
+
+def emotion_codes(emotions) -> np.ndarray:
+    """Integer codes of emotion ids (``happy`` -> 0 ...); unknown ids raise ``ValueError``."""
+    try:
+        return np.array([EMOTIONS.index(e) for e in emotions], dtype=np.int64)
+    except ValueError as exc:
+        raise ValueError(f"unknown emotion in {list(emotions)}; expected {EMOTIONS}") from exc
+
+
+@dataclass(frozen=True)
+class GazeSettings:
+    """Gaze parameters in radians (see :meth:`from_config`)."""
+
+    happy_flexion: float = np.radians(-5.0)
+    sad_flexion: float = np.radians(10.0)
+    max_distance: float = 10.0
+    max_rotation: float = np.radians(70.0)
+    max_flexion: float = np.radians(45.0)
+    max_extension: float = np.radians(40.0)
+    rate: float = np.radians(180.0)
+
+    @classmethod
+    def from_config(cls, gaze) -> GazeSettings:
+        """From the study config's ``gaze`` section (:class:`evakit.config.schema.Gaze`)."""
+        return cls(
+            happy_flexion=float(np.radians(gaze.happy_flexion_deg)),
+            sad_flexion=float(np.radians(gaze.sad_flexion_deg)),
+            max_distance=float(gaze.max_distance_m),
+            max_rotation=float(np.radians(gaze.max_rotation_deg)),
+            max_flexion=float(np.radians(gaze.max_flexion_deg)),
+            max_extension=float(np.radians(gaze.max_extension_deg)),
+            rate=float(np.radians(gaze.rate_deg_per_s)),
+        )
+
+
+def wrap_angle(a):
+    """Angles wrapped to ``[-pi, pi)``."""
+    return np.mod(np.asarray(a) + np.pi, 2 * np.pi) - np.pi
+
+
+def gait_flexion(local) -> np.ndarray:
+    """Flexion (rad) of the neck->head vector of local poses (facing +Z), ``(N,)``."""
+    v = local[:, HEAD, :] - local[:, NECK, :]
+    return np.arctan2(v[:, 2], v[:, 1])
+
+
+def gaze_targets(codes, eye, heading, participant_eye, own_flexion, settings: GazeSettings):
+    """Target neck angles of every agent (eqs. 6-11), before rate limiting.
+
+    Parameters
+    ----------
+    codes : int array, shape (N,)
+        Emotion codes (:func:`emotion_codes`).
+    eye : array, shape (N, 3)
+        World position of each agent's head joint, ``p_i``.
+    heading : array, shape (N,)
+        Body yaw (rad).
+    participant_eye : array, shape (3,)
+        The participant's eye position ``p_u`` (x, eye height, z).
+    own_flexion : array, shape (N,)
+        Each gait's own flexion this frame (rad), the neutral target.
+    settings : GazeSettings
+
+    Returns
+    -------
+    flex, rot : ndarray, shape (N,)
+        Target flexion and rotation (rad), clamped to the neck's limits.
+    active : bool ndarray, shape (N,)
+        Agents whose gaze follows their emotion this frame (non-neutral and within
+        ``max_distance``); the others' targets are the gait's own head.
+    """
+    codes = np.asarray(codes)
+    d = np.asarray(participant_eye, dtype=np.float64)[None, :] - np.asarray(eye, dtype=np.float64)
+    horiz = np.hypot(d[:, 0], d[:, 2])
+    toward = wrap_angle(np.arctan2(d[:, 0], d[:, 2]) - heading)
+    looks = (codes == HAPPY) | (codes == ANGRY)
+    rot = np.where(looks, toward, 0.0)
+    flex = np.where(
+        codes == HAPPY,
+        settings.happy_flexion,
+        np.where(
+            codes == ANGRY,
+            np.arctan2(-d[:, 1], horiz),  # elevation: (y_i - y_u) over horizontal distance
+            np.where(codes == SAD, settings.sad_flexion, own_flexion),
+        ),
+    )
+    rot = np.clip(rot, -settings.max_rotation, settings.max_rotation)
+    flex = np.clip(flex, -settings.max_extension, settings.max_flexion)
+    active = (codes != NEUTRAL) & (horiz <= settings.max_distance)
+    flex = np.where(active, flex, own_flexion)
+    rot = np.where(active, rot, 0.0)
+    return flex, rot, active
+
+
+class GazeController:
+    """Rate-limited neck angles of a crowd.
+
+    The state is the flexion *offset* from the gait's own head and the rotation, so an agent
+    whose gaze is off plays its gait's head exactly.
+
+    Parameters
+    ----------
+    codes : int array, shape (N,)
+        Emotion codes.
+    settings : GazeSettings
+    enabled : bool
+        False: every agent keeps its gait's head (conditions without gaze).
+    """
+
+    def __init__(self, codes, settings: GazeSettings, *, enabled: bool = True) -> None:
+        self.codes = np.asarray(codes, dtype=np.int64)
+        self.settings = settings
+        self.enabled = bool(enabled)
+        n = self.codes.size
+        self.flex_offset = np.zeros(n)
+        self.rotation = np.zeros(n)
+        self.flexion = np.zeros(n)
+        """Last applied flexion (rad), gait's own plus offset."""
+
+    def update(self, local, heading, position, participant_eye, dt: float) -> np.ndarray:
+        """Move the neck angles toward their targets and apply them to the local poses.
+
+        Parameters
+        ----------
+        local : float32 array, shape (N, 16, 3)
+            Local poses (facing +Z, relative to the ground point); the head joint is changed
+            in place.
+        heading : array, shape (N,)
+        position : array, shape (N, 2)
+        participant_eye : array, shape (3,)
+        dt : float
+            Seconds since the last update.
+
+        Returns
+        -------
+        ndarray
+            ``local`` (the same array).
+        """
+        own = gait_flexion(local)
+        if not self.enabled:
+            self.flexion = own
+            return local
+        eye = np.empty((own.size, 3))
+        c, s = np.cos(heading), np.sin(heading)
+        hx, hz = local[:, HEAD, 0], local[:, HEAD, 2]
+        eye[:, 0] = hx * c + hz * s + position[:, 0]
+        eye[:, 1] = local[:, HEAD, 1]
+        eye[:, 2] = hz * c - hx * s + position[:, 1]
+        flex, rot, _ = gaze_targets(self.codes, eye, heading, participant_eye, own, self.settings)
+        step = self.settings.rate * dt
+        self.flex_offset += np.clip(flex - own - self.flex_offset, -step, step)
+        self.rotation += np.clip(rot - self.rotation, -step, step)
+        self.flexion = own + self.flex_offset
+        rotate_head(local, self.flex_offset, self.rotation)
+        return local
+
+
+def rotate_head(local, pitch, yaw) -> None:
+    """Rotate the head joint of local poses about the neck joint, in place.
+
+    Pitch (rad, positive = head down) about the agent's lateral axis (+X), then yaw (rad,
+    positive towards the agent's left, +X) about the vertical.
+    """
+    v = local[:, HEAD, :] - local[:, NECK, :]
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    x = v[:, 0]
+    y = v[:, 1] * cp - v[:, 2] * sp
+    z = v[:, 1] * sp + v[:, 2] * cp
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    local[:, HEAD, 0] = local[:, NECK, 0] + x * cy + z * sy
+    local[:, HEAD, 1] = local[:, NECK, 1] + y
+    local[:, HEAD, 2] = local[:, NECK, 2] + z * cy - x * sy

@@ -1,0 +1,438 @@
+"""Simulate one scenario x condition trial and store it as a manifest (``.npz``).
+
+A manifest holds, for ``T`` frames and ``N`` agents (see ``docs/simulation.md``):
+
+============================  ====================  ==========================================
+key                           type                  meaning
+============================  ====================  ==========================================
+``fps``                       float64 scalar        frames per second
+``root_xz``                   float32[T, N, 2]      ground position (x, z), metres
+``heading``                   float32[T, N]         body yaw (rad) about +Y; 0 faces +Z,
+                                                    positive turns +Z towards +X
+``joints``                    float32[T, N, 16, 3]  world joint positions after gaze, Y up
+``neck_flexion_deg``          float32[T, N]         head pitch, positive = down
+``neck_rotation_deg``         float32[T, N]         head yaw, positive = towards agent's left
+``emotion``, ``gender``,      str[N]                per agent
+``gait_id``, ``agent``
+``agent_radius``              float64 scalar        RVO2 radius (m)
+``meta``                      str (JSON)            scenario, condition, seed, participant
+                                                    view, layout path, study, participant id
+============================  ====================  ==========================================
+
+The same inputs and seed give the same bytes (``np.savez`` writes fixed zip timestamps).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evakit.config.schema import Layout, Study
+from evakit.errors import SimulationError
+from evakit.gait.library import load_gait, read_index
+from evakit.gait.skeleton import N_JOINTS
+from evakit.sim.crowd import steering_for_layout
+from evakit.sim.engine import EvaEngine
+from evakit.sim.gaits import assign_gaits, read_gea_table
+from evakit.sim.gaze import GazeController, GazeSettings, emotion_codes
+from evakit.sim.playback import GaitPlayer, make_loop
+from evakit.sim.rvo import RVOCrowd
+from evakit.sim.scenario import check_layout, navigation_polygons, sample_spawn
+
+MANIFEST_KEYS: tuple[str, ...] = (
+    "fps",
+    "root_xz",
+    "heading",
+    "joints",
+    "neck_flexion_deg",
+    "neck_rotation_deg",
+    "emotion",
+    "gender",
+    "gait_id",
+    "agent",
+    "agent_radius",
+    "meta",
+)
+"""Arrays of a trial manifest, in the order they are written."""
+
+
+@dataclass(frozen=True)
+class Trial:
+    """A simulated trial (see the module docstring for the arrays)."""
+
+    fps: float
+    root_xz: np.ndarray
+    heading: np.ndarray
+    joints: np.ndarray
+    neck_flexion_deg: np.ndarray
+    neck_rotation_deg: np.ndarray
+    emotion: np.ndarray
+    gender: np.ndarray
+    gait_id: np.ndarray
+    agent: np.ndarray
+    agent_radius: float
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def num_frames(self) -> int:
+        """``T``."""
+        return int(self.root_xz.shape[0])
+
+    @property
+    def num_agents(self) -> int:
+        """``N``."""
+        return int(self.root_xz.shape[1])
+
+    @property
+    def duration_s(self) -> float:
+        """``T / fps``."""
+        return self.num_frames / self.fps
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The manifest arrays, as written by :meth:`save`."""
+        return {
+            "fps": np.float64(self.fps),
+            "root_xz": np.asarray(self.root_xz, dtype=np.float32),
+            "heading": np.asarray(self.heading, dtype=np.float32),
+            "joints": np.asarray(self.joints, dtype=np.float32),
+            "neck_flexion_deg": np.asarray(self.neck_flexion_deg, dtype=np.float32),
+            "neck_rotation_deg": np.asarray(self.neck_rotation_deg, dtype=np.float32),
+            "emotion": np.asarray(self.emotion, dtype=str),
+            "gender": np.asarray(self.gender, dtype=str),
+            "gait_id": np.asarray(self.gait_id, dtype=str),
+            "agent": np.asarray(self.agent, dtype=str),
+            "agent_radius": np.float64(self.agent_radius),
+            "meta": np.array(json.dumps(self.meta, sort_keys=True)),
+        }
+
+    def save(self, path: str | Path) -> Path:
+        """Write the manifest to ``path`` (exactly that name; folders created); returns it."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        buf = io.BytesIO()
+        np.savez(buf, **self.arrays())
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_bytes(buf.getvalue())
+        os.replace(tmp, path)
+        return path
+
+
+def load_trial(path: str | Path) -> Trial:
+    """Read a manifest written by :meth:`Trial.save`.
+
+    Raises
+    ------
+    SimulationError
+        (bad input) Missing file, missing key, or arrays of inconsistent shapes.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise SimulationError(
+            f"{path}: no such trial manifest; make one with 'evakit simulate trial'",
+            bad_input=True,
+        )
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            missing = [k for k in MANIFEST_KEYS if k not in data.files]
+            if missing:
+                raise SimulationError(
+                    f"{path}: not a trial manifest: missing {', '.join(missing)}", bad_input=True
+                )
+            arrays = {k: data[k] for k in MANIFEST_KEYS}
+    except (OSError, ValueError, zlib.error) as exc:
+        raise SimulationError(f"{path}: not a readable .npz file ({exc})", bad_input=True) from exc
+    root = arrays["root_xz"]
+    if root.ndim != 3 or root.shape[2] != 2:
+        raise SimulationError(
+            f"{path}: root_xz must be (T, N, 2), got {root.shape}", bad_input=True
+        )
+    t, n = root.shape[:2]
+    expect = {
+        "heading": (t, n),
+        "joints": (t, n, N_JOINTS, 3),
+        "neck_flexion_deg": (t, n),
+        "neck_rotation_deg": (t, n),
+        "emotion": (n,),
+        "gender": (n,),
+        "gait_id": (n,),
+        "agent": (n,),
+    }
+    for key, shape in expect.items():
+        if arrays[key].shape != shape:
+            raise SimulationError(
+                f"{path}: {key} must have shape {shape}, got {arrays[key].shape}", bad_input=True
+            )
+    try:
+        meta = json.loads(str(arrays["meta"]))
+    except json.JSONDecodeError as exc:
+        raise SimulationError(f"{path}: meta is not JSON ({exc})", bad_input=True) from exc
+    return Trial(
+        fps=float(arrays["fps"]),
+        root_xz=root,
+        heading=arrays["heading"],
+        joints=arrays["joints"],
+        neck_flexion_deg=arrays["neck_flexion_deg"],
+        neck_rotation_deg=arrays["neck_rotation_deg"],
+        emotion=arrays["emotion"],
+        gender=arrays["gender"],
+        gait_id=arrays["gait_id"],
+        agent=arrays["agent"],
+        agent_radius=float(arrays["agent_radius"]),
+        meta=meta,
+    )
+
+
+def trial_path(
+    experiment_dir: str | Path, scenario_id: str, condition_id: str, participant: str | None = None
+) -> Path:
+    """``<exp>/trials/<scenario>__<condition>[__<participant>].npz``."""
+    name = f"{scenario_id}__{condition_id}"
+    if participant:
+        name += f"__{participant}"
+    return Path(experiment_dir) / "trials" / f"{name}.npz"
+
+
+def default_seed(study: Study, scenario_id: str, participant: str | None = None) -> int:
+    """Seed of a trial when none is given: from the study seed, the scenario and participant.
+
+    It does not depend on the condition, so the conditions of a scenario start from the same
+    spawn points and routes, and EVA-O and EVA-G get the same emotions and gaits (they differ
+    only in gaze).
+    """
+    key = scenario_id if not participant else f"{scenario_id}/{participant}"
+    return int((study.seed * 1_000_003 + zlib.crc32(key.encode("utf-8"))) % 2**32)
+
+
+def steps_per_frame(fps: float, time_step: float) -> int:
+    """Navigation steps between recorded frames: ``round(1 / (fps * time_step))``, at least 1."""
+    return max(1, int(round(1.0 / (fps * time_step))))
+
+
+def simulate_trial(
+    study: Study,
+    scenario_id: str,
+    condition_id: str,
+    *,
+    library_dir: str | Path,
+    gea_path: str | Path,
+    seed: int | None = None,
+    duration_s: float | None = None,
+    fps: float | None = None,
+    participant: str | None = None,
+    n_agents: int | None = None,
+) -> Trial:
+    """Simulate one trial: spawn, assign gaits, walk with RVO2, pose, gaze.
+
+    Parameters
+    ----------
+    study : Study
+    scenario_id, condition_id : str
+        Ids from the study config.
+    library_dir : path
+        The gait library (``<exp>/gaits/``).
+    gea_path : path
+        ``gea.csv`` (GEA sets).
+    seed : int, optional
+        Default :func:`default_seed` (same across conditions of a scenario).
+    duration_s : float, optional
+        Default: the layout's ``duration_s``.
+    fps : float, optional
+        Recorded frame rate; default ``study.render.fps``. Navigation runs at
+        ``study.navigation.time_step`` rounded so that a whole number of steps makes a frame.
+    participant : str, optional
+        Participant id for per-participant stimuli (changes the default seed; recorded).
+    n_agents : int, optional
+        Default: the scenario's ``agents``.
+
+    Returns
+    -------
+    Trial
+
+    Raises
+    ------
+    SimulationError
+        Unknown scenario or condition, bad library or gea file, a layout that cannot hold
+        the agents (bad input).
+    """
+    try:
+        scenario = study.scenario(scenario_id)
+    except KeyError:
+        raise SimulationError(
+            f"unknown scenario '{scenario_id}'; expected one of {', '.join(study.scenario_ids)}",
+            bad_input=True,
+        ) from None
+    try:
+        condition = study.condition(condition_id)
+    except KeyError:
+        raise SimulationError(
+            f"unknown condition '{condition_id}'; expected one of {', '.join(study.condition_ids)}",
+            bad_input=True,
+        ) from None
+    from evakit.config import load_layout
+
+    layout_file = study.layout_path(scenario_id)
+    layout = load_layout(layout_file)
+    nav = study.navigation
+    check_layout(layout, nav.agent_radius)
+    fps = float(study.render.fps if fps is None else fps)
+    if not np.isfinite(fps) or fps <= 0:
+        raise SimulationError(f"fps must be > 0, got {fps}", bad_input=True)
+    duration = float(layout.duration_s if duration_s is None else duration_s)
+    if not np.isfinite(duration) or duration <= 0:
+        raise SimulationError(f"duration must be > 0 s, got {duration}", bad_input=True)
+    seed = default_seed(study, scenario_id, participant) if seed is None else int(seed)
+    n = scenario.agents if n_agents is None else int(n_agents)
+
+    rng_spawn, rng_gaits, rng_nav, rng_phase = (
+        np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)
+    )
+    index = read_index(library_dir)
+    gea = read_gea_table(gea_path)
+    assignment = assign_gaits(
+        study,
+        emotional=condition.emotional_gaits,
+        n_agents=n,
+        index=index,
+        gea=gea,
+        rng=rng_gaits,
+        gea_path=gea_path,
+    )
+    distinct = sorted(set(assignment.gait_id), key=assignment.gait_id.index)
+    loops = [make_loop(load_gait(Path(library_dir) / f"{g}.npz")) for g in distinct]
+    gait_index = np.array([distinct.index(g) for g in assignment.gait_id])
+
+    k = steps_per_frame(fps, nav.time_step)
+    dt = 1.0 / (fps * k)
+    polygons = navigation_polygons(layout)
+    start = sample_spawn(layout, n, rng_spawn, radius=nav.agent_radius, polygons=polygons)
+    engine = build_engine(
+        layout,
+        study,
+        start,
+        loops,
+        gait_index,
+        assignment.emotion,
+        gaze=condition.gaze,
+        dt=dt,
+        polygons=polygons,
+        rng_steer=rng_spawn,
+        rng_nav=rng_nav,
+        rng_phase=rng_phase,
+    )
+    frames = int(round(duration * fps))
+    root = np.empty((frames, n, 2), dtype=np.float32)
+    heading = np.empty((frames, n), dtype=np.float32)
+    joints = np.empty((frames, n, N_JOINTS, 3), dtype=np.float32)
+    flex = np.empty((frames, n), dtype=np.float32)
+    rot = np.empty((frames, n), dtype=np.float32)
+    for f in range(frames):
+        dist = np.zeros(n)
+        for _ in range(k):
+            dist += engine.navigate()
+        world, _ = engine.pose(dist) if k == 1 else _pose_after(engine, dist, k)
+        root[f] = engine.position
+        heading[f] = engine.heading
+        joints[f] = world
+        flex[f] = np.degrees(engine.gaze.flexion)
+        rot[f] = np.degrees(engine.gaze.rotation)
+    pv = layout.participant
+    meta = {
+        "scenario": scenario_id,
+        "condition": condition_id,
+        "seed": seed,
+        "study": study.name,
+        "participant": participant or "",
+        "participant_position": [float(pv.position[0]), float(pv.position[1])],
+        "participant_eye_height": float(pv.eye_height),
+        "participant_look_at": [float(pv.look_at[0]), float(pv.look_at[1])],
+        "layout": str(layout_file),
+        "layout_id": layout.id,
+        "emotional_gaits": bool(condition.emotional_gaits),
+        "gaze": bool(condition.gaze),
+        "gait_selection": study.gaits.selection,
+        "gait_speed_mps": [round(float(loops[i].speed_mps), 6) for i in gait_index],
+        "gender_mismatch": [f"id{a + 1:02d}" for a in assignment.gender_mismatch],
+        "time_step": dt,
+        "steps_per_frame": k,
+        "targets_reached": engine.steering.reached.tolist(),
+    }
+    return Trial(
+        fps=fps,
+        root_xz=root,
+        heading=heading,
+        joints=joints,
+        neck_flexion_deg=flex,
+        neck_rotation_deg=rot,
+        emotion=np.array(assignment.emotion),
+        gender=np.array(assignment.gender),
+        gait_id=np.array(assignment.gait_id),
+        agent=np.array([f"id{a + 1:02d}" for a in range(n)]),
+        agent_radius=float(nav.agent_radius),
+        meta=meta,
+    )
+
+
+def _pose_after(engine: EvaEngine, dist, k: int):
+    # gaze rate limits count the whole frame interval when several steps make one frame
+    dt = engine.dt
+    engine.dt = dt * k
+    try:
+        return engine.pose(dist)
+    finally:
+        engine.dt = dt
+
+
+def build_engine(
+    layout: Layout,
+    study: Study,
+    start_positions,
+    loops,
+    gait_index,
+    emotions,
+    *,
+    gaze: bool,
+    dt: float,
+    polygons,
+    rng_steer: np.random.Generator,
+    rng_nav: np.random.Generator,
+    rng_phase: np.random.Generator,
+) -> EvaEngine:
+    """Set up RVO2, steering, gait playback and gaze for agents of a layout."""
+    nav = study.navigation
+    crowd = RVOCrowd(
+        dt,
+        neighbor_dist=nav.neighbor_dist,
+        max_neighbors=nav.max_neighbors,
+        time_horizon=nav.time_horizon,
+        time_horizon_obst=nav.time_horizon_obst,
+        radius=nav.agent_radius,
+        max_speed=nav.max_speed,
+    )
+    for poly in polygons:
+        crowd.add_obstacle(poly)
+    crowd.add_agents(start_positions)
+    lengths = np.array([lp.length_m for lp in loops])[gait_index]
+    player = GaitPlayer(loops, gait_index, start_distance=rng_phase.uniform(0, lengths))
+    speeds = np.minimum(player.speeds(), nav.max_speed)
+    steering = steering_for_layout(
+        layout,
+        start_positions,
+        speeds,
+        rng_steer,
+        polygons=polygons,
+        agent_radius=nav.agent_radius,
+        goal_radius=nav.goal_radius,
+    )
+    controller = GazeController(
+        emotion_codes(emotions), GazeSettings.from_config(study.gaze), enabled=gaze
+    )
+    pv = layout.participant
+    eye = np.array([pv.position[0], pv.eye_height, pv.position[1]])
+    return EvaEngine(crowd, steering, player, controller, eye, rng_nav)

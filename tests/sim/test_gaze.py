@@ -1,0 +1,183 @@
+"""Gaze (the paper's eqs. 6-11): targets per emotion, limits, distance, rate, head rotation.
+
+Reference values are worked out by hand from the equations (noted beside each).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from evakit.gait.skeleton import HEAD, NECK
+from evakit.sim.gaze import (
+    ANGRY,
+    HAPPY,
+    NEUTRAL,
+    SAD,
+    GazeController,
+    GazeSettings,
+    emotion_codes,
+    gait_flexion,
+    gaze_targets,
+    rotate_head,
+)
+
+S = GazeSettings()  # the paper's -5 / +10 deg, limits 70 / 45 / 40 deg, 10 m, 180 deg/s
+EYE = np.array([[0.0, 1.7, 0.0]])
+
+
+def targets(code, participant, heading=0.0, own=0.1, eye=EYE):
+    f, r, a = gaze_targets(
+        np.array([code]), eye, np.array([heading]), np.array(participant), np.array([own]), S
+    )
+    return np.degrees(f[0]), np.degrees(r[0]), bool(a[0])
+
+
+def test_emotion_codes():
+    assert emotion_codes(["happy", "angry", "sad", "neutral"]).tolist() == [0, 1, 2, 3]
+    with pytest.raises(ValueError, match="unknown emotion"):
+        emotion_codes(["bored"])
+
+
+def test_happy_looks_at_participant_with_extension():
+    # eq. 6: flex = theta_happy = -5; eq. 7: rot = angle to (3, ., 4) = atan2(3, 4) = 36.87 deg
+    f, r, a = targets(HAPPY, [3.0, 1.7, 4.0])
+    assert (f, r, a) == (pytest.approx(-5.0), pytest.approx(36.869898), True)
+    # participant on the agent's right (-X when facing +Z): negative rotation
+    f, r, _ = targets(HAPPY, [-3.0, 1.7, 4.0])
+    assert r == pytest.approx(-36.869898)
+
+
+@pytest.mark.parametrize(
+    "participant, flex",
+    [
+        ([0.0, 1.7, 5.0], 0.0),  # same height: level gaze
+        ([0.0, 3.7, 4.0], -26.565051),  # above: atan2(1.7 - 3.7, 4), head up (extension)
+        ([0.0, 0.2, 2.0], 36.869898),  # below: atan2(1.5, 2), head down (flexion)
+        ([0.0, 0.2, 1.0], 45.0),  # below past 45 deg: atan2(1.5, 1) = 56.3, clamped to 45
+        ([0.0, 5.7, 3.0], -40.0),  # far above: atan2(-4, 3) = -53.1, clamped to -40
+    ],
+)
+def test_angry_looks_straight_at_participant(participant, flex):
+    # eq. 8 with atan2 (the paper's arcsin(dy / horizontal) is undefined past 45 deg)
+    f, r, a = targets(ANGRY, participant)
+    assert f == pytest.approx(flex, abs=1e-5)
+    assert r == pytest.approx(0.0, abs=1e-9) and a
+
+
+def test_angry_elevation_is_atan2_not_arcsin():
+    # dy = 1.5, horizontal = 2: atan2 gives 36.87; the paper's arcsin(1.5 / 2) would give 48.59
+    f, _, _ = targets(ANGRY, [0.0, 0.2, 2.0])
+    assert f == pytest.approx(np.degrees(np.arctan2(1.5, 2.0)))
+    assert f != pytest.approx(np.degrees(np.arcsin(1.5 / 2.0)), abs=1.0)
+
+
+@pytest.mark.parametrize(
+    "participant, heading, rot",
+    [
+        ([-1.0, 1.7, -4.0], 0.0, -70.0),  # behind-right: atan2(-1, -4) = -166 -> clamped -70
+        ([1.0, 1.7, -4.0], 0.0, 70.0),  # behind-left: +166 -> +70
+        ([0.0, 1.7, 5.0], np.pi / 2, -70.0),  # facing +X, participant at +Z: -90 -> -70
+        ([5.0, 1.7, 0.0], np.pi / 2, 0.0),  # facing +X, participant straight ahead
+        ([3.0, 1.7, 3.0], np.pi / 2, -45.0),  # facing +X, participant 45 deg to the right
+    ],
+)
+def test_rotation_relative_to_heading_and_clamped(participant, heading, rot):
+    for code in (HAPPY, ANGRY):
+        _, r, _ = targets(code, participant, heading=heading)
+        assert r == pytest.approx(rot, abs=1e-6)
+
+
+def test_sad_looks_down_without_rotation():
+    # eqs. 10-11: flex = theta_sad = +10, rot = 0, wherever the participant is
+    for p in ([3.0, 1.7, 4.0], [0.0, 5.0, -2.0]):
+        f, r, a = targets(SAD, p)
+        assert (f, r, a) == (pytest.approx(10.0), 0.0, True)
+
+
+def test_neutral_keeps_its_gait_head_and_distance_gates_gaze():
+    f, r, a = targets(NEUTRAL, [3.0, 1.7, 4.0], own=0.2)
+    assert (f, r, a) == (pytest.approx(np.degrees(0.2)), 0.0, False)
+    for code in (HAPPY, ANGRY, SAD):  # participant 10.5 m away (> max_distance 10 m)
+        f, r, a = targets(code, [0.0, 1.7, 10.5], own=0.2)
+        assert (f, r, a) == (pytest.approx(np.degrees(0.2)), 0.0, False)
+    _, _, a = targets(HAPPY, [0.0, 1.7, 9.9])
+    assert a
+
+
+def local_pose(n=1, pitch_deg=0.0):
+    local = np.zeros((n, 16, 3), dtype=np.float32)
+    local[:, NECK] = [0.0, 1.5, 0.0]
+    p = np.radians(pitch_deg)
+    local[:, HEAD] = [0.0, 1.5 + 0.2 * np.cos(p), 0.2 * np.sin(p)]
+    return local
+
+
+def test_gait_flexion_sign():
+    assert np.degrees(gait_flexion(local_pose(pitch_deg=12.0)))[0] == pytest.approx(12.0, abs=1e-4)
+    assert np.degrees(gait_flexion(local_pose(pitch_deg=-7.0)))[0] == pytest.approx(-7.0, abs=1e-4)
+
+
+def test_rotate_head_about_neck():
+    # pitch 30 deg down then yaw 90 deg to the left: head moves to +X (the agent's left)
+    local = local_pose()
+    rotate_head(local, np.radians([30.0]), np.radians([90.0]))
+    v = local[0, HEAD] - local[0, NECK]
+    assert np.linalg.norm(v) == pytest.approx(0.2, abs=1e-6)
+    assert v == pytest.approx(
+        [0.2 * np.sin(np.radians(30)), 0.2 * np.cos(np.radians(30)), 0.0], abs=1e-6
+    )
+
+
+def test_controller_rate_limit_and_steady_state():
+    # happy agent facing +Z, participant at (3, 1.7+, 4): rotation ramps 6 deg a step (180/30)
+    codes = np.array([HAPPY, SAD, NEUTRAL])
+    ctl = GazeController(codes, S)
+    own = 8.0
+    part = np.array([3.0, 1.7, 4.0])
+    heading = np.zeros(3)
+    pos = np.zeros((3, 2))
+    rots = []
+    for _ in range(12):
+        local = local_pose(3, pitch_deg=own)
+        ctl.update(local, heading, pos, part, 1 / 30)
+        rots.append(np.degrees(ctl.rotation.copy()))
+    rots = np.array(rots)
+    assert rots[:6, 0] == pytest.approx(6.0 * np.arange(1, 7), abs=1e-9)
+    assert rots[-1, 0] == pytest.approx(np.degrees(np.arctan2(3.0, 4.0 - 0.0)), abs=0.6)
+    flex = np.degrees(ctl.flexion)
+    assert flex[0] == pytest.approx(-5.0, abs=1e-6)  # happy: 8 -> -5 in 3 steps of 6 deg
+    assert flex[1] == pytest.approx(10.0, abs=1e-6)  # sad
+    assert flex[2] == pytest.approx(own, abs=1e-4)  # neutral: its gait's own
+    assert rots[-1, 1:] == pytest.approx([0.0, 0.0])
+    # the applied head matches the recorded angles
+    v = local[:, HEAD] - local[:, NECK]
+    assert np.degrees(np.arctan2(np.hypot(v[1, 0], v[1, 2]), v[1, 1])) == pytest.approx(
+        10, abs=1e-3
+    )
+    assert np.degrees(np.arctan2(v[2, 2], v[2, 1])) == pytest.approx(own, abs=1e-3)
+    # flexion -5 with rotation r: head point behind the neck, turned by r
+    assert np.degrees(np.arctan2(-v[0, 0], -v[0, 2])) == pytest.approx(rots[-1, 0], abs=1e-3)
+
+
+def test_controller_relaxes_when_participant_leaves_and_disabled_is_a_no_op():
+    ctl = GazeController(np.array([HAPPY]), S)
+    near, far = np.array([0.0, 1.7, 3.0]), np.array([0.0, 1.7, 30.0])
+    for _ in range(10):
+        ctl.update(local_pose(pitch_deg=4.0), np.zeros(1), np.zeros((1, 2)), near, 1 / 30)
+    assert np.degrees(ctl.flexion[0]) == pytest.approx(-5.0)
+    for _ in range(10):
+        ctl.update(local_pose(pitch_deg=4.0), np.zeros(1), np.zeros((1, 2)), far, 1 / 30)
+    assert np.degrees(ctl.flexion[0]) == pytest.approx(4.0, abs=1e-4)
+    off = GazeController(np.array([ANGRY]), S, enabled=False)
+    local = local_pose(pitch_deg=4.0)
+    before = local.copy()
+    off.update(local, np.zeros(1), np.zeros((1, 2)), near, 1 / 30)
+    assert np.array_equal(local, before) and off.rotation[0] == 0.0
+
+
+def test_settings_from_config(eva_study):
+    s = GazeSettings.from_config(eva_study.gaze)
+    assert np.degrees(s.happy_flexion) == pytest.approx(-5.0)
+    assert np.degrees(s.sad_flexion) == pytest.approx(10.0)
+    assert s.max_distance == 10.0

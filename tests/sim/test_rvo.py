@@ -1,0 +1,127 @@
+"""The pyrvo wrapper: right call order, checked ids, errors instead of crashes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from evakit.errors import SimulationError
+from evakit.sim.rvo import RVOCrowd
+
+SQUARE = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])  # counter-clockwise
+
+
+def crowd(**kw) -> RVOCrowd:
+    return RVOCrowd(0.1, **kw)
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"radius": 0},
+        {"radius": -1},
+        {"neighbor_dist": float("nan")},
+        {"max_neighbors": 0},
+        {"max_neighbors": 2.5},
+        {"max_speed": float("inf")},
+        {"time_horizon": 0},
+    ],
+)
+def test_bad_parameters_raise(kw):
+    with pytest.raises(SimulationError, match="parameter of RVOCrowd"):
+        crowd(**kw)
+
+
+def test_bad_time_step_raises():
+    with pytest.raises(SimulationError, match="time_step"):
+        RVOCrowd(0.0)
+
+
+def test_agent_ids_are_checked():
+    c = crowd()
+    ids = c.add_agents([[0, 0], [2, 0]])
+    assert ids.tolist() == [0, 1] and c.num_agents == 2
+    assert c.position(1) == pytest.approx((2.0, 0.0))
+    for bad in (2, -1, 10**9):
+        with pytest.raises(SimulationError, match="out of range"):
+            c.position(bad)
+        with pytest.raises(SimulationError, match="out of range"):
+            c.set_pref_velocity(bad, (1, 0))
+    with pytest.raises(SimulationError, match="must be an int"):
+        c.velocity(1.0)  # type: ignore[arg-type]
+    with pytest.raises(SimulationError, match="out of range"):
+        c.set_pref_velocities([[1, 0]], np.array([5]))
+
+
+def test_array_shapes_and_values_are_checked():
+    c = crowd()
+    c.add_agents([[0, 0], [2, 0]])
+    with pytest.raises(SimulationError, match="one row per agent"):
+        c.set_pref_velocities([[1, 0]])
+    with pytest.raises(SimulationError, match="shape"):
+        c.set_pref_velocities([1, 0, 0, 1])
+    with pytest.raises(SimulationError, match="not finite"):
+        c.set_pref_velocities([[1, 0], [np.nan, 0]])
+    with pytest.raises(SimulationError, match="not finite"):
+        c.add_agents([[np.inf, 0]])
+
+
+def test_obstacles_must_come_first_and_be_counter_clockwise():
+    c = crowd()
+    with pytest.raises(SimulationError, match="counter-clockwise"):
+        c.add_obstacle(SQUARE[::-1])
+    with pytest.raises(SimulationError, match="at least 3"):
+        c.add_obstacle(SQUARE[:2])
+    c.add_obstacle(SQUARE)
+    c.add_agents([[3, 0]])
+    with pytest.raises(SimulationError, match="after process_obstacles"):
+        c.add_obstacle(SQUARE + 5)
+    assert len(c.obstacles) == 1
+    assert not c.visible((3, 0), (-3, 0))
+    assert c.visible((3, 0), (3, 5))
+
+
+def test_visibility_needs_processed_obstacles():
+    c = crowd()
+    with pytest.raises(SimulationError, match="process_obstacles"):
+        c.visible((0, 0), (1, 1))
+
+
+def test_obstacle_blocks_and_agents_avoid_each_other():
+    # agent 0 walks into the square; agents 1, 2 walk head on: nobody gets inside or overlaps
+    c = crowd(radius=0.3, max_speed=2.0)
+    c.add_obstacle(SQUARE)
+    c.add_agents([[-3.0, 0.05], [-3.0, 4.0], [3.0, 4.0]])
+    r = 0.3
+    for _ in range(80):
+        c.set_pref_velocities([[1.5, 0.0], [1.5, 0.0], [-1.5, 0.0]])
+        c.step()
+        p = c.positions()
+        assert np.max(np.abs(p[0])) > 1.0 + r - 0.02  # outside the square grown by r
+        assert np.linalg.norm(p[1] - p[2]) >= 2 * r - 0.01
+    assert c.steps == 80 and c.global_time == pytest.approx(8.0, rel=1e-5)
+    assert c.calls["set_agent_pref_velocity"] == 240
+    assert c.positions()[2, 0] < -2  # they passed each other
+
+
+def test_positions_and_velocities_match_single_getters():
+    c = crowd()
+    c.add_agents([[0, 0], [5, 1]], velocities=[[1, 0], [0, 1]])
+    c.set_pref_velocities([[1, 0], [0, 1]], np.array([0, 1]))
+    c.step()
+    p, v = c.positions(), c.velocities()
+    assert p.shape == (2, 2) and v.shape == (2, 2)
+    assert tuple(p[1]) == pytest.approx(c.position(1))
+    assert tuple(v[0]) == pytest.approx(c.velocity(0))
+    # velocity integrates to position (RVO2: p += v dt)
+    assert p[0] == pytest.approx(np.array([0.0, 0.0]) + v[0] * 0.1, abs=1e-6)
+    assert crowd().positions().shape == (0, 2)
+
+
+def test_step_times_are_recorded_when_asked():
+    c = crowd()
+    c.add_agents([[0, 0]])
+    c.step_times = []
+    c.step()
+    c.step()
+    assert len(c.step_times) == 2 and all(t > 0 for t in c.step_times)
