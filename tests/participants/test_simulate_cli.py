@@ -1,0 +1,111 @@
+"""``evakit simulate responses``: files, layouts, provenance, and ingestion of each layout."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+from click.testing import CliRunner
+
+from evakit.cli import cli
+from evakit.store.database import read_identification, read_ingests, read_responses
+
+
+@pytest.fixture
+def exp(tmp_path, eva_config_path):
+    out = tmp_path / "exp"
+    res = CliRunner().invoke(cli, ["schedule", str(eva_config_path), "-e", str(out),
+                                   "--participants", "8"])
+    assert res.exit_code == 0, res.output
+    return out
+
+
+def _simulate(config, exp, *args):
+    res = CliRunner().invoke(cli, ["simulate", "responses", str(config), "-e", str(exp), *args])
+    assert res.exit_code == 0, res.output
+    return res
+
+
+def _ingest(kind, path, config, exp, *args):
+    res = CliRunner().invoke(cli, ["ingest", kind, str(path), "--config", str(config),
+                                   "-e", str(exp), *args])
+    assert res.exit_code == 0, res.output
+    return res
+
+
+def test_long_layout_and_provenance(eva_config_path, exp):
+    res = _simulate(eva_config_path, exp, "--seed", "7")
+    assert "simulated 8 participants (seed 7" in res.output
+    answers = pd.read_csv(exp / "responses.csv")
+    assert list(answers.columns) == ["participant", "scenario", "condition", "item", "response"]
+    assert len(answers) == 8 * 12 * 5
+    ident = pd.read_csv(exp / "identification_responses.csv")
+    assert list(ident.columns) == ["participant", "agent", "emotion", "response"]
+    assert len(ident) == 64
+    prov = json.loads((exp / "responses.csv.provenance.json").read_text())
+    assert prov["simulated"] is True and prov["seed"] == 7
+    assert prov["model"]["responses"]["condition_effects"]["Q2"]["eva-g"] == 1.1
+    assert prov["model"]["identification"]["default_table4"] is True
+    assert (exp / "identification_responses.csv.provenance.json").is_file()
+    # deterministic: the same seed writes the same bytes
+    first = (exp / "responses.csv").read_bytes()
+    _simulate(eva_config_path, exp, "--seed", "7")
+    assert (exp / "responses.csv").read_bytes() == first
+    _simulate(eva_config_path, exp, "--seed", "8")
+    assert (exp / "responses.csv").read_bytes() != first
+    answers = pd.read_csv(exp / "responses.csv")
+
+    _ingest("responses", exp / "responses.csv", eva_config_path, exp)
+    _ingest("identification", exp / "identification_responses.csv", eva_config_path, exp)
+    pd.testing.assert_frame_equal(read_responses(exp / "study.sqlite"), answers.astype(
+        {"response": "int64"}))
+    assert len(read_identification(exp / "study.sqlite")) == 64
+    assert read_ingests(exp / "study.sqlite")["simulated"].all()
+
+
+@pytest.mark.parametrize("layout, name", [("wide", "responses_wide.csv"),
+                                          ("qualtrics", "qualtrics_export.csv")])
+def test_other_layouts_ingest_to_the_same_answers(eva_config_path, exp, tmp_path, layout, name):
+    _simulate(eva_config_path, exp, "--seed", "3", "-o", str(tmp_path / "long.csv"))
+    long = pd.read_csv(tmp_path / "long.csv")
+    _simulate(eva_config_path, exp, "--seed", "3", "--format", layout)
+    path = exp / name
+    assert path.is_file()
+    res = _ingest("responses", path, eva_config_path, exp)
+    assert f"({layout}, responses, simulated)" in res.output
+    pd.testing.assert_frame_equal(read_responses(exp / "study.sqlite"),
+                                  long.astype({"response": "int64"}))
+    if layout == "qualtrics":
+        assert "skipped 1: Status 'Survey Preview'" in res.output
+        assert (exp / "qualtrics_export.mapping.yaml").is_file()
+        _ingest("identification", path, eva_config_path, exp)
+        ident = pd.read_csv(tmp_path / "identification_long.csv")
+        got = read_identification(exp / "study.sqlite")
+        merged = got.merge(ident, on=["participant", "agent"], suffixes=("", "_long"))
+        assert len(merged) == 64 and (merged["response"] == merged["response_long"]).all()
+    else:
+        _ingest("identification", exp / "identification_responses_wide.csv", eva_config_path,
+                exp)
+
+
+def test_participants_option_and_xlsx(eva_config_path, exp, tmp_path):
+    out = tmp_path / "a.xlsx"
+    _simulate(eva_config_path, exp, "--participants", "3", "-o", str(out))
+    frame = pd.read_excel(out)
+    assert frame["participant"].nunique() == 3 and len(frame) == 180
+    res = CliRunner().invoke(cli, ["simulate", "responses", str(eva_config_path), "-e",
+                                   str(exp), "--participants", "9"])
+    assert res.exit_code == 2 and "schedules only 8" in res.output
+
+
+def test_without_schedule_uses_build_schedule(eva_config_path, tmp_path):
+    exp = tmp_path / "fresh"
+    res = _simulate(eva_config_path, exp, "--participants", "4")
+    assert "build_schedule" in res.output
+    assert pd.read_csv(exp / "responses.csv")["participant"].nunique() == 4
+
+
+def test_help_has_example():
+    res = CliRunner().invoke(cli, ["simulate", "responses", "--help"])
+    assert res.exit_code == 0 and "Example:" in res.output
