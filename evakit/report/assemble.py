@@ -151,7 +151,7 @@ def _friedman_details(res: _Results) -> PaperTable:
         key="friedman-details", title="Friedman tests, all numbers", caption="",
         row_header="#", groups=(), columns=tuple(cols),
         rows=tuple(str(i + 1) for i in range(len(cells))), cells=tuple(cells),
-        marks=tuple(marks),
+        marks=tuple(marks), text_columns=(0, 1, 7),
     )
 
 
@@ -191,7 +191,7 @@ def _wilcoxon_details(res: _Results) -> PaperTable:
         ),
         row_header="#", groups=(), columns=tuple(cols),
         rows=tuple(str(i + 1) for i in range(len(cells))), cells=tuple(cells),
-        marks=tuple(marks),
+        marks=tuple(marks), text_columns=(0, 1, 2, 10, 11),
     )
 
 
@@ -368,7 +368,7 @@ td.diff{background:#ffe1dc;font-weight:600}
 .scroll{overflow-x:auto}figure{margin:12px 0}figure img{max-width:100%;height:auto}
 figcaption{font-size:.86em;color:#444}details{margin:8px 0}summary{cursor:pointer;color:#0b4f8a}
 code{font-size:.85em;background:#f4f6f9;padding:1px 4px;border-radius:3px;word-break:break-all}
-.prov td,.prov th{text-align:left}
+.prov td,.prov th{text-align:left}table.paper td.l{text-align:left}
 """
 
 

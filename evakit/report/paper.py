@@ -272,9 +272,10 @@ def _compare_confusion(spec, paper4, counts, long_rows) -> PaperTable:
         title="Table 4 beside the paper: identification row percentages, this study (paper)",
         caption=(
             "Each cell: this study's percentage rounded half up from the exact counts, the "
-            "paper's printed value in parentheses. †: the printed values differ (the paper "
-            "printed 29/48 = 60.4166... % as 60.41, not rounded, while it printed 2/48 = "
-            "4.1666... % as 4.17, rounded; its row then sums to exactly 100.00)."
+            "paper's printed value in parentheses. †: the printed values differ. The paper "
+            "printed 29/48 = 60.4166... % as 60.41 but 2/48 = 4.1666... % as 4.17: its values "
+            "are rounded half up and then each row forced to sum to 100.00 by adjusting its "
+            "largest entry (60.42 + 4.17 + 4.17 + 31.25 = 100.01)."
         ),
         row_header="Desired \\ Response",
         groups=(),

@@ -111,6 +111,8 @@ class PaperTable:
     rows: tuple[str, ...]
     cells: tuple[tuple[str, ...], ...]
     marks: tuple[tuple[str, ...], ...]
+    text_columns: tuple[int, ...] = ()
+    """Indices of columns holding text (left-aligned); numbers are right-aligned."""
 
     def cell(self, row: str, column: str, group: str | None = None) -> str:
         """Text of one cell, by row label, column header and (optionally) group label."""
@@ -172,7 +174,8 @@ class PaperTable:
         head = [self.row_header, *self.flat_columns()]
         lines = [
             "| " + " | ".join(_md_escape(h) for h in head) + " |",
-            "|" + "|".join([":---"] + ["---:"] * (len(head) - 1)) + "|",
+            "|" + "|".join([":---"] + [":---" if j in self.text_columns else "---:"
+                                       for j in range(len(head) - 1)]) + "|",
         ]
         for label, row, marks in zip(self.rows, self.cells, self.marks, strict=True):
             texts = [_md_cell(t, m) for t, m in zip(row, marks, strict=True)]
@@ -214,7 +217,8 @@ class PaperTable:
         for label, row, marks in zip(self.rows, self.cells, self.marks, strict=True):
             tds = []
             for j, (t, m) in enumerate(zip(row, marks, strict=True)):
-                cls = " ".join(x for x in (m, "gs" if j in starts else "") if x)
+                flags = (m, "gs" if j in starts else "", "l" if j in self.text_columns else "")
+                cls = " ".join(x for x in flags if x)
                 tds.append(f'<td class="{cls}">{e(t)}</td>' if cls else f"<td>{e(t)}</td>")
             parts.append(f'<tr><th class="rowh">{e(label)}</th>{"".join(tds)}</tr>')
         parts.append("</tbody></table>")
