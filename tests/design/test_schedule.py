@@ -99,3 +99,21 @@ def test_schedule_cli_bad_participants(eva_config_path, tmp_path):
     result = CliRunner().invoke(cli, ["schedule", str(eva_config_path), "-e", str(tmp_path),
                                       "--participants", "0"])
     assert result.exit_code == 2
+
+
+def test_schedule_cli_records_database_and_refuses_a_different_one(eva_config_path, tmp_path):
+    runner = CliRunner()
+    args = ["schedule", str(eva_config_path), "-e", str(tmp_path), "--participants", "6"]
+    first = runner.invoke(cli, [*args, "--seed", "1"])
+    assert first.exit_code == 0, first.output
+    assert (tmp_path / "study.sqlite").is_file()
+    before = (tmp_path / "schedule.csv").read_bytes()
+    again = runner.invoke(cli, [*args, "--seed", "1"])
+    assert again.exit_code == 0 and "already recorded" in again.output
+    other = runner.invoke(cli, [*args, "--seed", "2"])
+    assert other.exit_code != 0
+    assert "Traceback" not in other.output
+    assert (tmp_path / "schedule.csv").read_bytes() == before  # nothing half-written
+    replaced = runner.invoke(cli, [*args, "--seed", "2", "--replace"])
+    assert replaced.exit_code == 0, replaced.output
+    assert (tmp_path / "schedule.csv").read_bytes() != before
