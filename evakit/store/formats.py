@@ -76,8 +76,10 @@ SPECS: dict[str, KindSpec] = {
     ),
 }
 
-BLANKS = frozenset({"", "na", "nan", "n/a", "null", "none", "-99"})
-"""Cell texts read as a missing answer (case-insensitive); -99 is Qualtrics' 'seen, unanswered'."""
+BLANKS = frozenset({"", "na", "nan", "n/a", "null", "none"})
+"""Cell texts read as a missing answer (case-insensitive)."""
+QUALTRICS_BLANKS = BLANKS | {"-99"}
+"""In Qualtrics exports -99 also means 'seen but not answered'."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -294,8 +296,8 @@ def read_records(
     return out
 
 
-def _is_blank(text: str) -> bool:
-    return text.strip().lower() in BLANKS
+def _is_blank(text: str, blanks: frozenset[str] = BLANKS) -> bool:
+    return text.strip().lower() in blanks
 
 
 def _columns(table: Table, header_row: int, cells: list[str]) -> dict[str, int]:
@@ -526,7 +528,7 @@ def _read_qualtrics(
         ident = Cell(number, pcol, _get(cells, pi))
         for _qid, name, index, target in questions:
             value = _get(cells, index)
-            if _is_blank(value):
+            if _is_blank(value, QUALTRICS_BLANKS):
                 out.skip("blank answer")
                 continue
             fields = {id_field: ident}

@@ -181,6 +181,11 @@ def ingest_file(
 
     if not db.exists():  # check before creating the file, so a bad file leaves no database
         trials, plan = _schedule_files(exp, kind)
+        if kind == "identification" and plan is None:
+            raise IngestError(
+                f"{exp}: no identification.csv; identification answers are checked against "
+                "the identification plan, so run 'evakit schedule CONFIG' first"
+            )
         _validate_or_fail(records, study, _context(trials, plan, gait_ids), path)
 
     conn = open_database(db)
@@ -194,6 +199,12 @@ def ingest_file(
             if get_meta(conn, "study") is None:
                 set_meta(conn, "study", study.name)
             context = _db_context(conn, kind, gait_ids)
+            if kind == "identification" and not context.plan:
+                raise IngestError(
+                    f"{db}: no identification plan is recorded (identification.csv was "
+                    "missing when the schedule was recorded); identification answers are "
+                    "checked against it"
+                )
             rows = _validate_or_fail(records, study, context, path)
             result = _write(conn, records, rows, digest, provenance, replace, path, db)
             result.schedule = recorded

@@ -380,3 +380,12 @@ def test_killed_ingest_leaves_database_as_before(tmp_path, eva_study, eva_config
     result = ingest_file(big, eva_study, kind="ratings", experiment_dir=exp, replace=True)
     assert time.perf_counter() - t0 < 30
     assert (result.added, result.replaced) == (48000 - 240, 240)
+
+
+def test_identification_needs_a_plan(tmp_path, eva_study, exp, ident_answers):
+    (exp / "identification.csv").unlink()
+    path = tmp_path / "ident.csv"
+    ident_answers.to_csv(path, index=False)
+    with pytest.raises(IngestError, match="no identification.csv"):
+        ingest_file(path, eva_study, kind="identification", experiment_dir=exp)
+    assert not (exp / "study.sqlite").exists()
