@@ -131,3 +131,71 @@ def clip_predictions(model: PepModel, gaits: Sequence[Gait]) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
+
+
+STYLE_LABELS: dict[str, str] = {
+    "happy": "happy",
+    "angry": "angry",
+    "sad": "sad",
+    "neutral": "neutral",
+    "normal": "neutral",
+}
+"""Acted style in a mocap file name -> the emotion it should be perceived as."""
+
+
+def acted_style(name: str) -> str | None:
+    """The emotion acted in a clip, from its file name (``..._walk_<style>_...``), or None."""
+    for part in name.lower().replace("-", "_").split("_"):
+        if part in STYLE_LABELS:
+            return STYLE_LABELS[part]
+    return None
+
+
+def synthetic_model(
+    *, n: int = 342, library_seed: int = 0, ratings_seed: int = 2019, model_seed: int = 0
+) -> PepModel:
+    """The PEP model of the default synthetic study: ``synthesize_library(n, seed)`` labelled by
+    simulated raters (``ratings_seed``, 10 raters per gait, theta 3.5), trained on all 29
+    features. Defaults match ``evakit gait synth`` + ``evakit simulate ratings -c
+    configs/eva2019.yaml`` (seed 2019) + ``evakit gea label`` + ``evakit gea train``."""
+    from evakit.gait.features import compute_features, find_cycles
+    from evakit.gait.synth import synthesize_library
+    from evakit.gea.association import label_gaits
+    from evakit.gea.classifier import train_model
+    from evakit.participants.raters import simulate_ratings
+
+    gaits = synthesize_library(n, seed=library_seed)
+    cycles = find_cycles(gaits)
+    features = compute_features(gaits, cycles=cycles)
+    gea = label_gaits(simulate_ratings(gaits, seed=ratings_seed, cycles=cycles))
+    return train_model(features, gea, seed=model_seed)
+
+
+def real_walk_check(model: PepModel, paths: Sequence[str | Path]):
+    """Predict acted mocap walks per clip and per stride, beside the acted emotion.
+
+    Parameters
+    ----------
+    model : PepModel
+    paths : sequence of path
+        ``.bvh`` (or ``.npz``) walks whose file names name the acted style
+        (``..._walk_happy_...``; ``normal`` counts as neutral).
+
+    Returns
+    -------
+    clips : DataFrame
+        :func:`clip_predictions` plus ``acted`` and ``correct`` (walk-cycle prediction).
+    strides : DataFrame
+        :func:`predict_strides` of every clip plus ``acted`` and ``correct``.
+    """
+    import pandas as pd
+
+    gaits = load_gaits(paths)
+    acted = {g.gait_id: acted_style(g.gait_id) for g in gaits}
+    clips = clip_predictions(model, gaits)
+    clips.insert(1, "acted", clips["gait"].map(acted))
+    clips["correct"] = clips["predicted"] == clips["acted"]
+    strides = pd.concat([predict_strides(model, g) for g in gaits], ignore_index=True)
+    strides.insert(1, "acted", strides["gait"].map(acted))
+    strides["correct"] = strides["predicted"] == strides["acted"]
+    return clips, strides

@@ -133,11 +133,11 @@ def mean_ratings(ratings: pd.DataFrame, *, emotions: tuple[str, ...] = EMOTIONS)
     Returns
     -------
     DataFrame
-        Indexed by ``gait_id`` (first-appearance order), columns ``mean_<emotion>`` for each
+        Indexed by ``gait_id`` (sorted), columns ``mean_<emotion>`` for each
         emotion (NaN where a gait has no rating for it) and ``n_ratings`` (the number of
         distinct raters who rated the gait, n_p).
     """
-    order = list(dict.fromkeys(ratings["gait_id"]))
+    order = sorted(set(ratings["gait_id"]))
     means = ratings.pivot_table(
         index="gait_id", columns="emotion", values="rating", aggfunc="mean"
     ).reindex(index=order, columns=list(emotions))

@@ -10,15 +10,13 @@ emotion:
    expansion (hands-neck triangle area, / height^2), elbow bend (1 - hand-shoulder distance /
    arm length), movement energy (mean acceleration magnitude of hands and feet, m/s^2).
 2. *Standardised cues*: speed against a fixed norm (``speed_ref`` +- ``speed_sd``), the others as
-   z-scores about the median (in standard deviations, clipped to +-3) within
-   the rated library: viewers calibrate to the
-   stimulus set.
-3. *Appraisals*: arousal ``A = w_speed z_speed + w_energy z_energy``, posture valence
-   ``P = -z_pitch`` (head up = positive), expansion ``X = (z_swing + z_area) / 2``, bend ``B``.
-4. *Evidence* per emotion (linear in the appraisals, coefficients in :class:`PerceptionModel`);
-   neutral evidence is ``neutral_base`` minus the distance of (A, P, X, B) from the origin
-   (an ordinary walk looks neutral).
-5. A gait's expected rating of emotion e is ``1 + 4 * sigmoid(slope * (s_e - offset))``; a
+   z-scores about the median (in standard deviations, clipped to +-3) within the rated library:
+   viewers calibrate to the stimulus set.
+3. *Evidence* for happy, angry and sad: a weighted sum of the standardised cues (weights in
+   :class:`PerceptionModel`); for neutral: ``neutral_base - neutral_spread * d`` with ``d`` the
+   root mean square of ``tanh(z / neutral_saturation)`` over the cues (an ordinary walk looks
+   neutral; a gait far off on any cue does not, and farther off counts little more).
+4. A gait's expected rating of emotion e is ``1 + 4 * sigmoid(slope * (s_e - offset))``; a
    rater's rating is ``round(3 + gain_r * (mu_e - 3) + bias_r + noise)`` clipped to the scale,
    with a per-rater bias ``bias_r ~ N(0, bias_sd)``, a per-rater gain
    ``gain_r ~ LogNormal(0, gain_sd)`` and per-rating noise ``N(0, noise_sd)``.
@@ -70,23 +68,33 @@ CUES: tuple[str, ...] = (
 
 @dataclass(frozen=True)
 class PerceptionModel:
-    """Parameters of the simulated raters (defaults: evakit's choice, tuned so the synthetic
-    library gives a Table-1-like correlation structure; not values from the paper)."""
+    """Parameters of the simulated raters (evakit's choice, tuned so the synthetic library gives
+    a Table-1-like correlation structure; not values from the paper).
+
+    The evidence for emotion e is ``sum_c w_e[c] * z_c`` over the standardised cues, in the
+    order of :data:`CUES` (speed, head pitch, arm swing, arm area, elbow bend, energy).
+    """
 
     speed_ref: float = 1.3
     """Walking speed that looks ordinary (m/s; normative comfortable speed)."""
     speed_sd: float = 0.3
     """Speed difference (m/s) that counts as one standard unit."""
-    w_speed: float = 0.7
-    w_energy: float = 0.3
-    happy: tuple[float, float, float, float] = (0.55, 0.9, 0.5, -0.3)
-    """Evidence weights of happy on (A, P, X, B)."""
-    angry: tuple[float, float, float, float] = (0.8, -0.25, 0.1, 0.7)
-    sad: tuple[float, float, float, float] = (-0.7, -0.9, -0.4, 0.0)
-    neutral_base: float = 1.4
-    neutral_spread: float = 0.6
-    slope: float = 1.6
-    offset: float = 0.7
+    happy: tuple[float, ...] = (0.0, -1.3, 0.2, 0.8, -0.8, 0.0)
+    """Happy: head up, arms open and swinging, arms loose (not bent)."""
+    angry: tuple[float, ...] = (0.3, 0.2, 0.0, -0.5, 1.2, 0.3)
+    """Angry: bent (fisted) arms, fast, energetic, arms held in rather than open."""
+    sad: tuple[float, ...] = (-0.1, 1.3, -0.3, -0.2, 0.2, 0.0)
+    """Sad: head down, little arm swing, compact, slow."""
+    neutral_base: float = 1.5
+    """Neutral evidence of a gait whose every cue is at the library median."""
+    neutral_spread: float = 1.5
+    """Loss of neutral evidence per unit of deviation (see :func:`expected_ratings`)."""
+    neutral_saturation: float = 1.0
+    """Cue deviation (in standard units) beyond which a gait looks no less neutral."""
+    slope: float = 2.0
+    """Steepness of the evidence -> expected rating map."""
+    offset: float = 0.5
+    """Evidence at which the expected rating is 3 (the scale midpoint)."""
     bias_sd: float = 0.35
     gain_sd: float = 0.2
     noise_sd: float = 0.75
@@ -175,18 +183,15 @@ def expected_ratings(cues: pd.DataFrame, model: PerceptionModel = PerceptionMode
         sd = float(np.std(v))
         return np.clip((v - np.median(v)) / (sd if sd > 1e-9 else 1.0), -model.z_clip, model.z_clip)
 
-    z_speed = (cues["speed_mps"].to_numpy(dtype=float) - model.speed_ref) / model.speed_sd
-    A = model.w_speed * z_speed + model.w_energy * robust_z(cues["energy_mps2"])
-    P = -robust_z(cues["head_pitch_deg"])
-    X = 0.5 * (robust_z(cues["arm_swing"]) + robust_z(cues["arm_area"]))
-    B = robust_z(cues["elbow_bend"])
-    appraisal = np.column_stack([A, P, X, B])
-    evidence = {
-        "happy": appraisal @ np.array(model.happy),
-        "angry": appraisal @ np.array(model.angry),
-        "sad": appraisal @ np.array(model.sad),
-        "neutral": model.neutral_base - model.neutral_spread * np.linalg.norm(appraisal, axis=1),
-    }
+    z = np.column_stack(
+        [
+            (cues["speed_mps"].to_numpy(dtype=float) - model.speed_ref) / model.speed_sd,
+            *(robust_z(cues[c]) for c in CUES[1:]),
+        ]
+    )
+    evidence = {e: z @ np.array(getattr(model, e), dtype=float) for e in ("happy", "angry", "sad")}
+    deviation = np.sqrt(np.mean(np.tanh(z / model.neutral_saturation) ** 2, axis=1))
+    evidence["neutral"] = model.neutral_base - model.neutral_spread * deviation
     out = pd.DataFrame(index=cues.index)
     for e in EMOTIONS:
         out[e] = 1.0 + 4.0 / (1.0 + np.exp(-model.slope * (evidence[e] - model.offset)))
