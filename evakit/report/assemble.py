@@ -84,7 +84,7 @@ def _summary_lines(res: _Results) -> list[str]:
         f"{int(r['response'].notna().sum())} answers ({int(r['response'].isna().sum())} missing).",
         f"Friedman tests significant at p < {spec.alpha:g}: {_count_sig(res.friedman)} of "
         f"{len(res.friedman)} scenario x item cells.",
-        f"Post hoc Wilcoxon pairs significant ({spec.correction} correction"
+        f"Post hoc Wilcoxon pairs significant ({_correction_name(spec)}"
         + (", only where the Friedman test is" if spec.posthoc_requires_omnibus else "")
         + f"): {_count_sig(res.wilcoxon)} of {len(res.wilcoxon)}.",
     ]
@@ -109,6 +109,11 @@ def _summary_lines(res: _Results) -> list[str]:
             line += "; " + "; ".join(extras)
         lines.append(line + ".")
     return lines
+
+
+def _correction_name(spec: ReportSpec) -> str:
+    return {"bonferroni": "Bonferroni correction", "holm": "Holm correction"}.get(
+        spec.correction, "no correction")
 
 
 def _p_phrase(p) -> str:
@@ -158,20 +163,22 @@ def _friedman_details(res: _Results) -> PaperTable:
 def _wilcoxon_details(res: _Results) -> PaperTable:
     spec = res.spec
     df = _with_methods(res, res.wilcoxon, "wilcoxon")
-    cols = ["Scenario", "Item", "Pair", "n", "V", "z", "p", "p corrected", "r",
+    adj_label = {"bonferroni": "p Bonferroni", "holm": "p Holm"}.get(spec.correction,
+                                                                        "p uncorrected")
+    cols = ["Scenario", "Item", "Pair", "n", "V", "z", "p", adj_label, "r",
             "rank-biserial", "Significant"]
     has_method = "method" in df.columns
     if has_method:
         cols.append("p method")
     cells, marks = [], []
-    for r in df.to_dict("records"):
+    for r, p_adj in zip(df.to_dict("records"), res.p_adjusted, strict=True):
         gated = spec.posthoc_requires_omnibus and not bool(r["omnibus_significant"])
         sig = bool(r["significant"])
         row = [
             spec.name(str(r["scenario"])), spec.name(str(r["item"])),
             f"{spec.name(str(r['a']))} vs {spec.name(str(r['b']))}", str(int(r["n"])),
             format_number(r["statistic"], 1), format_number(r["z"], 3), format_p(r["p"]),
-            format_p(r["p_bonferroni"]), format_number(r["effect_size_r"], 3),
+            format_p(p_adj), format_number(r["effect_size_r"], 3),
             format_number(r["rank_biserial"], 3),
             "yes" if sig else ("n/a (Friedman n.s.)" if gated else "no"),
         ]
@@ -185,9 +192,9 @@ def _wilcoxon_details(res: _Results) -> PaperTable:
         key="wilcoxon-details", title="Wilcoxon signed-rank tests, all numbers",
         caption=(
             "V: sum of the positive ranks of a - b; r = z / sqrt(n); rank-biserial: matched-pairs "
-            "rank-biserial correlation; p corrected: min(1, m p) for Bonferroni (Holm-adjusted "
-            "with --correction holm). Computed for every pair, also where the Friedman test is "
-            "not significant."
+            "rank-biserial correlation; the adjusted p is min(1, m p) for Bonferroni, the "
+            "step-down adjusted p for Holm (wilcoxon.csv always holds the Bonferroni p). "
+            "Computed for every pair, also where the Friedman test is not significant."
         ),
         row_header="#", groups=(), columns=tuple(cols),
         rows=tuple(str(i + 1) for i in range(len(cells))), cells=tuple(cells),

@@ -95,6 +95,8 @@ class _Results:
     wilcoxon: pd.DataFrame
     descriptives: pd.DataFrame
     methods: pd.DataFrame
+    p_adjusted: object
+    """The p-values adjusted by ``spec.correction``, aligned with ``wilcoxon``'s rows."""
     identification: object | None
     counts: pd.DataFrame | None
     sources: tuple[InputSource, ...]
@@ -229,11 +231,14 @@ def build_report(
     out.mkdir(parents=True, exist_ok=True)
 
     ra, ia = _run_statistics(responses, identification, spec)
+    wilcoxon = ra.wilcoxon.copy()
+    adjusted = _order(wilcoxon.assign(_p_adjusted=ra.p_adjusted.to_numpy()), spec)
     res = _Results(
         spec=spec,
         responses=responses,
         friedman=_order(ra.friedman, spec),
-        wilcoxon=_order(ra.wilcoxon, spec),
+        wilcoxon=adjusted.drop(columns="_p_adjusted"),
+        p_adjusted=adjusted["_p_adjusted"].to_numpy(),
         descriptives=_order(ra.descriptives, spec),
         methods=ra.methods.reset_index(drop=True),
         identification=ia,

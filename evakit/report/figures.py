@@ -124,15 +124,21 @@ def responses_figure(
         top = max(top, base[(s, it)] + step * (len(pairs) - 1) + 0.6 * step)
 
     n = len(scen)
-    ncols = 2 if n in (2, 4) else min(n, 3)
-    nrows = math.ceil(n / ncols)
     k = len(conds)
+    panel_w = max(3.4, 0.8 + 0.2 * k * len(items))
+    ncols = 2 if n in (2, 4) else min(n, 3)
+    ncols = max(1, min(ncols, int(12.5 // panel_w)))  # keep the figure at most ~12.5 in wide
+    nrows = math.ceil(n / ncols)
     width = 0.8 / k
     x = np.arange(len(items), dtype=float)
     colours = [CONDITION_COLOURS[i % len(CONDITION_COLOURS)] for i in range(k)]
 
     with mpl.rc_context(_rc()):
-        fig = Figure(figsize=(3.4 * ncols + 0.4, 2.7 * nrows + 0.6), layout="constrained")
+        labels = [spec.name(i) for i in items]
+        longest = max((len(t) for t in labels), default=1)
+        rotate = longest > 6 or longest * len(labels) > 36
+        panel_h = 2.7 + (0.08 * min(longest, 24) if rotate else 0.0)
+        fig = Figure(figsize=(panel_w * ncols + 0.4, panel_h * nrows + 0.6), layout="constrained")
         axes = fig.subplots(nrows, ncols, squeeze=False, sharey=True)
         for idx, s in enumerate(scen):
             ax = axes[idx // ncols][idx % ncols]
@@ -164,7 +170,10 @@ def responses_figure(
                     ax.text((xa + xb) / 2, yb - step * 0.08, "*", ha="center", va="bottom",
                             fontsize=9, zorder=4)
             ax.set_title(spec.name(s), fontweight="bold")
-            ax.set_xticks(x, [spec.name(i) for i in items])
+            if rotate:
+                ax.set_xticks(x, labels, rotation=30, ha="right", rotation_mode="anchor")
+            else:
+                ax.set_xticks(x, labels)
             ax.set_ylim(y0, top)
             if spec.scale is not None and span <= 10:
                 ax.set_yticks(np.arange(y0, y1 + 0.5, 1.0))

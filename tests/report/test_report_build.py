@@ -202,3 +202,41 @@ def test_identification_labels_from_the_data(tmp_path):
     extra = pd.concat([ident, pd.DataFrame([["P99", "id01", "happy", "surprised"]],
                                            columns=ident.columns)])
     assert spec_from_data(_small(), extra).emotions[-1] == "surprised"
+
+
+def test_html_tags_are_balanced(paper_report):
+    from html.parser import HTMLParser
+
+    void = {"meta", "img", "br", "hr", "link", "input"}
+
+    class Checker(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.stack: list[str] = []
+
+        def handle_starttag(self, tag, attrs):
+            if tag not in void:
+                self.stack.append(tag)
+
+        def handle_endtag(self, tag):
+            assert self.stack and self.stack[-1] == tag, (tag, self.stack[-3:])
+            self.stack.pop()
+
+    checker = Checker()
+    checker.feed((paper_report[0].out_dir / "report.html").read_text())
+    assert checker.stack == []
+
+
+def test_a_cell_without_data_does_not_break_the_report(tmp_path):
+    df = _small(n=8)
+    df = pd.concat([df, df.assign(scenario="yard")], ignore_index=True)
+    df = df[~((df["scenario"] == "yard") & (df["condition"] == "new"))]  # yard: one condition
+    spec = spec_from_data(df).with_settings(bootstrap_resamples=100)
+    summary = build_report(df, spec=spec, out_dir=tmp_path)
+    fr = pd.read_csv(tmp_path / "friedman.csv")
+    yard = fr[fr["scenario"] == "yard"]
+    assert yard["n"].eq(0).all() and yard["p"].isna().all()
+    md = (tmp_path / "report.md").read_text()
+    assert "| A | " in md and "–" in md  # undefined statistics print as a dash
+    assert summary.friedman_tests == 4
+    assert (tmp_path / "responses.png").stat().st_size > 10_000
