@@ -367,7 +367,8 @@ font-variant-numeric:tabular-nums}
 table.paper caption{caption-side:top;text-align:left;padding:4px 0 8px;color:#333}
 table.paper th,table.paper td{padding:3px 8px;border-bottom:1px solid #e6e9ef;text-align:right;
 white-space:nowrap}
-table.paper thead th{background:#f4f6f9;border-bottom:2px solid #cfd6e0;font-weight:600}
+table.paper thead th{background:#f4f6f9;border-bottom:2px solid #cfd6e0;font-weight:600;
+white-space:normal;vertical-align:bottom}
 table.paper th.group{text-align:center}table.paper th.rowh{text-align:left}
 table.paper .gs{border-left:2px solid #cfd6e0}
 td.sig,td.diag{font-weight:700;color:#0b4f8a}td.na{color:#9aa2ad}

@@ -201,7 +201,7 @@ class PaperTable:
             parts.append(
                 "<tr>"
                 + "".join(
-                    f'<th class="{"gs" if j in starts else ""}">{e(c)}</th>'
+                    f'<th class="gs">{e(c)}</th>' if j in starts else f"<th>{e(c)}</th>"
                     for j, c in enumerate(self.columns)
                 )
                 + "</tr>"
