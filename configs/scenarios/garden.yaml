@@ -1,8 +1,8 @@
 # Garden: a small leisure garden (the paper's Section 5.2.2, 4 agents).
 # A 24 m square lawn closed by hedges, with gravel paths: a ring round a central planter and
 # four paths out to the hedge gaps. Flower beds fill the four corners. The participant stands
-# beside the south path, looking at the centre; agents stroll between points on the paths
-# (goals), never further than about 17 m away.
+# beside the south path, between the ring and the south gate, looking at the centre; agents
+# stroll between points on the paths (goals), never further than about 16 m away.
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: garden
 name: Garden
@@ -13,7 +13,7 @@ sky_color: [0.60, 0.76, 0.92]
 duration_s: 30
 
 participant:
-  position: [1.6, -8.6]
+  position: [1.8, -6.2]
   eye_height: 1.65
   look_at: [0.0, 0.0]
 

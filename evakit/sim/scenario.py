@@ -81,6 +81,19 @@ def _point_segment_distance(pts, a, b) -> np.ndarray:
     return np.linalg.norm(pts[:, None, :] - closest, axis=2)
 
 
+def _edges(polygons) -> tuple[np.ndarray, np.ndarray]:
+    """All polygon edges as start and end points, ``(E, 2)`` each."""
+    polys = [np.asarray(p, dtype=np.float64) for p in polygons]
+    return np.concatenate(polys), np.concatenate([np.roll(p, -1, axis=0) for p in polys])
+
+
+def _inside_any(points, polygons) -> np.ndarray:
+    inside = np.zeros(len(points), dtype=bool)
+    for poly in polygons:
+        inside |= points_in_polygon(points, poly)
+    return inside
+
+
 def distance_to_obstacles(points, polygons) -> np.ndarray:
     """Signed clearance of each point from a set of polygons: negative inside one.
 
@@ -96,16 +109,15 @@ def distance_to_obstacles(points, polygons) -> np.ndarray:
         when there are no polygons.
     """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    out = np.full(len(pts), np.inf)
-    for poly in polygons:
-        p = np.asarray(poly, dtype=np.float64)
-        d = _point_segment_distance(pts, p, np.roll(p, -1, axis=0)).min(axis=1)
-        out = np.minimum(out, np.where(points_in_polygon(pts, p), -d, d))
-    return out
+    if not len(polygons):
+        return np.full(len(pts), np.inf)
+    c, d = _edges(polygons)
+    dist = _point_segment_distance(pts, c, d).min(axis=1)
+    return np.where(_inside_any(pts, polygons), -dist, dist)
 
 
 def segment_clearance(a, b, polygons) -> np.ndarray:
-    """Smallest distance between each segment a[i]-b[i] and any polygon (0 if it crosses one).
+    """Smallest distance between each segment a[i]-b[i] and any polygon (0 if it enters one).
 
     Parameters
     ----------
@@ -114,23 +126,20 @@ def segment_clearance(a, b, polygons) -> np.ndarray:
     """
     a = np.asarray(a, dtype=np.float64).reshape(-1, 2)
     b = np.asarray(b, dtype=np.float64).reshape(-1, 2)
-    out = np.full(len(a), np.inf)
-    for poly in polygons:
-        p = np.asarray(poly, dtype=np.float64)
-        c, d = p, np.roll(p, -1, axis=0)
-        cross = _segments_intersect(a[:, None], b[:, None], c[None], d[None]).any(axis=1)
-        inside = points_in_polygon(a, p) | points_in_polygon(b, p)
-        dist = np.minimum.reduce(
-            [
-                _point_segment_distance(a, c, d).min(axis=1),
-                _point_segment_distance(b, c, d).min(axis=1),
-                _point_segment_distance(c, a, b).min(axis=0),
-                _point_segment_distance(d, a, b).min(axis=0),
-            ]
-        )
-        dist = np.where(cross | inside, 0.0, dist)
-        out = np.minimum(out, dist)
-    return out
+    if not len(polygons):
+        return np.full(len(a), np.inf)
+    c, d = _edges(polygons)
+    cross = _segments_intersect(a[:, None], b[:, None], c[None], d[None]).any(axis=1)
+    inside = _inside_any(a, polygons) | _inside_any(b, polygons)
+    dist = np.minimum.reduce(
+        [
+            _point_segment_distance(a, c, d).min(axis=1),
+            _point_segment_distance(b, c, d).min(axis=1),
+            _point_segment_distance(c, a, b).min(axis=0),
+            _point_segment_distance(d, a, b).min(axis=0),
+        ]
+    )
+    return np.where(cross | inside, 0.0, dist)
 
 
 def regular_polygon(center, radius: float, sides: int = 8) -> np.ndarray:
