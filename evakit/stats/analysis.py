@@ -53,6 +53,8 @@ class ResponseAnalysis:
         The orders used.
     alpha, correction, p_method, posthoc_requires_omnibus, bootstrap_resamples, seed
         The options.
+    notes : tuple of str
+        One line per cell where participants were left out of the Friedman test.
     """
 
     friedman: object
@@ -159,6 +161,7 @@ def analyze_responses(
     fr_rows, wx_rows, de_rows, me_rows, p_adj = [], [], [], [], []
     cube = _cube(df, sc, it, co)  # [participants, scenarios, items, conditions], NaN = missing
     row_i = 0
+    notes: list[str] = []
     for si, s in enumerate(sc):
         for qi, q in enumerate(it):
             wide = cube[:, si, qi, :]
@@ -172,6 +175,13 @@ def analyze_responses(
                 fr_method = fr.method
             omnibus = bool(np.isfinite(fr_vals["p"]) and fr_vals["p"] < alpha)
             fr_rows.append(dict(scenario=s, item=q, **fr_vals, significant=omnibus))
+            answered = int((~np.isnan(wide)).any(axis=1).sum())
+            if answered > complete.shape[0]:
+                notes.append(
+                    f"{s} {q}: {answered - complete.shape[0]} of {answered} participants lack "
+                    f"an answer in some condition and are left out of the Friedman test "
+                    f"(listwise deletion); the Wilcoxon pairs use everyone with both answers."
+                )
             me_rows.append(dict(scenario=s, item=q, test="friedman", a="", b="", method=fr_method))
 
             cell = []
@@ -224,6 +234,7 @@ def analyze_responses(
         posthoc_requires_omnibus=bool(posthoc_requires_omnibus),
         bootstrap_resamples=int(bootstrap_resamples),
         seed=int(seed),
+        notes=tuple(notes),
     )
 
 

@@ -123,6 +123,7 @@ def test_listwise_deletion_within_a_cell():
     })
     res = analyze_responses(df, conditions=CONDS, bootstrap_resamples=100)
     assert res.friedman.loc[0, "n"] == 5
+    assert res.notes == (res.notes[0],) and "1 of 6 participants" in res.notes[0]
     w = res.wilcoxon.set_index(["a", "b"])
     # baseline-eva-o pairs: participant 4 lacks baseline; participant 2 has a zero difference
     assert w.loc[("baseline", "eva-o"), "n"] == 4
