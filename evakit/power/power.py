@@ -177,7 +177,9 @@ def power_analysis(
         notes.append(f"analysis.p_method '{p_method}' is not vectorised; power uses R's "
                      f"rules (p_method 'r').")
         p_method = "r"
-    assert correction in CORRECTIONS
+    if correction not in CORRECTIONS:
+        raise PowerError(f"analysis.correction must be one of {CORRECTIONS}; got "
+                         f"{correction!r}.", bad_input=True)
     gate = bool(an.posthoc_requires_omnibus)
     conds = tuple(model.conditions)
     if len(conds) < 2:
