@@ -59,8 +59,10 @@ def run(quick: bool = False) -> list[dict]:
     )
     for emotion in ("angry", "happy", "neutral", "sad"):
         v = [g.meta["speed_mps"] for g in gaits if g.meta["intended_emotion"] == emotion]
-        print(f"# {emotion:<8} n={len(v):3d} mean speed {np.mean(v):.2f} m/s "
-              f"(range {min(v):.2f}-{max(v):.2f})")
+        print(
+            f"# {emotion:<8} n={len(v):3d} mean speed {np.mean(v):.2f} m/s "
+            f"(range {min(v):.2f}-{max(v):.2f})"
+        )
     return [
         {
             "benchmark": f"gait synthesis ({n} gaits, 2 strides, 30 fps)",

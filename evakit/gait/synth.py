@@ -78,9 +78,11 @@ IRREGULAR_SCALE = {
 """Size (deg or m) of the irregularity per unit ``irregularity`` and unit coefficient, divided by
 the harmonic number."""
 
-LANDING_SPEED_MPS = 0.25
-"""Downward speed of the ankle just before heel strike; its horizontal speed is zero there, so
-the foot comes down onto its print without gliding along the ground."""
+IMPACT_PHASE = 0.06
+"""Delay (in steps, half cycles) of the pelvis jolt after each heel strike."""
+
+IMPACT_WIDTH = 0.07
+"""Width (SD, in steps) of the pelvis jolt."""
 
 TWO_PI = 2.0 * np.pi
 
@@ -158,7 +160,7 @@ def _foot_track(
     span = 1.0 - p_to
     vz0 = (r * np.sin(rho_max) + h * np.cos(rho_max)) * drho * span
     vy0 = (r * np.cos(rho_max) - h * np.sin(rho_max)) * drho * span
-    vy1 = -LANDING_SPEED_MPS * span * col(styles.cycle_s)  # heel comes down, stops at contact
+    vy1 = -col(styles.landing_speed_mps) * span * col(styles.cycle_s)  # heel comes down
     z1 = z_flat + stride
     u = np.clip((phi - p_to) / span, 0.0, 1.0)
     z_sw = _hermite(u, z0, vz0, z1, 0.0)
@@ -242,6 +244,9 @@ def synthesize_positions(styles: GaitStyles, *, extra_frames: int = 0) -> list[n
     root_x = 0.5 * col(styles.sway_m) * np.sin(cyc) + irr["pelvis_x"]
     root_z = stride * (tau - START_PHASE)
     bob = -0.5 * col(styles.bob_m) * np.cos(2.0 * TWO_PI * (tau - 0.05)) + irr["pelvis_y"]
+    # heel-strike jolt: a short dip of the pelvis after each strike (periodic in steps)
+    step = (2.0 * tau - IMPACT_PHASE + 0.5) % 1.0 - 0.5
+    bob = bob - col(styles.impact_m) * np.exp(-0.5 * (step / IMPACT_WIDTH) ** 2)
     yaw_p = -col(styles.pelvis_rotation_deg) * deg * np.cos(cyc)
     obl = col(styles.pelvis_obliquity_deg) * deg * np.sin(cyc)
     half_hip = 0.5 * col(styles.hip_width_m)
@@ -298,9 +303,12 @@ def synthesize_positions(styles: GaitStyles, *, extra_frames: int = 0) -> list[n
     # --- shoulders (thorax counter-rotates the pelvis) and arms
     yaw_t = col(styles.thorax_rotation_deg) * deg * np.cos(cyc)
     half_sh = 0.5 * col(styles.shoulder_width_m)[..., None]
+    drop = -col(styles.shoulder_drop_m)[..., None]
     sh_off = np.stack((np.cos(yaw_t), np.zeros_like(yaw_t), -np.sin(yaw_t)), axis=-1) * half_sh
-    pos[:, :, L_SHOULDER] = pos[:, :, NECK] + sh_off
-    pos[:, :, R_SHOULDER] = pos[:, :, NECK] - sh_off
+    drop_vec = np.zeros_like(sh_off)
+    drop_vec[..., 1] = drop[..., 0]
+    pos[:, :, L_SHOULDER] = pos[:, :, NECK] + sh_off + drop_vec
+    pos[:, :, R_SHOULDER] = pos[:, :, NECK] - sh_off + drop_vec
     arm_half = 0.5 * col(styles.arm_swing_deg)
     swing = np.cos(cyc - TWO_PI * 0.05) + 0.1 * np.cos(2.0 * cyc)
     elbow_swing = 0.5 * col(styles.elbow_swing_deg) * np.cos(cyc - TWO_PI * 0.1)
@@ -310,7 +318,7 @@ def synthesize_positions(styles: GaitStyles, *, extra_frames: int = 0) -> list[n
         (-1.0, "r", 1.0, R_SHOULDER, R_ELBOW, R_HAND),
     ):
         # left arm forward when the right leg is (phase 0.5), right arm at phase 0
-        flex = (sign * arm_half * swing + irr[f"{name}_arm"]) * deg
+        flex = (col(styles.arm_mean_deg) + sign * arm_half * swing + irr[f"{name}_arm"]) * deg
         bend = (
             np.maximum(
                 col(styles.elbow_flexion_deg) + sign * elbow_swing + irr[f"{name}_elbow"], 0.0

@@ -44,6 +44,8 @@ EFFECTS: tuple[str, ...] = (
     "abduction_deg",  # shoulder abduction: body expansion (+) / compactness (-)
     "irregularity",  # added higher-harmonic irregularity (smoothness, + = less smooth)
     "clearance_gain",  # log ratio of swing-foot clearance (sad shuffles)
+    "log_impact",  # heel-strike impact: landing speed and pelvis jolt (ratio; angry stomps)
+    "arm_mean_deg",  # mean shoulder flexion (+ = arms carried forward, - = pulled back)
 )
 
 PROTOTYPES: dict[str, dict[str, float]] = {
@@ -51,53 +53,57 @@ PROTOTYPES: dict[str, dict[str, float]] = {
     # Happy: faster (stride +9 %, cadence +5 %), chin up, trunk extended, larger arm swing,
     # bouncy, expanded arms.
     "happy": {
-        "log_stride": np.log(1.09),
-        "log_cadence": np.log(1.05),
-        "log_arm_gain": np.log(1.30),
-        "log_bob_gain": np.log(1.20),
+        "log_stride": np.log(1.07),
+        "log_cadence": np.log(1.04),
+        "log_arm_gain": np.log(1.45),
+        "log_bob_gain": np.log(1.50),
         "log_sway_gain": 0.0,
         "log_trunk_motion": np.log(1.10),
-        "head_pitch_deg": -5.0,
+        "head_pitch_deg": -8.0,
         "trunk_pitch_deg": -2.5,
         "thoracic_pitch_deg": -2.0,
         "elbow_flexion_deg": 4.0,
-        "abduction_deg": 7.0,
+        "abduction_deg": 4.0,
         "irregularity": -0.05,
         "clearance_gain": np.log(1.15),
+        "log_impact": np.log(1.4),
     },
-    # Angry: fastest, cadence up more than stride, larger arm swing, bent elbows, heavy
-    # stomping (bob up), slightly forward-leaning.
+    # Angry: fastest, cadence up much more than stride, larger arm swing, bent elbows, heavy
+    # stomping (bob and impact up), forward-leaning with the head down.
     "angry": {
-        "log_stride": np.log(1.12),
-        "log_cadence": np.log(1.14),
-        "log_arm_gain": np.log(1.30),
-        "log_bob_gain": np.log(1.15),
+        "log_stride": np.log(1.07),
+        "log_cadence": np.log(1.20),
+        "log_arm_gain": np.log(1.70),
+        "log_bob_gain": np.log(1.20),
         "log_sway_gain": 0.0,
         "log_trunk_motion": np.log(1.25),
-        "head_pitch_deg": 1.0,
-        "trunk_pitch_deg": 2.5,
+        "head_pitch_deg": 4.0,
+        "trunk_pitch_deg": 5.0,
         "thoracic_pitch_deg": 1.0,
-        "elbow_flexion_deg": 18.0,
-        "abduction_deg": 4.0,
+        "elbow_flexion_deg": 28.0,
+        "abduction_deg": -3.5,
         "irregularity": 0.0,
         "clearance_gain": np.log(1.10),
+        "log_impact": np.log(2.5),
+        "arm_mean_deg": -10.0,
     },
     # Sad: slowest (shorter strides and lower cadence), head strongly flexed, slumped thorax,
     # small arm swing, straight arms close to the body, less bob, more sway, least smooth.
     "sad": {
-        "log_stride": np.log(0.80),
-        "log_cadence": np.log(0.80),
-        "log_arm_gain": np.log(0.60),
-        "log_bob_gain": np.log(0.70),
+        "log_stride": np.log(0.83),
+        "log_cadence": np.log(0.76),
+        "log_arm_gain": np.log(0.50),
+        "log_bob_gain": np.log(0.60),
         "log_sway_gain": np.log(1.30),
         "log_trunk_motion": np.log(0.80),
         "head_pitch_deg": 16.0,
-        "trunk_pitch_deg": 3.0,
-        "thoracic_pitch_deg": 8.0,
-        "elbow_flexion_deg": -7.0,
-        "abduction_deg": -4.0,
+        "trunk_pitch_deg": 1.0,
+        "thoracic_pitch_deg": 6.0,
+        "elbow_flexion_deg": -5.0,
+        "abduction_deg": -3.0,
         "irregularity": 0.35,
         "clearance_gain": np.log(0.65),
+        "log_impact": np.log(0.5),
     },
 }
 """Effect of each emotion at intensity 1, as :data:`EFFECTS` entries (missing = 0)."""
@@ -119,16 +125,16 @@ _PROTO_MATRIX = np.stack([prototype_vector(e) for e in EMOTIONS])  # (4, n_effec
 
 # ----------------------------------------------------------------------------- ranges
 RANGES: dict[str, tuple[float, float]] = {
-    "speed_mps": (0.5, 2.2),
+    "speed_mps": (0.5, 2.3),
     "stride_per_height": (0.45, 1.0),
-    "cadence_spm": (70.0, 140.0),
-    "arm_swing_deg": (6.0, 55.0),
-    "head_pitch_deg": (-10.0, 30.0),
-    "trunk_pitch_deg": (-4.0, 10.0),
+    "cadence_spm": (65.0, 170.0),
+    "arm_swing_deg": (5.0, 120.0),
+    "head_pitch_deg": (-20.0, 35.0),
+    "trunk_pitch_deg": (-5.0, 16.0),
     "thoracic_pitch_deg": (-6.0, 14.0),
-    "elbow_flexion_deg": (3.0, 50.0),
-    "abduction_deg": (1.0, 22.0),
-    "bob_m": (0.015, 0.07),
+    "elbow_flexion_deg": (3.0, 65.0),
+    "abduction_deg": (-5.0, 15.0),
+    "bob_m": (0.01, 0.12),
     "sway_m": (0.015, 0.07),
     "irregularity": (0.0, 1.0),
 }
@@ -142,24 +148,30 @@ HEIGHT_M = {"male": (1.77, 0.07), "female": (1.64, 0.065)}
 SEGMENTS: dict[str, float] = {
     "root_spine": 0.140,
     "spine_neck": 0.148,
-    "neck_head": 0.118,
-    "upper_arm": 0.186,
-    "forearm": 0.146,
+    "neck_head": 0.052,
+    "shoulder_drop": 0.036,
+    "upper_arm": 0.148,
+    "forearm": 0.145,
     "thigh": 0.245,
     "shank": 0.246,
     "ankle_height": 0.039,
     "foot": 0.152,
 }
-"""Segment lengths as fractions of height (Winter, after Drillis & Contini 1966): root (hip
-joint level, 0.530) to spine, spine to neck (shoulder level, 0.818), neck to head (eye level,
-0.936), and the limb segments."""
+"""Segment lengths as fractions of height H, from the landmark heights of Winter (after Drillis
+& Contini 1966): root at hip level 0.530 H, spine 0.670 H, neck (base of the neck) at shoulder
+level 0.818 H, head (its pivot on the neck) at chin level 0.870 H; the shoulder joint centres
+``shoulder_drop`` below the neck; upper arm from there to the elbow (0.630 H), forearm from the
+elbow to the wrist (0.485 H); thigh 0.245 H and shank 0.246 H (hip 0.530 - knee 0.285 - ankle
+0.039). The doc's upper arm 0.186 H is measured from the shoulder top (acromion)."""
 
 WIDTHS: dict[str, dict[str, float]] = {
-    "male": {"shoulder": 0.266, "hip": 0.186},
-    "female": {"shoulder": 0.250, "hip": 0.198},
+    "male": {"shoulder": 0.222, "hip": 0.112},
+    "female": {"shoulder": 0.206, "hip": 0.118},
 }
-"""Shoulder and hip joint widths as fractions of height, by sex (the kinematics doc's 0.259 and
-0.191 are the sex-pooled values; the split is an estimate)."""
+"""Distances between the left and right shoulder joint centres and hip joint centres, as
+fractions of height, by sex. Joint centres lie inside the doc's breadths (shoulder 0.259 H,
+hip 0.191 H, pooled over sexes); the split by sex is an estimate (men broader shoulders,
+women broader hips)."""
 
 NEUTRAL_STRIDE_PER_HEIGHT = 0.80
 """Neutral stride length / height (1.44 m for a 1.80 m adult; gait-kinematics.md)."""
@@ -190,6 +202,10 @@ BLEND_WEIGHT = (0.25, 0.5)
 
 NEUTRAL_BLEND_PROBABILITY = 0.25
 """Share of neutral-dominant gaits that carry some of another emotion (weight as a blend)."""
+
+MIN_LANDING_SPEED_MPS = 0.2
+"""Slowest downward speed of the ankle at heel strike: the foot comes down onto its print (its
+horizontal speed is zero there) rather than gliding in just above the ground."""
 
 IRREGULAR_CHANNELS: tuple[str, ...] = (
     "l_arm",
@@ -232,6 +248,7 @@ class GaitStyles:
     frames: np.ndarray  # int64
     n_strides: np.ndarray  # int64
     arm_swing_deg: np.ndarray
+    arm_mean_deg: np.ndarray
     elbow_flexion_deg: np.ndarray
     elbow_swing_deg: np.ndarray
     abduction_deg: np.ndarray
@@ -250,8 +267,11 @@ class GaitStyles:
     heel_off_fraction: np.ndarray
     heel_rise_deg: np.ndarray
     clearance_m: np.ndarray
+    landing_speed_mps: np.ndarray
+    impact_m: np.ndarray
     shoulder_width_m: np.ndarray
     hip_width_m: np.ndarray
+    shoulder_drop_m: np.ndarray
     irregular_coefs: np.ndarray  # (n, channels, harmonics, 2): cos and sin coefficients
     fps: float
 
@@ -347,10 +367,11 @@ def draw_styles(
     walker_stride = np.exp(WALKER_CV * rng.standard_normal(n_walkers))
     walker_cadence = np.exp(WALKER_CV * rng.standard_normal(n_walkers))
     walker_expr = np.clip(1.0 + 0.2 * rng.standard_normal(n_walkers), 0.6, 1.5)
-    walker_arm = np.exp(0.15 * rng.standard_normal(n_walkers))
-    walker_head = 2.0 * rng.standard_normal(n_walkers)
+    walker_arm = np.exp(0.22 * rng.standard_normal(n_walkers))
+    walker_head = 3.5 * rng.standard_normal(n_walkers)
     walker_trunk = 1.5 * rng.standard_normal(n_walkers)
-    walker_width = np.exp(0.03 * rng.standard_normal((n_walkers, 2)))
+    walker_width = np.exp(0.055 * rng.standard_normal((n_walkers, 2)))
+    walker_drop = np.exp(0.12 * rng.standard_normal(n_walkers))
 
     walker = np.repeat(np.arange(n_walkers), n_emo)[:n]
     slot = np.tile(np.arange(n_emo), n_walkers)[:n]
@@ -414,7 +435,7 @@ def draw_styles(
     rel_speed = speed / (1.40 * height / 1.75)  # speed relative to a typical neutral walk
 
     # --- amplitudes: speed-driven part times emotion gain
-    arm = 30.0 * (0.35 + 0.65 * rel_speed) * by_sex(SEX_ARM) * walker_arm[walker]
+    arm = 34.0 * (0.35 + 0.65 * rel_speed) * by_sex(SEX_ARM) * walker_arm[walker]
     arm = np.clip(arm * np.exp(eff["log_arm_gain"]), *RANGES["arm_swing_deg"])
     bob = 0.05 * (height / 1.75) * (0.45 + 0.55 * rel_speed)
     bob = bob * np.exp(eff["log_bob_gain"] + 0.1 * rng.standard_normal(n))
@@ -441,9 +462,10 @@ def draw_styles(
     elbow = np.clip(
         15.0 + eff["elbow_flexion_deg"] + 3.0 * rng.standard_normal(n), *RANGES["elbow_flexion_deg"]
     )
-    elbow_swing = 0.45 * arm
+    elbow_swing = 0.55 * arm
+    arm_mean = eff["arm_mean_deg"] + 2.0 * rng.standard_normal(n)
     abduction = np.clip(
-        7.0 + eff["abduction_deg"] + 1.5 * rng.standard_normal(n), *RANGES["abduction_deg"]
+        3.0 + eff["abduction_deg"] + 1.5 * rng.standard_normal(n), *RANGES["abduction_deg"]
     )
     irregular = np.clip(
         0.15 + eff["irregularity"] + 0.04 * rng.standard_normal(n), *RANGES["irregularity"]
@@ -453,15 +475,19 @@ def draw_styles(
     pelvis_rot = 4.0 * (0.5 + 0.5 * rel_speed) * by_sex(SEX_PELVIS)
     pelvis_obl = 3.0 * by_sex(SEX_PELVIS) * np.exp(0.15 * rng.standard_normal(n))
     thorax_rot = 3.0 * (0.5 + 0.5 * rel_speed) * by_sex(SEX_TORSO_MOTION)
-    step_width = np.clip((0.10 + 0.02 * rng.standard_normal(n)) * height / 1.75, 0.04, 0.18)
+    step_width = np.clip((0.08 + 0.03 * rng.standard_normal(n)) * height / 1.75, 0.01, 0.18)
     stance = np.clip(0.62 - 0.07 * (rel_speed - 1.0), 0.56, 0.72)
     heel_off = stance - np.clip(0.28 + 0.04 * (rel_speed - 1.0), 0.20, 0.34)
     heel_rise = np.clip(28.0 + 16.0 * rel_speed, 25.0, 55.0)
     clearance = 0.035 * (height / 1.75) * np.exp(eff["clearance_gain"])
+    impact = np.exp(eff["log_impact"] + 0.15 * rng.standard_normal(n))
+    landing = np.maximum(0.25 * rel_speed * impact, MIN_LANDING_SPEED_MPS)
+    jolt = 0.004 * (height / 1.75) * rel_speed * impact
 
     widths = walker_width[walker]
     shoulder_w = by_sex({k: WIDTHS[k]["shoulder"] for k in WIDTHS}) * height * widths[:, 0]
     hip_w = by_sex({k: WIDTHS[k]["hip"] for k in WIDTHS}) * height * widths[:, 1]
+    shoulder_drop = SEGMENTS["shoulder_drop"] * height * walker_drop[walker]
 
     coefs = rng.standard_normal((n, len(IRREGULAR_CHANNELS), len(IRREGULAR_HARMONICS), 2))
 
@@ -488,6 +514,7 @@ def draw_styles(
         frames=frames,
         n_strides=np.full(n, int(n_strides), dtype=np.int64),
         arm_swing_deg=arm,
+        arm_mean_deg=arm_mean,
         elbow_flexion_deg=elbow,
         elbow_swing_deg=elbow_swing,
         abduction_deg=abduction,
@@ -506,8 +533,11 @@ def draw_styles(
         heel_off_fraction=heel_off,
         heel_rise_deg=heel_rise,
         clearance_m=clearance,
+        landing_speed_mps=landing,
+        impact_m=jolt,
         shoulder_width_m=shoulder_w,
         hip_width_m=hip_w,
+        shoulder_drop_m=shoulder_drop,
         irregular_coefs=coefs,
         fps=float(fps),
     )

@@ -174,7 +174,10 @@ def test_loop_seam_is_the_first_frame_moved_forward(library):
 
 def test_feet_do_not_slide_in_stance(library):
     worst = max(foot_slide(g.positions) for g in library)
-    assert worst < 1e-3  # metres: under 1 mm of travel while planted
+    assert worst < 1e-3  # metres: under 1 mm of travel while within 1 mm of the ground
+    # while the foot is flat on the ground (heel strike to heel off) it does not move at all
+    flat = max(foot_slide(g.positions, tol=1e-6) for g in library)
+    assert flat < 1e-5
     for g in library[:50]:
         for foot in (L_FOOT, R_FOOT):
             share = planted_mask(g.positions, foot).mean()
@@ -192,10 +195,14 @@ def test_footprints_are_one_stride_apart(library):
         p = g.positions.astype(np.float64)
         mask = planted_mask(p, L_FOOT)
         edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(int), [0]))))
-        starts = edges[::2]
-        prints = p[starts, L_FOOT, 2]
+        flat = p[:, L_FOOT, 1] <= p[:, L_FOOT, 1].min() + 1e-6  # foot flat on the ground
+        prints = [
+            p[a:b, L_FOOT, 2][flat[a:b]].mean()
+            for a, b in zip(edges[::2], edges[1::2], strict=True)
+            if flat[a:b].any()
+        ]
         if len(prints) >= 2:
-            np.testing.assert_allclose(np.diff(prints), g.meta["stride_m"], rtol=1e-4)
+            np.testing.assert_allclose(np.diff(prints), g.meta["stride_m"], atol=1e-4)
 
 
 def test_bone_lengths_within_one_percent(library):
@@ -205,22 +212,26 @@ def test_bone_lengths_within_one_percent(library):
 
 
 def test_segment_proportions_follow_winter(library):
-    # Winter (Drillis & Contini): upper arm 0.186 H, forearm 0.146 H, thigh 0.245 H,
-    # shank 0.246 H; shoulder width 0.259 H and hip width 0.191 H pooled over sexes.
+    # Landmark heights as fractions of height H (Winter, after Drillis & Contini): shoulder
+    # 0.818, elbow 0.630, wrist 0.485, hip 0.530, knee 0.285, ankle 0.039, chin 0.870. Joint
+    # centres: upper arm = shoulder joint (0.036 H below the shoulder level) to elbow
+    # = 0.148 H; forearm 0.630 - 0.485 = 0.145 H; thigh 0.245 H; shank 0.246 H.
     from evakit.gait.skeleton import bone_lengths
 
     for g in library[:30]:
         H = g.meta["height_m"]
         lengths = bone_lengths(g.positions)[0]
         # BONES order: (0,1) (1,2) (2,3) (2,4) (4,5) (5,6) (2,7) (7,8) (8,9) (0,10) (10,11)...
-        assert lengths[4] / H == pytest.approx(0.186, abs=1e-4)
-        assert lengths[5] / H == pytest.approx(0.146, abs=1e-4)
+        assert lengths[4] / H == pytest.approx(0.148, abs=1e-4)
+        assert lengths[5] / H == pytest.approx(0.145, abs=1e-4)
         assert lengths[10] / H == pytest.approx(0.245, abs=1e-4)
         assert lengths[11] / H == pytest.approx(0.246, abs=1e-4)
-        assert 0.23 < 2 * lengths[3] / H < 0.29
-        assert 0.17 < 2 * lengths[9] / H < 0.22
-        # standing-height check: head (eye level, 0.936 H) at most that high
-        assert g.positions[:, HEAD, 1].max() < 0.94 * H
+        p = g.positions[0].astype(np.float64)
+        # joint centres lie inside the breadths (shoulders 0.259 H, hips 0.191 H)
+        assert 0.17 < np.linalg.norm(p[L_SHOULDER] - p[7]) / H < 0.259
+        assert 0.08 < np.linalg.norm(p[10] - p[13]) / H < 0.191
+        # the head joint (its pivot on the neck) at about chin level, never above it
+        assert g.positions[:, HEAD, 1].max() < 0.875 * H
 
 
 def test_measured_speed_stride_cycle_match_meta(library):
@@ -270,7 +281,9 @@ def test_sad_head_down_happy_chin_up(library, meta):
     # sad: strong flexion, +10..+20 deg down [E]; happy: slight extension -3..-5 deg [E]
     assert mean["sad"] > mean["neutral"] + 10
     assert mean["happy"] < mean["neutral"] - 2
-    assert abs(mean["angry"] - mean["neutral"]) < 4
+    # angry: the head somewhat down with the forward lean (the acted Bandai-Namco walk: +22 deg
+    # relative to its normal walk), less than sad
+    assert mean["neutral"] < mean["angry"] < mean["sad"]
 
 
 def test_arm_swing_elbow_expansion_and_bob(library, meta):
@@ -300,7 +313,9 @@ def test_arm_swing_elbow_expansion_and_bob(library, meta):
             # (plus the irregular harmonics, a few degrees for the least smooth gaits)
             slack = 3 + 12 * g.meta["irregularity"]
             assert m["arc"] == pytest.approx(g.meta["arm_swing_deg"], rel=0.1, abs=slack)
-            assert m["bob"] == pytest.approx(g.meta["bob_m"], rel=0.1, abs=0.01)
+            # (plus the heel-strike jolt and the irregular harmonics)
+            slack = 0.01 + 2 * g.meta["impact_m"]
+            assert m["bob"] == pytest.approx(g.meta["bob_m"], rel=0.1, abs=slack)
     mean = {e: {k: np.mean([r[k] for r in v]) for k in v[0]} for e, v in rows.items()}
     # arm swing ~30 deg neutral; larger for happy/angry (+20..+40 %), smaller for sad (-30..-50 %)
     assert 22 < mean["neutral"]["arc"] < 40
@@ -339,15 +354,22 @@ def test_sad_least_smooth_and_sways_most(library, meta):
 
 
 def test_drawn_parameters_stay_in_plausible_ranges(meta):
-    # gait-kinematics.md, "plausible ranges [E]" (widened where acted walks go beyond them:
-    # speed down to 0.5 for sad, cadence 70-140, see docs/gait-synthesis.md)
-    assert meta["speed_mps"].between(0.5, 2.2).all()
-    assert (meta["stride_m"] / meta["height_m"]).between(0.45, 1.0).all()
-    assert meta["cadence_spm"].between(68, 142).all()
-    assert meta["arm_swing_deg"].between(6, 55).all()
-    assert meta["head_pitch_deg"].between(-10, 30).all()
+    # gait-kinematics.md, "plausible ranges [E]", widened where the acted Bandai-Namco walks
+    # go beyond them (sad 0.59 m/s at 72 steps/min, angry 157 steps/min with a 104 deg arm
+    # arc, happy 11 cm of bob; see docs/gait-synthesis.md)
+    assert meta["speed_mps"].between(0.5, 2.3).all()
+    assert (meta["stride_m"] / meta["height_m"]).between(0.45, 1.0 + 1e-9).all()
+    assert meta["cadence_spm"].between(63, 172).all()  # clip 65-170 plus frame rounding
+    assert meta["arm_swing_deg"].between(5, 120).all()
+    assert meta["head_pitch_deg"].between(-20, 35).all()
     assert meta["thoracic_pitch_deg"].between(-6, 14).all()
-    assert meta["bob_m"].between(0.015, 0.07).all()
+    assert meta["bob_m"].between(0.01, 0.12).all()
+    # the doc's ranges hold for the bulk of the library (10th-90th percentiles)
+    q = meta[["speed_mps", "cadence_spm", "arm_swing_deg", "head_pitch_deg"]].quantile([0.1, 0.9])
+    assert q.loc[0.1, "speed_mps"] >= 0.6 and q.loc[0.9, "speed_mps"] <= 1.9
+    assert q.loc[0.1, "cadence_spm"] >= 80 and q.loc[0.9, "cadence_spm"] <= 145
+    assert q.loc[0.1, "arm_swing_deg"] >= 10
+    assert q.loc[0.1, "head_pitch_deg"] >= -10 and q.loc[0.9, "head_pitch_deg"] <= 25
     neutral = meta[meta["intended_emotion"] == "neutral"]
     # neutral stride about 0.8 x height, cadence 100-120 steps/min
     assert (neutral["stride_m"] / neutral["height_m"]).mean() == pytest.approx(0.80, abs=0.04)
