@@ -179,6 +179,7 @@ def ingest_file(
     simulated = bool(provenance and provenance.get("simulated"))
     gait_ids = _gait_ids(exp) if kind == "ratings" else None
 
+    checked: tuple[Context, list] | None = None
     if not db.exists():  # check before creating the file, so a bad file leaves no database
         trials, plan = _schedule_files(exp, kind)
         if kind == "identification" and plan is None:
@@ -186,7 +187,8 @@ def ingest_file(
                 f"{exp}: no identification.csv; identification answers are checked against "
                 "the identification plan, so run 'evakit schedule CONFIG' first"
             )
-        _validate_or_fail(records, study, _context(trials, plan, gait_ids), path)
+        context = _context(trials, plan, gait_ids)
+        checked = (context, _validate_or_fail(records, study, context, path))
 
     conn = open_database(db)
     try:
@@ -205,7 +207,10 @@ def ingest_file(
                     "missing when the schedule was recorded); identification answers are "
                     "checked against it"
                 )
-            rows = _validate_or_fail(records, study, context, path)
+            if checked is not None and checked[0] == context:
+                rows = checked[1]  # validated above against this very schedule
+            else:
+                rows = _validate_or_fail(records, study, context, path)
             result = _write(conn, records, rows, digest, provenance, replace, path, db)
             result.schedule = recorded
             result.simulated = simulated

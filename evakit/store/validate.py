@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 from collections.abc import Iterable
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -51,6 +52,7 @@ class Context:
     """Known gait ids (from the experiment's gait library), or None to accept any."""
 
 
+@lru_cache(maxsize=4096)
 def norm(text: str) -> str:
     """Case- and space-insensitive label: ``' Strongly  Agree'`` -> ``'stronglyagree'``."""
     return "".join(str(text).split()).casefold()

@@ -389,3 +389,26 @@ def test_identification_needs_a_plan(tmp_path, eva_study, exp, ident_answers):
     with pytest.raises(IngestError, match="no identification.csv"):
         ingest_file(path, eva_study, kind="identification", experiment_dir=exp)
     assert not (exp / "study.sqlite").exists()
+
+
+def test_qualtrics_ratings_with_rater_column(tmp_path, eva_study, rows_csv):
+    rows = [
+        ["StartDate", "Status", "ResponseId", "Q1_1", "Q1_2", "WorkerId"],
+        ["Start Date", "Response Type", "Response ID", "Gait 1 - happy", "Gait 1 - sad",
+         "WorkerId"],
+        ['{"ImportId":"startDate"}', '{"ImportId":"status"}', '{"ImportId":"_recordId"}',
+         '{"ImportId":"QID1_1"}', '{"ImportId":"QID1_2"}', '{"ImportId":"WorkerId"}'],
+        ["2019-03-01", "0", "R_1", "Agree", "Strongly disagree", "A1"],
+        ["2019-03-01", "1", "R_2", "Agree", "Agree", "A2"],  # numeric Status 1 = preview
+        ["2019-03-01", "0", "R_3", "-99", "3", "A3"],       # -99: seen, not answered
+    ]
+    path = rows_csv(tmp_path / "mturk.csv", rows)
+    (tmp_path / "mturk.mapping.yaml").write_text(
+        "participant_column: WorkerId\nquestions:\n"
+        "  Q1_1: {gait_id: g001, emotion: happy}\n  Q1_2: {gait_id: g001, emotion: sad}\n")
+    result = ingest_file(path, eva_study, kind="ratings", experiment_dir=tmp_path / "exp")
+    assert result.added == 3
+    assert result.skipped == {"Status '1' (not a normal response)": 1, "blank answer": 1}
+    got = read_ratings(tmp_path / "exp" / "study.sqlite")
+    assert got.to_dict("list") == {"gait_id": ["g001"] * 3, "rater": ["A1", "A1", "A3"],
+                                   "emotion": ["happy", "sad", "sad"], "rating": [4, 1, 3]}
