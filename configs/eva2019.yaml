@@ -103,13 +103,13 @@ simulation:
     noise_sd: 1.0
     item_effects: {Q1: 0.3, Q2: -0.6, Q3: -0.8, Q4: 0.0, Q5: -0.2}
     scenario_effects: {crossing: 0.1, garden: 0.0, parking: 0.1, scifi: -0.1}
-    condition_effects:
-      Q1: {baseline: 0.0, eva-o: 0.25, eva-g: 0.45}
-      Q2: {baseline: 0.0, eva-o: 0.2,  eva-g: 1.1}
-      Q3: {baseline: 0.0, eva-o: 0.3,  eva-g: 1.0}
-      Q4: {baseline: 0.0, eva-o: 0.3,  eva-g: 0.55}
-      Q5: {baseline: 0.0, eva-o: 0.9,  eva-g: 1.3}
-    scenario_condition_scale: {crossing: 1.0, garden: 0.9, parking: 1.0, scifi: 0.9}
+    condition_effects:         # latent-scale shifts (noise SD 1); tuned so a 30-participant
+      Q1: {baseline: 0.0, eva-o: 0.45, eva-g: 1.0}    # study finds what Table 3 found:
+      Q2: {baseline: 0.0, eva-o: 0.4,  eva-g: 2.0}    # Q1 not significant in the small
+      Q3: {baseline: 0.0, eva-o: 0.6,  eva-g: 1.9}    # scenarios, everything else mostly is
+      Q4: {baseline: 0.0, eva-o: 0.8,  eva-g: 1.7}
+      Q5: {baseline: 0.0, eva-o: 1.5,  eva-g: 2.3}
+    scenario_condition_scale: {crossing: 1.0, garden: 0.6, parking: 1.15, scifi: 0.55}
     missing_rate: 0.0
   identification:
     confusion: {}           # empty: the paper's Table 4
