@@ -475,3 +475,60 @@ def test_other_fps_and_strides():
         assert g.frames / 60.0 == pytest.approx(3 * g.meta["cycle_s"], abs=1e-9)
         assert foot_slide(g.positions) < 1e-3
     assert START_PHASE == 0.25
+
+
+# ----------------------------------------------------------------------------- real walks
+
+
+@pytest.fixture(scope="module")
+def real_comparison(mocap_dir):
+    """The four acted Bandai-Namco walks against three default-size libraries (seeds 0-2)."""
+    pytest.importorskip(
+        "evakit.gait.bvh", reason="evakit.gait.bvh (read_bvh, BVH import) is not on main yet"
+    )
+    features = pytest.importorskip(
+        "evakit.gait.features",
+        reason="evakit.gait.features (compute_features, the 29 features) is not on main yet",
+    )
+    if not hasattr(features, "compute_features"):
+        pytest.skip("evakit.gait.features has no compute_features yet")
+    from evakit.gait.synth_validate import compare_with_real, read_real_walks, synth_feature_table
+
+    real = read_real_walks(mocap_dir)
+    assert set(real) == set(EMO)  # angry, happy, sad and normal (= neutral)
+    synth = synth_feature_table(342, seeds=(0, 1, 2))
+    return compare_with_real(real, synth), synth
+
+
+def test_real_acted_walks_fall_within_synth_ranges(real_comparison):
+    table, _ = real_comparison
+    assert len(table) == 4 * 29
+    outside = table[~table["inside"]]
+    assert outside.empty, "real walks outside the synthesised range:\n" + outside.to_string()
+    # and not only at the extreme edges for the features that carry the emotion most
+    # (cycle time, stride, head and hand speed): within the 1st-99th percentile
+    core = table[
+        table["feature"].isin(
+            ["cycle_time_s", "stride_length_m", "speed_head_mps", "angle_neck_head_back_deg"]
+        )
+    ]
+    assert core["percentile"].between(1, 99).all(), core.to_string()
+
+
+def test_real_walks_rank_like_the_synthesised_emotions(real_comparison):
+    # the real cycle times order like the synthesised medians: angry shortest, sad longest
+    table, synth = real_comparison
+    cyc = table[table["feature"] == "cycle_time_s"].set_index("emotion")
+    assert cyc.loc["angry", "real"] < cyc.loc["neutral", "real"] < cyc.loc["sad", "real"]
+    med = synth.groupby("intended_emotion")["cycle_time_s"].median()
+    assert med["angry"] < med["happy"] <= med["neutral"] < med["sad"]
+
+
+def test_read_real_walks_errors(tmp_path):
+    from evakit.gait.synth_validate import read_real_walks
+
+    with pytest.raises(GaitError, match="no such folder"):
+        read_real_walks(tmp_path / "nope")
+    (tmp_path / "other.bvh").write_text("HIERARCHY\n")
+    with pytest.raises(GaitError, match="no BVH walk named like"):
+        read_real_walks(tmp_path)
