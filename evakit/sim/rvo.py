@@ -20,6 +20,7 @@ coordinates, i.e. with a positive shoelace area computed from (x, z): see
 from __future__ import annotations
 
 import collections
+import itertools
 import math
 import time
 from collections.abc import Sequence
@@ -292,10 +293,10 @@ class RVOCrowd:
             return np.zeros((0, 2))
         import pyrvo
 
-        out = np.array(
-            list(map(pyrvo.Vector2.to_tuple, map(self._sim.get_agent_position, range(self._n)))),
-            dtype=np.float64,
+        flat = itertools.chain.from_iterable(
+            map(pyrvo.Vector2.to_tuple, map(self._sim.get_agent_position, range(self._n)))
         )
+        out = np.fromiter(flat, dtype=np.float64, count=2 * self._n).reshape(self._n, 2)
         self.calls["get_agent_position"] += self._n
         return out
 
@@ -305,10 +306,10 @@ class RVOCrowd:
             return np.zeros((0, 2))
         import pyrvo
 
-        out = np.array(
-            list(map(pyrvo.Vector2.to_tuple, map(self._sim.get_agent_velocity, range(self._n)))),
-            dtype=np.float64,
+        flat = itertools.chain.from_iterable(
+            map(pyrvo.Vector2.to_tuple, map(self._sim.get_agent_velocity, range(self._n)))
         )
+        out = np.fromiter(flat, dtype=np.float64, count=2 * self._n).reshape(self._n, 2)
         self.calls["get_agent_velocity"] += self._n
         return out
 

@@ -352,7 +352,7 @@ def simulate_trial(
         "participant_position": [float(pv.position[0]), float(pv.position[1])],
         "participant_eye_height": float(pv.eye_height),
         "participant_look_at": [float(pv.look_at[0]), float(pv.look_at[1])],
-        "layout": str(layout_file),
+        "layout": scenario.layout,  # as written in the study config (relative to it)
         "layout_id": layout.id,
         "emotional_gaits": bool(condition.emotional_gaits),
         "gaze": bool(condition.gaze),

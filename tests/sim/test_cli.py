@@ -131,3 +131,28 @@ def test_bench_sim_json_and_table():
     assert r.exit_code == 0 and "ratio" in r.output and len(r.output.splitlines()) == 4
     r = run("bench", "sim", "--agents", "0")
     assert r.exit_code == 2
+
+
+def test_trial_all_per_participant(eva_config_path, library, tmp_path):
+    import yaml
+
+    data = yaml.safe_load(eva_config_path.read_text())
+    data["participants"]["count"] = 2
+    data["counterbalancing"]["per_participant_stimuli"] = True
+    data["scenarios"] = data["scenarios"][1:2]  # garden only
+    data["scenarios"][0]["layout"] = str(eva_config_path.parent / data["scenarios"][0]["layout"])
+    data["power"]["primary"] = []
+    data["simulation"]["responses"]["scenario_effects"] = {}
+    data["simulation"]["responses"]["scenario_condition_scale"] = {}
+    config = tmp_path / "pp.yaml"
+    config.write_text(yaml.safe_dump(data))
+    exp = experiment(tmp_path, library)
+    r = run("simulate", "trial", str(config), "--all", "-e", str(exp), "--duration", "0.2")
+    assert r.exit_code == 0, r.output
+    names = sorted(p.name for p in (exp / "trials").glob("*.npz"))
+    assert names == [
+        f"garden__{c}__P0{i}.npz" for c in ("baseline", "eva-g", "eva-o") for i in (1, 2)
+    ]
+    a = load_trial(exp / "trials" / "garden__eva-g__P01.npz")
+    b = load_trial(exp / "trials" / "garden__eva-g__P02.npz")
+    assert a.meta["participant"] == "P01" and a.meta["seed"] != b.meta["seed"]

@@ -1,0 +1,44 @@
+"""Crowd simulation: the full EVA-G step (steering, RVO2, gait poses, gaze for every agent)
+against the bare RVO2 ``do_step`` for the same crowd, timed inside the same steps.
+
+Targets (one core): 2000 agents at >= 90 full steps per second, and a full step no more than
+2x the bare RVO2 step at 1000 agents.
+
+Usage: ``python benchmarks/bench_sim.py [--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def run(quick: bool = False) -> list[dict]:
+    """Rows for 250, 1000 and 2000 agents (quick: fewer steps)."""
+    from evakit.sim.bench import bench_sim
+
+    steps = 100 if quick else 400
+    rows = []
+    for n in (250, 1000, 2000):
+        r = bench_sim(n, steps, warmup=20)
+        rows.append({
+            "benchmark": f"crowd step, {n} agents ({r.steps_per_s:.0f} full steps/s)",
+            "subject": "EVA-G step: steering + RVO2 + gait poses + gaze",
+            "baseline": "bare RVO2 do_step (same steps)",
+            "subject_median_s": r.full_median_s,
+            "baseline_median_s": r.rvo_median_s,
+            "ratio": r.ratio,
+        })
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    from run_all import print_table
+
+    print_table(run(args.quick))
+
+
+if __name__ == "__main__":
+    main()
