@@ -17,10 +17,14 @@ def model(eva_study):
 def test_from_study_reads_the_config(eva_study, model):
     assert model.shape == (4, 5, 3)
     assert model.items == ("Q1", "Q2", "Q3", "Q4", "Q5")
+    rm = eva_study.simulation.responses
     i, c = model.items.index("Q2"), model.conditions.index("eva-g")
-    assert model.condition_effects[i, c] == 1.1  # configs/eva2019.yaml
+    assert model.condition_effects[i, c] == rm.condition_effects["Q2"]["eva-g"]
+    assert model.condition_effects[:, 0].tolist() == [0.0] * 5  # baseline
     s = model.scenarios.index("garden")
-    assert model.location[s, i, c] == pytest.approx(-0.6 + 0.0 + 0.9 * 1.1)
+    assert model.location[s, i, c] == pytest.approx(
+        rm.item_effects["Q2"] + rm.scenario_effects["garden"]
+        + rm.scenario_condition_scale["garden"] * rm.condition_effects["Q2"]["eva-g"])
     # default cut-points: 6 for a 7-point scale, 1 apart, centred on 0
     np.testing.assert_allclose(model.cutpoints[0], [-2.5, -1.5, -0.5, 0.5, 1.5, 2.5])
 
@@ -69,13 +73,14 @@ def test_simulated_means_follow_fig8_shape(model):
     q1, q2, q5 = (model.items.index(q) for q in ("Q1", "Q2", "Q5"))
     gap = exact[..., g] - exact[..., b]
     assert (gap[:, q2] > gap[:, q1]).all() and (gap[:, q5] > gap[:, q1]).all()
-    # smaller condition effects in the small scenarios (garden, scifi: x 0.9)
+    # smaller condition effects in the small scenarios (garden, scifi)
     crossing, garden = model.scenarios.index("crossing"), model.scenarios.index("garden")
     assert gap[garden, q2] < gap[crossing, q2]
 
 
 def test_participant_intercepts_correlate_answers(model):
     x = model.sample(np.random.default_rng(2), 400).reshape(400, -1).astype(float)
+    assert model.participant_sd == 0.6 and model.noise_sd == 1.0  # configs/eva2019.yaml
     # each answer's latent variance is 0.6^2 + 1 = 1.36; the shared part 0.36 gives a
     # latent within-participant correlation of 0.36 / 1.36 = 0.265 (ordinal: a bit less)
     corr = np.corrcoef(x[:, 0], x[:, 7])[0, 1]
@@ -110,13 +115,13 @@ def test_fit_recovers_effects(eva_study, model):
     df = simulate_responses(eva_study, sched.trials, seed=4)
     fitted = OrdinalModel.fit(df, eva_study)
     assert fitted.shape == model.shape
-    # condition effects per item (fit ignores the per-scenario 0.9 multiplier, so the truth
-    # it estimates is the mean multiplier 0.95 times the configured effect). Each effect
+    # condition effects per item (fit ignores the per-scenario multipliers, so the truth it
+    # estimates is about the mean multiplier times the configured effect). Each effect
     # rests on 120 answers per condition, so its standard error is about 0.14: allow 3 SE.
     truth = model.condition_effects * model.scenario_condition_scale.mean()
     assert np.abs(fitted.condition_effects - truth).max() < 0.45
     assert np.abs(fitted.condition_effects - truth).mean() < 0.15
-    assert fitted.participant_sd == pytest.approx(0.6, abs=0.25)
+    assert fitted.participant_sd == pytest.approx(model.participant_sd, abs=0.25)
     # cut-points roughly the default's (-2.5..2.5), after the location shift of item effects
     shift = np.mean(fitted.item_effects - model.item_effects)
     np.testing.assert_allclose(fitted.cutpoints[0] - shift, model.cutpoints[0], atol=0.45)

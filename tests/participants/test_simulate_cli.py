@@ -34,7 +34,7 @@ def _ingest(kind, path, config, exp, *args):
     return res
 
 
-def test_long_layout_and_provenance(eva_config_path, exp):
+def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     res = _simulate(eva_config_path, exp, "--seed", "7")
     assert "simulated 8 participants (seed 7" in res.output
     answers = pd.read_csv(exp / "responses.csv")
@@ -45,7 +45,8 @@ def test_long_layout_and_provenance(eva_config_path, exp):
     assert len(ident) == 64
     prov = json.loads((exp / "responses.csv.provenance.json").read_text())
     assert prov["simulated"] is True and prov["seed"] == 7
-    assert prov["model"]["responses"]["condition_effects"]["Q2"]["eva-g"] == 1.1
+    assert prov["model"]["responses"]["condition_effects"]["Q2"]["eva-g"] == (
+        eva_study.simulation.responses.condition_effects["Q2"]["eva-g"])
     assert prov["model"]["identification"]["default_table4"] is True
     assert (exp / "identification_responses.csv.provenance.json").is_file()
     # deterministic: the same seed writes the same bytes
