@@ -158,20 +158,19 @@ def study_status(path: str | Path, study: Study | None = None) -> StudyStatus:
     ingests["simulated"] = ingests["simulated"].astype(bool)
     if not answers.empty:
         items += [i for i in dict.fromkeys(answers["item"]) if i not in items]
-    cells = (
-        trials.groupby(["scenario", "condition"], sort=False).size().rename("expected")
-        .reset_index()
-    )
-    cells = cells.merge(pd.DataFrame({"item": items}), how="cross")
+    expected = trials.groupby(["scenario", "condition"], sort=False).size()
     scheduled = answers.merge(trials, on=["participant", "scenario", "condition"])
-    present = scheduled.groupby(["scenario", "condition", "item"]).size().rename("present")
-    cells = cells.merge(present.reset_index(), on=["scenario", "condition", "item"], how="left")
-    cells["present"] = cells["present"].fillna(0).astype(int)
+    present = scheduled.groupby(["scenario", "condition", "item"]).size().to_dict()
+    scen_rank = {s: i for i, s in enumerate(scen_order)}
+    cond_rank = {c: i for i, c in enumerate(cond_order)}
+    rows = [
+        (s, c, item, int(n), int(present.get((s, c, item), 0)))
+        for (s, c), n in expected.items() for item in items
+    ]
+    rows.sort(key=lambda r: (scen_rank.get(r[0], len(scen_rank)), r[0],
+                             cond_rank.get(r[1], len(cond_rank)), r[1], items.index(r[2])))
+    cells = pd.DataFrame(rows, columns=["scenario", "condition", "item", "expected", "present"])
     cells["missing"] = cells["expected"] - cells["present"]
-    cells["_s"] = cells["scenario"].map({s: i for i, s in enumerate(scen_order)})
-    cells["_c"] = cells["condition"].map({c: i for i, c in enumerate(cond_order)})
-    cells["_i"] = cells["item"].map({c: i for i, c in enumerate(items)})
-    cells = cells.sort_values(["_s", "_c", "_i"]).drop(columns=["_s", "_c", "_i"])
     per_expected = trials.groupby("participant").size() * len(items)
     per_present = scheduled.groupby("participant").size()
     part["expected"] = part["participant"].map(per_expected).fillna(0).astype(int)

@@ -205,7 +205,7 @@ def validate_records(
                     ))
                 else:
                     resolved["agent"] = agent
-                    if "emotion" in f:
+                    if "emotion" in f and f["emotion"].value.strip():  # blank: the plan's
                         given = emotions.get(norm(f["emotion"].value))
                         if given != desired:
                             reject(f["emotion"], (

@@ -221,13 +221,13 @@ def test_identification_ingest_and_rejects(tmp_path, eva_study, exp, schedule6, 
         ["participant", "agent", "emotion", "response"],
         ["P01", p1["agent"], wrong, "happy"],        # 2: desired emotion disagrees with plan
         ["P01", "id99", "happy", "happy"],           # 3: unknown agent
-        ["P02", "id01", "", "bored"],                # 4: blank emotion, bad answer
+        ["P02", "id01", "", "bored"],                # 4: bad answer (blank emotion is fine)
     ])
     with pytest.raises(IngestError):
         ingest_file(bad, eva_study, kind="identification", experiment_dir=exp)
     rejects = _rejects(tmp_path / "ibad.rejects.csv")
     assert [(r["row"], r["column"]) for r in rejects] == [
-        ("2", "emotion"), ("3", "agent"), ("4", "emotion"), ("4", "response")]
+        ("2", "emotion"), ("3", "agent"), ("4", "response")]
     assert rejects[0]["expected"].startswith(f"'{p1['emotion']}', the emotion the plan shows")
 
 

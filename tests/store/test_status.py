@@ -67,3 +67,15 @@ def test_status_command(tmp_path, eva_config_path, exp, answers, monkeypatch):
     missing = runner.invoke(cli, ["status", "-e", str(tmp_path / "nowhere")])
     assert missing.exit_code == 2 and "no study database here" in missing.output
     assert "Example:" in runner.invoke(cli, ["status", "--help"]).output
+
+
+def test_status_of_a_ratings_only_database(tmp_path, eva_study, rows_csv):
+    path = rows_csv(tmp_path / "r.csv", [["gait_id", "rater", "emotion", "rating"],
+                                         ["g1", "R1", "happy", "3"], ["g2", "R1", "sad", "4"]])
+    ingest_file(path, eva_study, kind="ratings", experiment_dir=tmp_path / "exp")
+    st = study_status(tmp_path / "exp" / "study.sqlite")
+    assert st.cells.empty and st.participants.empty
+    assert st.ratings == (2, 2, 1)
+    text = st.format()
+    assert "participants: 0 scheduled" in text and "perception ratings: 2 (2 gaits, 1 raters)" \
+        in text
