@@ -46,7 +46,9 @@ def run(quick: bool = False) -> list[dict]:
     slide = max(foot_slide(g.positions) for g in gaits)
     bone = max(bone_length_error(g.positions) for g in gaits)
     seam = max(
-        seam_discontinuity(g.positions, [0.0, 0.0, g.meta["n_strides"] * g.meta["stride_m"]])
+        seam_discontinuity(
+            g.positions, [0.0, 0.0, g.meta["n_strides"] * g.meta["stride_distance_m"]]
+        )
         for g in gaits
     )
     print(

@@ -127,7 +127,7 @@ def _foot_track(
     ``offset`` is the cycle phase of this foot's strike (0 left, 0.5 right).
     """
     col = lambda v: np.asarray(v, dtype=np.float64)[:, None]  # noqa: E731
-    stride = col(styles.stride_m)
+    stride = col(styles.stride_distance_m)
     height = col(styles.height_m)
     h = SEGMENTS["ankle_height"] * height
     r = BALL_FRACTION * SEGMENTS["foot"] * height
@@ -240,7 +240,7 @@ def synthesize_positions(styles: GaitStyles, *, extra_frames: int = 0) -> list[n
     pos = np.zeros((n, t_max, N_JOINTS, 3))
 
     # --- pelvis (root) and hips; the root height y0 is solved below
-    stride = col(styles.stride_m)
+    stride = col(styles.stride_distance_m)
     root_x = 0.5 * col(styles.sway_m) * np.sin(cyc) + irr["pelvis_x"]
     root_z = stride * (tau - START_PHASE)
     bob = -0.5 * col(styles.bob_m) * np.cos(2.0 * TWO_PI * (tau - 0.05)) + irr["pelvis_y"]
@@ -355,7 +355,7 @@ def synthesize_library(
         Frame rate.
     n_strides : int, default 2
         Whole strides per clip (the clip loops: frame ``T`` would be frame 0 moved forward by
-        ``n_strides * stride_m``).
+        ``n_strides * stride_distance_m``).
     id_prefix : str, default "syn"
         Gait ids are ``syn001``, ``syn002``, ...
 
@@ -365,7 +365,9 @@ def synthesize_library(
         Positions ``float32[T, 16, 3]`` walking along +Z; ``meta`` holds ``source="synth"``,
         ``subject``, ``gender``, ``intended_emotion`` (the dominant emotion), ``kind``
         (prototype / blend / weak), ``intensity``, ``blend_emotion``, ``blend_weight``,
-        ``speed_mps``, ``cycle_s``, ``stride_m`` (foot print to foot print of one foot),
+        ``speed_mps``, ``cycle_s``, ``stride_m`` (the paper's eq. 2, the largest distance
+        between the two foot joints, as every library producer records it),
+        ``stride_distance_m`` (one foot's print to its next print: ``speed_mps * cycle_s``),
         ``height_m`` and the other drawn style parameters.
 
     Examples
@@ -382,7 +384,12 @@ def synthesize_library(
 def gaits_from_styles(styles: GaitStyles) -> list[Gait]:
     """Build :class:`Gait` objects (positions + meta) for a drawn style table."""
     positions = synthesize_positions(styles)
-    return [
-        Gait(gait_id=str(styles.gait_id[i]), positions=p, fps=styles.fps, meta=styles.meta(i))
-        for i, p in enumerate(positions)
-    ]
+    gaits = []
+    for i, p in enumerate(positions):
+        meta = styles.meta(i)
+        # the library's stride_m is the paper's eq. 2 (as evakit.gait.cycle measures it for
+        # imported gaits): the largest foot-to-foot distance over a cycle (the clip holds whole
+        # cycles, so over the clip)
+        meta["stride_m"] = float(np.max(np.linalg.norm(p[:, L_FOOT] - p[:, R_FOOT], axis=-1)))
+        gaits.append(Gait(gait_id=str(styles.gait_id[i]), positions=p, fps=styles.fps, meta=meta))
+    return gaits

@@ -67,7 +67,8 @@ def seam_discontinuity(positions: np.ndarray, shift: np.ndarray) -> float:
     ----------
     positions : ndarray, shape (T, 16, 3)
     shift : array-like, shape (3,)
-        The translation over the clip (``(0, 0, n_strides * stride_m)`` for synthetic gaits).
+        The translation over the clip (``(0, 0, n_strides * stride_distance_m)`` for
+        synthetic gaits).
     """
     p = np.asarray(positions, dtype=np.float64)
     nxt = p[0] + np.asarray(shift, dtype=np.float64)

@@ -241,7 +241,7 @@ class GaitStyles:
     blend_weight: np.ndarray
     expressiveness: np.ndarray
     height_m: np.ndarray
-    stride_m: np.ndarray
+    stride_distance_m: np.ndarray
     cadence_spm: np.ndarray
     cycle_s: np.ndarray
     speed_mps: np.ndarray
@@ -507,7 +507,7 @@ def draw_styles(
         blend_weight=weight,
         expressiveness=expressiveness,
         height_m=height,
-        stride_m=stride,
+        stride_distance_m=stride,
         cadence_spm=cadence,
         cycle_s=cycle,
         speed_mps=speed,

@@ -95,6 +95,7 @@ def test_shapes_dtypes_and_meta(library):
         "speed_mps",
         "cycle_s",
         "stride_m",
+        "stride_distance_m",
         "height_m",
         "cadence_spm",
         "arm_swing_deg",
@@ -156,19 +157,19 @@ def test_loop_seam_is_the_first_frame_moved_forward(library):
     longer = synthesize_positions(styles, extra_frames=3)
     for g, p in zip(library[:60], longer[:60], strict=False):
         T = g.frames
-        shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_m"]])
+        shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_distance_m"]])
         # frame T (and T+1, T+2) would be frames 0, 1, 2 shifted by the distance walked
         np.testing.assert_allclose(p[T : T + 3], g.positions[:3] + shift, atol=2e-5)
         np.testing.assert_allclose(p[:T], g.positions, atol=1e-6)
     for g in library:
-        shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_m"]])
+        shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_distance_m"]])
         # the seam is one more sample of a periodic motion: no larger than the largest
         # acceleration inside the clip (it may be that largest one, hence the margin)
         assert seam_discontinuity(g.positions, shift) <= 1.25
     # a clip cut off one frame early does have a seam
     g = library[0]
     cut = g.positions[:-1]
-    shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_m"]])
+    shift = np.array([0.0, 0.0, g.meta["n_strides"] * g.meta["stride_distance_m"]])
     assert seam_discontinuity(cut, shift) > 5.0
 
 
@@ -202,7 +203,7 @@ def test_footprints_are_one_stride_apart(library):
             if flat[a:b].any()
         ]
         if len(prints) >= 2:
-            np.testing.assert_allclose(np.diff(prints), g.meta["stride_m"], atol=1e-4)
+            np.testing.assert_allclose(np.diff(prints), g.meta["stride_distance_m"], atol=1e-4)
 
 
 def test_bone_lengths_within_one_percent(library):
@@ -244,6 +245,11 @@ def test_measured_speed_stride_cycle_match_meta(library):
         assert np.abs(p[:, ROOT, 0]).max() < 0.06  # walks straight along +Z
         cycle = walk_cycle(p, g.fps)  # the walk-cycle module finds a whole stride
         assert cycle.duration_s == pytest.approx(g.meta["cycle_s"], abs=1.5 / g.fps)
+        # stride_m is the paper's eq. 2, as the walk-cycle module measures it
+        assert cycle.length_m == pytest.approx(g.meta["stride_m"], abs=0.01)
+        assert g.meta["stride_distance_m"] == pytest.approx(
+            g.meta["speed_mps"] * g.meta["cycle_s"], rel=1e-9
+        )
 
 
 # ----------------------------------------------------------------------------- emotion style
@@ -262,7 +268,7 @@ def test_speeds_rank_angry_happy_neutral_sad(meta):
     # stride and cadence both carry the change; anger more cadence than happiness
     cad = _by_emotion(meta, "cadence_spm")
     assert cad["angry"] > cad["happy"] > cad["neutral"] > cad["sad"]
-    stride = _by_emotion(meta, "stride_m")
+    stride = _by_emotion(meta, "stride_distance_m")
     assert stride["sad"] < stride["neutral"] < min(stride["happy"], stride["angry"])
 
 
@@ -358,7 +364,7 @@ def test_drawn_parameters_stay_in_plausible_ranges(meta):
     # go beyond them (sad 0.59 m/s at 72 steps/min, angry 157 steps/min with a 104 deg arm
     # arc, happy 11 cm of bob; see docs/gait-synthesis.md)
     assert meta["speed_mps"].between(0.5, 2.3).all()
-    assert (meta["stride_m"] / meta["height_m"]).between(0.45, 1.0 + 1e-9).all()
+    assert (meta["stride_distance_m"] / meta["height_m"]).between(0.45, 1.0 + 1e-9).all()
     assert meta["cadence_spm"].between(63, 172).all()  # clip 65-170 plus frame rounding
     assert meta["arm_swing_deg"].between(5, 120).all()
     assert meta["head_pitch_deg"].between(-20, 35).all()
@@ -372,7 +378,9 @@ def test_drawn_parameters_stay_in_plausible_ranges(meta):
     assert q.loc[0.1, "head_pitch_deg"] >= -10 and q.loc[0.9, "head_pitch_deg"] <= 25
     neutral = meta[meta["intended_emotion"] == "neutral"]
     # neutral stride about 0.8 x height, cadence 100-120 steps/min
-    assert (neutral["stride_m"] / neutral["height_m"]).mean() == pytest.approx(0.80, abs=0.04)
+    assert (neutral["stride_distance_m"] / neutral["height_m"]).mean() == pytest.approx(
+        0.80, abs=0.04
+    )
     assert 100 < neutral["cadence_spm"].mean() < 120
     # per-walker variability: about 10 % CV on neutral speed
     cv = neutral["speed_mps"].std() / neutral["speed_mps"].mean()
