@@ -44,13 +44,35 @@ def paper_sized_study():
     return study, responses, ident
 
 
-def _median_time(fn, repeats: int) -> float:
-    times = []
+def _median_time(fn, repeats: int) -> tuple[float, float]:
+    """Median wall time and median CPU time (this process and its children) of ``fn()``.
+
+    The CPU time tells the cost when the machine is shared: on a loaded machine the wall time
+    grows with the other jobs, the CPU time does not.
+    """
+    walls, cpus = [], []
     for _ in range(repeats):
+        c0 = _cpu()
         t0 = time.perf_counter()
         fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(_cpu() - c0)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def _cpu() -> float:
+    import resource
+
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _row(subject: str, baseline: str, s: tuple[float, float], b: tuple[float, float]) -> dict:
+    return dict(
+        benchmark="report", subject=subject, baseline=baseline, subject_median_s=s[0],
+        baseline_median_s=b[0], ratio=s[0] / b[0], subject_cpu_s=s[1], baseline_cpu_s=b[1],
+    )
 
 
 _STATS_ONLY = """
@@ -79,11 +101,8 @@ def run(quick: bool = False) -> list[dict]:
             lambda: build_report(responses, ident, spec=spec, out_dir=out), repeats
         )
         baseline = _median_time(lambda: run_statistics(responses, ident, spec), repeats)
-        rows.append(dict(
-            benchmark="report", subject="build_report, paper-sized study + figures",
-            baseline="statistics alone", subject_median_s=subject,
-            baseline_median_s=baseline, ratio=subject / baseline,
-        ))
+        rows.append(_row("build_report, paper-sized study + figures", "statistics alone",
+                         subject, baseline))
         resp_csv, ident_csv = Path(tmp) / "responses.csv", Path(tmp) / "ident.csv"
         responses.to_csv(resp_csv, index=False)
         ident.to_csv(ident_csv, index=False)
@@ -101,11 +120,8 @@ def run(quick: bool = False) -> list[dict]:
         cold_repeats = 1 if quick else 3
         subject = _median_time(fresh(cli), cold_repeats)
         baseline = _median_time(fresh(stats_only), cold_repeats)
-        rows.append(dict(
-            benchmark="report", subject="evakit analyze, fresh process",
-            baseline="statistics alone, fresh process", subject_median_s=subject,
-            baseline_median_s=baseline, ratio=subject / baseline,
-        ))
+        rows.append(_row("evakit analyze, fresh process", "statistics alone, fresh process",
+                         subject, baseline))
     return rows
 
 
@@ -116,7 +132,13 @@ def main() -> None:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from run_all import print_table
 
-    print_table(run(quick=args.quick))
+    rows = run(quick=args.quick)
+    print_table(rows)
+    print()
+    for r in rows:
+        print(f"CPU time (median): {r['subject']}: {r['subject_cpu_s']:.2f} s; "
+              f"{r['baseline']}: {r['baseline_cpu_s']:.2f} s")
+    print("Target: the paper-sized study with all figures in under 5 s.")
 
 
 if __name__ == "__main__":

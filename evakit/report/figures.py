@@ -137,9 +137,20 @@ def responses_figure(
         labels = [spec.name(i) for i in items]
         longest = max((len(t) for t in labels), default=1)
         rotate = longest > 6 or longest * len(labels) > 36
-        panel_h = 2.7 + (0.08 * min(longest, 24) if rotate else 0.0)
-        fig = Figure(figsize=(panel_w * ncols + 0.4, panel_h * nrows + 0.6), layout="constrained")
-        axes = fig.subplots(nrows, ncols, squeeze=False, sharey=True)
+        # Fixed margins in inches instead of a layout engine: one draw per file.
+        tick_h = 0.32 + (0.036 * min(longest, 24) + 0.1 if rotate else 0.0)
+        m_left, m_right, m_top, gap_w, gap_h = 0.62, 0.12, 0.62, 0.22, 0.34 + tick_h
+        fig_w = panel_w * ncols + 0.4
+        fig_h = 2.55 * nrows + tick_h * nrows + 0.34 * (nrows - 1) + m_top + 0.08
+        ax_w = (fig_w - m_left - m_right - gap_w * (ncols - 1)) / ncols
+        ax_h = (fig_h - m_top - tick_h - 0.08 - gap_h * (nrows - 1)) / nrows
+        fig = Figure(figsize=(fig_w, fig_h))
+        axes = fig.subplots(
+            nrows, ncols, squeeze=False, sharey=True,
+            gridspec_kw=dict(left=m_left / fig_w, right=1 - m_right / fig_w, top=1 - m_top / fig_h,
+                             bottom=(tick_h + 0.08) / fig_h, wspace=gap_w / ax_w,
+                             hspace=gap_h / ax_h),
+        )
         for idx, s in enumerate(scen):
             ax = axes[idx // ncols][idx % ncols]
             for ci, c in enumerate(conds):
@@ -184,7 +195,8 @@ def responses_figure(
         for idx in range(n, nrows * ncols):
             axes[idx // ncols][idx % ncols].set_visible(False)
         handles, labels = axes[0][0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside upper center", ncols=k)
+        fig.legend(handles, labels, loc="upper center", ncols=k,
+                   bbox_to_anchor=(0.5, 1 - 0.04 / fig_h))
         png, svg = _save(fig, out_dir, stem)
     scale_text = f" on the {y0:g}..{y1:g} scale" if spec.scale is not None else ""
     return FigureFiles(

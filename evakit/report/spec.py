@@ -133,6 +133,8 @@ def spec_from_data(
 ) -> ReportSpec:
     """A report spec from the data alone: ids in order of first appearance.
 
+    The answer scale (for the figures' y axes) is taken as the range of the answers given.
+
     Emotions are the desired emotions in order of first appearance followed by any answer that
     is not among them (so the confusion matrix is square over every label seen).
     """
@@ -143,8 +145,14 @@ def spec_from_data(
         desired = first_appearance(identification["emotion"])
         extra = tuple(r for r in first_appearance(identification["response"]) if r not in desired)
         emotions = desired + extra
+    import math
+
+    values = responses["response"].astype(float)
+    lo, hi = values.min(), values.max()
+    scale = (float(math.floor(lo)), float(math.ceil(hi))) if math.isfinite(lo) and hi > lo else None
     return ReportSpec(
         title=f"Analysis of {name}",
+        scale=scale,
         scenarios=first_appearance(responses["scenario"]),
         conditions=first_appearance(responses["condition"]),
         items=first_appearance(responses["item"]),
