@@ -298,10 +298,12 @@ def _validate_or_fail(records: Records, study: Study, context: Context, path: Pa
 
 
 def _fail(path: Path, rejects: list[Reject], what: str, hint: str = "") -> None:
-    out = write_rejects(rejects, rejects_path(path))
-    raise IngestError(
-        f"{path}: {what} (all of them are listed in {out}){hint}:\n  " + format_rejects(rejects)
-    )
+    target = rejects_path(path)
+    try:
+        where = f"all of them are listed in {write_rejects(rejects, target)}"
+    except OSError as exc:
+        where = f"could not write {target}: {exc.strerror or exc}"
+    raise IngestError(f"{path}: {what} ({where}){hint}:\n  " + format_rejects(rejects))
 
 
 def _write(

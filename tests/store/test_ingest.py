@@ -412,3 +412,16 @@ def test_qualtrics_ratings_with_rater_column(tmp_path, eva_study, rows_csv):
     got = read_ratings(tmp_path / "exp" / "study.sqlite")
     assert got.to_dict("list") == {"gait_id": ["g001"] * 3, "rater": ["A1", "A1", "A3"],
                                    "emotion": ["happy", "sad", "sad"], "rating": [4, 1, 3]}
+
+
+def test_rejects_beside_a_read_only_input(tmp_path, eva_study, exp, rows_csv, monkeypatch):
+    from evakit.store import ingest as ingest_module
+
+    path = rows_csv(tmp_path / "bad.csv", [HEADER, ["P99", "garden", "eva-g", "Q1", "4"]])
+
+    def refuse(rejects, target):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(ingest_module, "write_rejects", refuse)
+    with pytest.raises(IngestError, match="could not write .*bad.rejects.csv: Permission denied"):
+        ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
