@@ -207,3 +207,30 @@ def test_load_trial_errors(eva_study, library, tmp_path):
 def test_trial_path(tmp_path):
     assert trial_path(tmp_path, "garden", "eva-g") == tmp_path / "trials" / "garden__eva-g.npz"
     assert trial_path(tmp_path, "garden", "eva-g", "P01").name == "garden__eva-g__P01.npz"
+
+
+@pytest.mark.parametrize("scenario", ["crossing", "garden", "parking", "scifi"])
+def test_study_scenarios_walk_clear_and_in_view(eva_study, library, scenario):
+    from scipy.spatial.distance import pdist
+
+    from evakit.config import load_layout
+    from evakit.sim.scenario import distance_to_obstacles, navigation_polygons
+
+    t = sim(eva_study, library, scenario, "eva-g", duration_s=15.0)
+    layout = load_layout(eva_study.layout_path(scenario))
+    r = t.agent_radius
+    closest = min(pdist(frame).min() for frame in t.root_xz.astype(np.float64))
+    assert closest >= 2 * r - 0.02
+    clear = distance_to_obstacles(t.root_xz.reshape(-1, 2), navigation_polygons(layout))
+    assert clear.min() >= r - 0.01
+    # agents keep walking (most of the time at their gait's speed) and are mostly in front of
+    # the participant (within 60 deg and 25 m of the initial view direction)
+    walked = np.linalg.norm(np.diff(t.root_xz, axis=0), axis=-1).sum(axis=0)
+    assert np.all(walked > 0.7 * np.array(t.meta["gait_speed_mps"]) * t.duration_s)
+    assert sum(t.meta["targets_reached"]) >= t.num_agents
+    pv = np.array(layout.participant.position)
+    look = np.array(layout.participant.look_at) - pv
+    d = t.root_xz - pv
+    dist = np.linalg.norm(d, axis=-1)
+    cos = (d @ (look / np.linalg.norm(look))) / np.maximum(dist, 1e-9)
+    assert np.mean((cos > np.cos(np.radians(60))) & (dist < 25)) > 0.5
