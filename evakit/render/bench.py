@@ -1,0 +1,163 @@
+"""Benchmark: evakit's renderer against bare pyrender calls on the same scene, same run.
+
+Scene: a small street layout (ground with grid, a building, a car, a planter, a tree, a lamp),
+8 procedural walkers, 640x480, the participant's camera (100 deg vertical field of view),
+shadows on. The subject is :class:`evakit.render.scene.SceneRenderer` end to end: building
+the figures (meshes once, every frame's node matrices) plus ``render(i)`` for every frame. The
+baseline is bare pyrender: the same meshes and the same matrices, set with ``scene.set_pose``
+in a plain loop and drawn with ``OffscreenRenderer.render``. Both read the colour buffer back.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from evakit.config.schema import Layout
+
+BENCH_LAYOUT = {
+    "id": "bench",
+    "extent": {"x": (-10.0, 10.0), "z": (-2.0, 25.0)},
+    "participant": {"position": (0.0, 0.0), "eye_height": 1.65, "look_at": (0.0, 10.0)},
+    "obstacles": [
+        {"kind": "building", "polygon": [(-10, 5), (-6, 5), (-6, 15), (-10, 15)], "height": 6},
+        {"kind": "car", "polygon": [(4, 6), (6, 6), (6, 10.5), (4, 10.5)], "height": 1.5},
+        {"kind": "planter", "polygon": [(-3, 18), (3, 18), (3, 19), (-3, 19)], "height": 0.5},
+    ],
+    "props": [
+        {"kind": "tree", "position": (7, 14), "height": 4, "radius": 1.2},
+        {"kind": "lamp", "position": (-4, 8), "height": 4},
+    ],
+    "spawn": [{"x": (-5, 5), "z": (5, 20)}],
+    "goals": [(0, 10)],
+}
+
+
+def bench_agents(n_agents: int, frames: int, fps: float = 30.0):
+    """``n_agents`` procedural walkers spread in front of the participant, alternating gender."""
+    from evakit.render.scene import AgentTrack
+    from evakit.render.walker import place, procedural_walk
+
+    tracks = []
+    for k in range(n_agents):
+        j = procedural_walk(frames, fps, phase=0.7 * k, speed=1.1 + 0.05 * k)
+        yaw = np.pi if k % 2 else 0.25 * (k - n_agents / 2) / max(n_agents, 1)
+        x = -4.0 + 8.0 * k / max(n_agents - 1, 1)
+        tracks.append(AgentTrack(place(j, x, 6.0 + 3.0 * (k % 3) + (4.0 if k % 2 else 0.0),
+                                       yaw), "female" if k % 2 else "male"))
+    return tracks
+
+
+def _evakit_run(tracks, cam, width, height, layout, frames) -> tuple[float, float]:
+    from evakit.render.scene import SceneRenderer
+
+    t0 = time.perf_counter()
+    r = SceneRenderer(tracks, cam, width, height, layout=layout)
+    try:
+        r.render(0)  # warm-up: shader compilation, buffer upload
+        t1 = time.perf_counter()
+        for i in range(frames):
+            r.render(i)
+        t2 = time.perf_counter()
+    finally:
+        r.close()
+    return t1 - t0, t2 - t1
+
+
+def _bare_run(tracks, cam, width, height, layout, frames) -> float:
+    """Bare pyrender: same meshes and matrices, set_pose + render in a plain loop."""
+    from evakit.render.backend import import_pyrender
+    from evakit.render.scene import SceneRenderer
+
+    pr = import_pyrender()
+    # Reuse evakit's scene construction only to obtain identical meshes and matrices; the
+    # timed loop below is bare pyrender.
+    holder = SceneRenderer(tracks, cam, width, height, layout=layout)
+    scene, renderer = holder.scene, holder.renderer
+    nodes = [n for fig in holder.figures for n in fig.nodes]
+    mats = np.concatenate([fig.poses for fig in holder.figures], axis=1)  # (T, nodes, 4, 4)
+    flags = pr.RenderFlags.SHADOWS_DIRECTIONAL
+    try:
+        renderer.render(scene, flags=flags)
+        t0 = time.perf_counter()
+        for i in range(frames):
+            for node, m in zip(nodes, mats[i], strict=True):
+                scene.set_pose(node, m)
+            color, _ = renderer.render(scene, flags=flags)
+        return time.perf_counter() - t0
+    finally:
+        holder.close()
+
+
+def run_bench(
+    *, quick: bool = False, n_agents: int = 8, width: int = 640, height: int = 480,
+    repeats: int | None = None,
+) -> list[dict]:
+    """Frames/s of evakit vs bare pyrender; rows in the benchmarks' common layout.
+
+    Runs alternate (bare, evakit, bare, evakit, ...) so drifting machine load hits both.
+    ``subject_median_s`` / ``baseline_median_s`` are medians of the per-frame times of the
+    repeats; the ratio > 1 means evakit is slower. A second row reports the setup time
+    (meshes + all poses) of evakit per clip.
+    """
+    from evakit.render.backend import current_platform, select_platform
+    from evakit.render.camera import participant_camera
+
+    select_platform()
+    frames = 15 if quick else 60
+    repeats = repeats or (3 if quick else 5)
+    layout = Layout.model_validate(BENCH_LAYOUT)
+    tracks = bench_agents(n_agents, frames)
+    pv = layout.participant
+    cam = participant_camera(pv.position, pv.eye_height, pv.look_at, 100.0)
+    ev, bare, setup = [], [], []
+    for _ in range(repeats):
+        bare.append(_bare_run(tracks, cam, width, height, layout, frames) / frames)
+        s, t = _evakit_run(tracks, cam, width, height, layout, frames)
+        setup.append(s)
+        ev.append(t / frames)
+    ev_m, bare_m = float(np.median(ev)), float(np.median(bare))
+    platform = current_platform()
+    return [
+        {
+            "benchmark": "render_frame",
+            "subject": f"evakit SceneRenderer.render ({n_agents} agents, {width}x{height}, "
+                       f"{platform})",
+            "baseline": "bare pyrender set_pose + OffscreenRenderer.render, same scene",
+            "subject_median_s": ev_m,
+            "baseline_median_s": bare_m,
+            "ratio": ev_m / bare_m,
+            "subject_fps": 1.0 / ev_m,
+            "baseline_fps": 1.0 / bare_m,
+            "overhead_pct": 100.0 * (ev_m / bare_m - 1.0),
+            "frames": frames,
+            "repeats": repeats,
+        },
+        {
+            "benchmark": "render_setup",
+            "subject": f"evakit SceneRenderer setup ({n_agents} agents, {frames} frames)",
+            "baseline": "one bare frame",
+            "subject_median_s": float(np.median(setup)),
+            "baseline_median_s": bare_m,
+            "ratio": float(np.median(setup)) / bare_m,
+            "frames": frames,
+            "repeats": repeats,
+        },
+    ]
+
+
+def format_rows(rows: list[dict]) -> str:
+    """A plain-text table of benchmark rows."""
+    lines = [f"{'benchmark':14s} {'subject_s':>10s} {'baseline_s':>10s} {'ratio':>6s}  subject"]
+    for r in rows:
+        lines.append(
+            f"{r['benchmark']:14s} {r['subject_median_s']:10.4f} {r['baseline_median_s']:10.4f} "
+            f"{r['ratio']:6.3f}  {r['subject']}"
+        )
+        if "subject_fps" in r:
+            lines.append(
+                f"{'':14s} evakit {r['subject_fps']:.1f} frames/s, bare pyrender "
+                f"{r['baseline_fps']:.1f} frames/s, overhead {r['overhead_pct']:+.1f} %"
+            )
+    return "\n".join(lines)

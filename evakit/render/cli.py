@@ -1,0 +1,148 @@
+"""``evakit render trials|gaits`` and ``evakit bench render``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from evakit.errors import RenderError
+
+
+@click.command("trials")
+@click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
+              default=None, help="Experiment directory [default: experiments/<study name>].")
+@click.option("--width", type=click.IntRange(16), default=None,
+              help="Frame width in pixels, even [default: study render.width].")
+@click.option("--height", type=click.IntRange(16), default=None,
+              help="Frame height in pixels, even [default: study render.height].")
+@click.option("--fps", type=click.FloatRange(min=1), default=None,
+              help="Frames per second [default: study render.fps].")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per stimulus [default: render.duration_s, else the whole trial].")
+@click.option("-j", "--jobs", type=click.IntRange(1), default=1, show_default=True,
+              help="Trials rendered in parallel processes.")
+@click.option("--only", multiple=True, metavar="STIMULUS",
+              help="Render only these stimuli (e.g. crossing__eva-g); repeatable.")
+@click.option("--simulate-missing", is_flag=True,
+              help="Simulate missing trial manifests first (needs <exp>/gaits and gea.csv).")
+@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (about 2x faster on CPU).")
+@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+def trials_command(config, experiment_dir, width, height, fps, duration, jobs, only,
+                   simulate_missing, no_shadows, no_progress):
+    """Render every scenario x condition trial to an MP4 stimulus.
+
+    Reads <exp>/trials/<scenario>__<condition>[__<participant>].npz (from `evakit simulate
+    trial --all`) and writes <exp>/stimuli/<stimulus>.mp4, a poster .png and stimuli.csv
+    (stimulus, scenario, condition, participant, file, sha256, frames, fps, width, height,
+    seed), seen from the participant's eyes with the head-mounted field of view.
+
+    \b
+    Example:
+      evakit render trials configs/eva2019.yaml --width 640 --height 360 --jobs 2
+      evakit render trials configs/eva2019.yaml --only crossing__eva-g --duration 5
+    """
+    from evakit.config import load_study
+    from evakit.render.trials import (
+        ensure_manifests,
+        options_from_study,
+        plan_trials,
+        render_trials,
+        write_stimuli_csv,
+    )
+
+    study = load_study(config)
+    exp = experiment_dir or Path("experiments") / study.name
+    options = options_from_study(study, width=width, height=height, fps=fps,
+                                 duration_s=duration, shadows=not no_shadows)
+    jobs_list = plan_trials(study, exp)
+    if only:
+        known = {j.stimulus for j in jobs_list}
+        unknown = [o for o in only if o not in known]
+        if unknown:
+            raise RenderError(f"--only: unknown stimulus {', '.join(unknown)}; expected one of "
+                              f"{', '.join(sorted(known))}", bad_input=True)
+        jobs_list = [j for j in jobs_list if j.stimulus in set(only)]
+    made = ensure_manifests(study, jobs_list, exp, simulate=simulate_missing)
+    if made:
+        click.echo(f"simulated {len(made)} missing trial manifest(s)")
+    out = exp / "stimuli"
+    rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
+    csv_path = out / "stimuli.csv"
+    if only and csv_path.is_file():
+        rows = _merge_rows(csv_path, rows)
+    write_stimuli_csv(rows, csv_path)
+    frames = sum(int(r["frames"]) for r in rows)
+    click.echo(f"rendered {len(rows)} stimuli ({frames} frames, {options.width}x"
+               f"{options.height} at {options.fps:g} fps) to {out}; index {csv_path}")
+
+
+def _merge_rows(csv_path: Path, new_rows: list[dict]) -> list[dict]:
+    """Keep earlier rows of stimuli not re-rendered now (``--only``)."""
+    import csv
+
+    with open(csv_path, newline="", encoding="utf-8") as f:
+        old = list(csv.DictReader(f))
+    fresh = {r["stimulus"] for r in new_rows}
+    return [r for r in old if r.get("stimulus") not in fresh] + new_rows
+
+
+@click.command("gaits")
+@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("-o", "--out-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Output folder [default: <LIBRARY>/../gait_clips].")
+@click.option("--limit", type=click.IntRange(1), default=None,
+              help="Render only the first N gaits of the library.")
+@click.option("--width", type=click.IntRange(16), default=360, show_default=True)
+@click.option("--height", type=click.IntRange(16), default=480, show_default=True)
+@click.option("--fps", type=click.FloatRange(min=1), default=30.0, show_default=True)
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per clip [default: the whole gait].")
+@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+def gaits_command(library, out_dir, limit, width, height, fps, duration, no_progress):
+    """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
+
+    Writes <OUT>/<gait_id>.mp4 and .png, gait_clips.csv and contact_sheet.png (the
+    visualisations shown to raters in the perception study, the EVA paper's Fig. 3).
+
+    \b
+    Example:
+      evakit render gaits experiments/eva2019/gaits --limit 12
+      evakit render gaits experiments/eva2019/gaits -o clips --duration 3
+    """
+    from evakit.gait.library import load_library
+    from evakit.render.gaits import GaitClipOptions, render_gaits
+
+    if width % 2 or height % 2:
+        raise RenderError(f"--width and --height must be even, got {width}x{height}",
+                          bad_input=True)
+    gaits = list(load_library(library))
+    if limit:
+        gaits = gaits[:limit]
+    if not gaits:
+        raise RenderError(f"{library}: the gait library is empty", bad_input=True)
+    out = out_dir or library.parent / "gait_clips"
+    opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration)
+    rows = render_gaits(gaits, out, opts, progress=not no_progress)
+    click.echo(f"rendered {len(rows)} gait clips to {out}; contact sheet "
+               f"{out / 'contact_sheet.png'}")
+
+
+@click.command("render")
+@click.option("--quick", is_flag=True, help="Fewer frames and repeats.")
+@click.option("--agents", type=click.IntRange(1), default=8, show_default=True)
+@click.option("--width", type=click.IntRange(16), default=640, show_default=True)
+@click.option("--height", type=click.IntRange(16), default=480, show_default=True)
+def bench_command(quick, agents, width, height):
+    """Frames/s of evakit's renderer vs bare pyrender calls on the same scene.
+
+    \b
+    Example:
+      evakit bench render --quick
+      evakit bench render --agents 16 --width 1280 --height 720
+    """
+    from evakit.render.bench import format_rows, run_bench
+
+    click.echo(format_rows(run_bench(quick=quick, n_agents=agents, width=width,
+                                     height=height)))

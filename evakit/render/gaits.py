@@ -1,0 +1,162 @@
+"""Gait visualisations for the perception study (the paper's Fig. 3).
+
+One short clip per gait, seen from a camera in front of the walker that travels with it (the
+walker comes towards the viewer and stays the same size), on a checkered floor so the walking
+speed reads; plus a contact sheet of every clip's middle frame.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from evakit.errors import RenderError
+from evakit.gait.library import Gait
+from evakit.gait.skeleton import ROOT
+
+CLIP_COLUMNS: tuple[str, ...] = (
+    "gait_id", "intended_emotion", "gender", "file", "sha256", "frames", "fps", "width", "height",
+)
+"""Columns of ``gait_clips.csv``."""
+
+
+@dataclass(frozen=True)
+class GaitClipOptions:
+    """Size, rate and length of gait clips."""
+
+    width: int = 360
+    height: int = 480
+    fps: float = 30.0
+    duration_s: float | None = None
+    """None: the whole gait clip."""
+    distance_m: float = 4.0
+    fov_deg: float = 35.0
+
+
+def gait_scene_inputs(gait: Gait, options: GaitClipOptions):
+    """Joints resampled at the clip's frame times (centred on the origin) and camera poses.
+
+    Returns
+    -------
+    (ndarray (n, 16, 3), ndarray (n, 4, 4), CameraSpec)
+    """
+    from evakit.render.camera import front_camera
+
+    pos = np.asarray(gait.positions, dtype=np.float64)
+    if pos.ndim != 3 or pos.shape[0] < 2:
+        raise RenderError(f"gait {gait.gait_id}: needs at least 2 frames of (16, 3) joints")
+    duration = options.duration_s if options.duration_s is not None else gait.duration_s
+    n = max(2, int(round(min(duration, gait.duration_s) * options.fps)))
+    t = np.arange(n) / options.fps
+    src = np.clip(t * gait.fps, 0, gait.frames - 1)
+    i0 = np.floor(src).astype(int)
+    i1 = np.minimum(i0 + 1, gait.frames - 1)
+    w = (src - i0)[:, None, None]
+    j = (1 - w) * pos[i0] + w * pos[i1]
+    root = j[:, ROOT]
+    # The walking line: a least-squares fit of x and z against time, so the camera glides.
+    A = np.column_stack([np.ones(n), t])
+    cx, *_ = np.linalg.lstsq(A, root[:, 0], rcond=None)
+    cz, *_ = np.linalg.lstsq(A, root[:, 2], rcond=None)
+    mid = np.array([cx[0] + cx[1] * t.mean(), 0.0, cz[0] + cz[1] * t.mean()])
+    j[..., 0] -= mid[0]
+    j[..., 2] -= mid[2]
+    vel = np.array([cx[1], cz[1]])
+    yaw = float(np.arctan2(vel[0], vel[1])) if np.linalg.norm(vel) > 0.05 else 0.0
+    line_x = cx[0] + cx[1] * t - mid[0]
+    line_z = cz[0] + cz[1] * t - mid[2]
+    height = float(np.median(j[:, :, 1].max(axis=1) - j[:, :, 1].min(axis=1)))
+    poses = np.stack([
+        front_camera((line_x[k], line_z[k]), yaw, distance=options.distance_m,
+                     height=0.75 * height, target_height=0.52 * height,
+                     fov_deg=options.fov_deg).pose
+        for k in range(n)
+    ])
+    cam = front_camera((line_x[0], line_z[0]), yaw, distance=options.distance_m,
+                       fov_deg=options.fov_deg)
+    return j.astype(np.float32), poses, cam
+
+
+def render_gait_clip(gait: Gait, out_dir: str | Path, options: GaitClipOptions) -> dict:
+    """Render ``<out_dir>/<gait_id>.mp4`` and ``.png``; returns its ``gait_clips.csv`` row."""
+    from evakit.render.scene import AgentTrack, SceneRenderer
+    from evakit.render.video import sha256_of, write_mp4
+
+    joints, poses, cam = gait_scene_inputs(gait, options)
+    gender = str(gait.meta.get("gender", "male") or "male")
+    out = Path(out_dir)
+    mp4, png = out / f"{gait.gait_id}.mp4", out / f"{gait.gait_id}.png"
+    with SceneRenderer([AgentTrack(joints, gender)], cam, options.width, options.height,
+                       camera_poses=poses) as r:
+        n = write_mp4(r.frames(), mp4, fps=options.fps, poster=png,
+                      poster_frame=len(poses) // 2)
+    return {
+        "gait_id": gait.gait_id, "intended_emotion": gait.meta.get("intended_emotion", ""),
+        "gender": gender, "file": mp4.name, "sha256": sha256_of(mp4), "frames": n,
+        "fps": options.fps, "width": options.width, "height": options.height,
+    }
+
+
+def contact_sheet(
+    posters: list[Path], labels: list[str], path: str | Path, *, columns: int = 6,
+    title: str = "",
+) -> Path:
+    """A grid of poster images with a label under each (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import imageio.v3 as iio
+    import matplotlib.pyplot as plt
+
+    if not posters:
+        raise RenderError("no posters for a contact sheet")
+    imgs = [iio.imread(p) for p in posters]
+    cols = min(columns, len(imgs))
+    rows = int(np.ceil(len(imgs) / cols))
+    h, w = imgs[0].shape[:2]
+    cell = 2.0
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * cell * w / h, rows * (cell + 0.25)),
+                             squeeze=False)
+    for ax in axes.ravel():
+        ax.axis("off")
+    for ax, img, lab in zip(axes.ravel(), imgs, labels, strict=False):
+        ax.imshow(img)
+        ax.set_title(lab, fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def render_gaits(
+    gaits: list[Gait],
+    out_dir: str | Path,
+    options: GaitClipOptions = GaitClipOptions(),
+    *,
+    progress: bool = True,
+) -> list[dict]:
+    """Render every gait's clip, ``gait_clips.csv`` and ``contact_sheet.png`` in ``out_dir``."""
+    from tqdm import tqdm
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for g in tqdm(gaits, desc="render gaits", unit="gait", disable=not progress):
+        rows.append(render_gait_clip(g, out, options))
+    with open(out / "gait_clips.csv", "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(CLIP_COLUMNS), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    labels = [
+        f"{r['gait_id']}" + (f" ({r['intended_emotion']})" if r["intended_emotion"] else "")
+        for r in rows
+    ]
+    contact_sheet([out / f"{r['gait_id']}.png" for r in rows], labels,
+                  out / "contact_sheet.png")
+    return rows

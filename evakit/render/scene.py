@@ -1,0 +1,186 @@
+"""The offscreen scene: scenery + agent figures + camera, rendered frame by frame.
+
+Meshes are built once when the scene is made; :meth:`SceneRenderer.render` only sets node
+matrices (precomputed for every frame) and draws.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from evakit.config.schema import Layout
+from evakit.errors import RenderError
+from evakit.render.backend import current_platform, import_pyrender
+from evakit.render.camera import CameraSpec
+from evakit.render.environment import add_environment, add_lights
+from evakit.render.figure import AgentFigure, figure_style
+
+AMBIENT = 0.42
+"""Ambient light level (linear RGB) added to the sun."""
+
+
+@dataclass(frozen=True)
+class AgentTrack:
+    """What one agent does during a clip.
+
+    Attributes
+    ----------
+    joints : ndarray, shape (T, 16, 3)
+        World joint positions.
+    gender : str
+        ``"male"`` or ``"female"``.
+    head_yaw, head_pitch : ndarray, shape (T,), optional
+        Head orientation in radians (yaw 0 = +Z, positive towards +X; pitch positive = down).
+        None: derived from the joints.
+    """
+
+    joints: np.ndarray
+    gender: str = "male"
+    head_yaw: np.ndarray | None = None
+    head_pitch: np.ndarray | None = None
+
+    @property
+    def frames(self) -> int:
+        """Number of frames."""
+        return int(np.asarray(self.joints).shape[0])
+
+
+class SceneRenderer:
+    """Render a clip offscreen.
+
+    Parameters
+    ----------
+    agents : sequence of AgentTrack
+        Every agent, all with the same number of frames.
+    camera : CameraSpec
+        The camera (fixed, unless ``camera_poses`` moves it).
+    width, height : int
+        Image size in pixels.
+    layout : Layout, optional
+        Scenery; None gives an empty world with a plain ground (gait clips).
+    sky : tuple of float, optional
+        Background colour (default: the layout's sky colour).
+    camera_poses : ndarray, shape (T, 4, 4), optional
+        A moving camera: its pose in every frame.
+    shadows : bool, default True
+        Directional-light shadows (grounds the feet; one extra pass per frame).
+    """
+
+    def __init__(
+        self,
+        agents: Sequence[AgentTrack],
+        camera: CameraSpec,
+        width: int,
+        height: int,
+        *,
+        layout: Layout | None = None,
+        sky: tuple[float, float, float] | None = None,
+        ground: tuple[float, float, float] = (0.55, 0.56, 0.55),
+        camera_poses: np.ndarray | None = None,
+        shadows: bool = True,
+    ) -> None:
+        if width < 16 or height < 16:
+            raise RenderError(f"image size {width}x{height} is too small (at least 16x16)",
+                              bad_input=True)
+        lengths = {a.frames for a in agents}
+        if len(lengths) > 1:
+            raise RenderError(f"agents have different frame counts: {sorted(lengths)}")
+        self.n_frames = lengths.pop() if lengths else (
+            len(camera_poses) if camera_poses is not None else 1
+        )
+        pr = import_pyrender()
+        self._pr = pr
+        if sky is None:
+            sky = layout.sky_color if layout is not None else (0.80, 0.84, 0.88)
+        self.scene = pr.Scene(bg_color=[*sky, 1.0], ambient_light=[AMBIENT] * 3)
+        if layout is not None:
+            add_environment(pr, self.scene, layout)
+        else:
+            _add_plain_ground(pr, self.scene, ground)
+            add_lights(pr, self.scene)
+        self.figures: list[AgentFigure] = []
+        male = female = 0
+        for a in agents:
+            is_female = str(a.gender).lower().startswith("f")
+            idx = female if is_female else male
+            female, male = (female + 1, male) if is_female else (female, male + 1)
+            fig = AgentFigure(pr, a.joints, figure_style(a.gender, idx),
+                              head_yaw=a.head_yaw, head_pitch=a.head_pitch)
+            fig.add_to(self.scene)
+            self.figures.append(fig)
+        self.camera = camera
+        self.camera_poses = camera_poses
+        self.cam_node = self.scene.add(camera.to_pyrender(pr, width, height), pose=camera.pose)
+        self.width, self.height = width, height
+        self.flags = pr.RenderFlags.SHADOWS_DIRECTIONAL if shadows else pr.RenderFlags.NONE
+        try:
+            self.renderer = pr.OffscreenRenderer(width, height)
+        except Exception as exc:
+            raise RenderError(
+                f"cannot create an offscreen OpenGL context (PYOPENGL_PLATFORM="
+                f"{current_platform()}): {exc}"
+            ) from exc
+
+    def pose_frame(self, frame: int) -> None:
+        """Set every node (and a moving camera) to ``frame``."""
+        if not 0 <= frame < self.n_frames:
+            raise RenderError(f"frame {frame} is outside 0..{self.n_frames - 1}")
+        for fig in self.figures:
+            fig.set_frame(self.scene, frame)
+        if self.camera_poses is not None:
+            self.scene.set_pose(self.cam_node, self.camera_poses[frame])
+
+    def render(self, frame: int) -> np.ndarray:
+        """The RGB image of ``frame``, uint8 ``(height, width, 3)``."""
+        self.pose_frame(frame)
+        color, _ = self.renderer.render(self.scene, flags=self.flags)
+        return np.ascontiguousarray(color[..., :3])
+
+    def frames(self, indices: Sequence[int] | None = None) -> Iterator[np.ndarray]:
+        """Render ``indices`` (default: every frame) one after another."""
+        for i in range(self.n_frames) if indices is None else indices:
+            yield self.render(int(i))
+
+    def close(self) -> None:
+        """Free the OpenGL context."""
+        if getattr(self, "renderer", None) is not None:
+            self.renderer.delete()
+            self.renderer = None
+
+    def __enter__(self) -> SceneRenderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -> None:
+    """A checkered floor (two colours, one quad per tile) so walking speed reads against it."""
+    import trimesh
+
+    n = int(size / tile)
+    for parity, scale in ((0, 1.0), (1, 0.86)):
+        verts, faces = [], []
+        for i in range(n):
+            for k in range(n):
+                if (i + k) % 2 != parity:
+                    continue
+                x0, z0 = (i - n / 2) * tile, (k - n / 2) * tile
+                b = len(verts)
+                verts += [(x0, 0, z0), (x0 + tile, 0, z0), (x0 + tile, 0, z0 + tile),
+                          (x0, 0, z0 + tile)]
+                faces += [(b, b + 2, b + 1), (b, b + 3, b + 2)]
+        mesh = trimesh.Trimesh(np.array(verts, dtype=float), np.array(faces), process=False)
+        mat = pr.MetallicRoughnessMaterial(
+            baseColorFactor=[*(scale * c for c in color), 1.0], metallicFactor=0.0,
+            roughnessFactor=0.9,
+        )
+        scene.add(pr.Mesh.from_trimesh(mesh, material=mat, smooth=False))
+
+
+def agent_colors_differ(a: np.ndarray, b: np.ndarray, tol: int = 12) -> np.ndarray:
+    """Pixels where two renders differ by more than ``tol`` in any channel (boolean mask)."""
+    return (np.abs(a.astype(np.int16) - b.astype(np.int16)) > tol).any(axis=-1)

@@ -1,0 +1,65 @@
+"""OpenGL platform selection and the message when none works."""
+
+from __future__ import annotations
+
+import pytest
+
+from evakit.errors import RenderError
+from evakit.render import backend
+
+
+@pytest.fixture()
+def fresh(monkeypatch):
+    """No user choice, nothing chosen yet in this process."""
+    monkeypatch.delenv("PYOPENGL_PLATFORM", raising=False)
+    monkeypatch.setattr(backend, "_chosen", None)
+
+
+def test_no_backend_names_debian_packages(fresh, monkeypatch):
+    calls = []
+
+    def failing(platform, **kw):
+        calls.append(platform)
+        return False, f"{platform} says no"
+
+    monkeypatch.setattr(backend, "probe_platform", failing)
+    with pytest.raises(RenderError) as err:
+        backend.select_platform()
+    msg = str(err.value)
+    assert calls == ["egl", "osmesa"]
+    for pkg in ("libegl1", "libegl-mesa0", "libgl1", "libosmesa6"):
+        assert pkg in msg
+    assert "egl says no" in msg and "osmesa says no" in msg
+    assert "PYOPENGL_PLATFORM" in msg
+
+
+def test_falls_back_to_osmesa(fresh, monkeypatch):
+    import os
+
+    monkeypatch.setattr(backend, "probe_platform",
+                        lambda p, **kw: (p == "osmesa", "" if p == "osmesa" else "no EGL"))
+    assert backend.select_platform() == "osmesa"
+    assert os.environ["PYOPENGL_PLATFORM"] == "osmesa"
+
+
+def test_user_choice_is_honoured_without_probing(fresh, monkeypatch):
+    monkeypatch.setenv("PYOPENGL_PLATFORM", "osmesa")
+
+    def boom(*a, **k):
+        raise AssertionError("must not probe when the user chose a platform")
+
+    monkeypatch.setattr(backend, "probe_platform", boom)
+    assert backend.select_platform() == "osmesa"
+
+
+def test_probe_of_unknown_platform_fails_in_a_subprocess():
+    ok, why = backend.probe_platform("no-such-platform", timeout_s=60)
+    assert not ok
+    assert why
+
+
+def test_a_real_platform_works_here():
+    # The machines this runs on have Mesa EGL and/or OSMesa (see docs/rendering.md).
+    pr = backend.import_pyrender()
+    assert backend.current_platform() in ("egl", "osmesa")
+    assert hasattr(pr, "OffscreenRenderer")

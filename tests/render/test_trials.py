@@ -1,0 +1,118 @@
+"""`evakit render trials`: manifests -> MP4 stimuli + stimuli.csv."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from render_testdata import make_manifest
+
+from evakit.cli import cli
+from evakit.render.video import read_video_info, sha256_of
+
+ARGS = ["--width", "96", "--height", "72", "--fps", "10", "--no-progress"]
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_render_trials_writes_videos_posters_and_index(study_dir, experiment):
+    res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
+                                   "-e", str(experiment), *ARGS])
+    assert res.exit_code == 0, res.output
+    out = experiment / "stimuli"
+    rows = _rows(out / "stimuli.csv")
+    assert list(rows[0]) == ["stimulus", "scenario", "condition", "participant", "file",
+                             "sha256", "frames", "fps", "width", "height", "seed"]
+    assert [r["stimulus"] for r in rows] == ["mini__baseline", "mini__eva-g"]
+    for r in rows:
+        info = read_video_info(out / r["file"])
+        # 6 manifest frames at 10 fps = 0.6 s -> 6 frames at 10 fps
+        assert (info.frames, info.width, info.height) == (int(r["frames"]), 96, 72)
+        assert int(r["frames"]) == 6
+        assert info.fps == pytest.approx(float(r["fps"]))
+        assert sha256_of(out / r["file"]) == r["sha256"]
+        assert (out / r["file"].replace(".mp4", ".png")).is_file()
+        assert r["seed"] == "3"
+
+
+def test_same_manifest_renders_to_the_same_bytes_and_duration_resamples(study_dir, experiment):
+    cfg = str(study_dir / "study.yaml")
+    r1 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS,
+                                  "--only", "mini__eva-g"])
+    assert r1.exit_code == 0, r1.output
+    first = _rows(experiment / "stimuli" / "stimuli.csv")
+    assert [r["stimulus"] for r in first] == ["mini__eva-g"]
+    r2 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS,
+                                  "--only", "mini__eva-g", "--jobs", "2"])
+    assert r2.exit_code == 0, r2.output
+    assert _rows(experiment / "stimuli" / "stimuli.csv")[0]["sha256"] == first[0]["sha256"]
+    # 20 fps over 0.4 s: frames interpolated between manifest frames
+    r3 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), "--width",
+                                  "96", "--height", "72", "--fps", "20", "--duration", "0.4",
+                                  "--no-progress", "--only", "mini__baseline"])
+    assert r3.exit_code == 0, r3.output
+    rows = {r["stimulus"]: r for r in _rows(experiment / "stimuli" / "stimuli.csv")}
+    assert set(rows) == {"mini__baseline", "mini__eva-g"}  # --only keeps earlier rows
+    info = read_video_info(experiment / "stimuli" / "mini__baseline.mp4")
+    assert info.frames == 8 and info.fps == pytest.approx(20.0)
+
+
+def test_missing_manifests_are_refused_with_the_command_to_run(study_dir, tmp_path):
+    res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
+                                   "-e", str(tmp_path / "nothing"), *ARGS])
+    assert res.exit_code == 2
+    assert "evakit simulate trial" in res.output and "mini__baseline.npz" in res.output
+
+
+def test_broken_manifest_names_the_file_and_field(study_dir, experiment):
+    path = experiment / "trials" / "mini__eva-g.npz"
+    data = dict(np.load(path))
+    data["heading"] = data["heading"][:, :1]
+    np.savez(path, **data)
+    res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
+                                   "-e", str(experiment), *ARGS, "--only", "mini__eva-g"])
+    assert res.exit_code == 2
+    assert "mini__eva-g.npz" in res.output and "'heading'" in res.output
+
+
+def test_manifest_of_another_condition_is_refused(study_dir, experiment):
+    make_manifest(experiment / "trials" / "mini__eva-g.npz", condition="baseline")
+    res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
+                                   "-e", str(experiment), *ARGS, "--only", "mini__eva-g"])
+    assert res.exit_code == 2
+    assert "meta.condition" in res.output
+
+
+def test_bad_options_exit_2(study_dir, experiment):
+    cfg = str(study_dir / "study.yaml")
+    res = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment),
+                                   "--width", "97", "--no-progress"])
+    assert res.exit_code == 2 and "even" in res.output
+    res = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment),
+                                   "--only", "nope", "--no-progress"])
+    assert res.exit_code == 2 and "mini__baseline" in res.output
+
+
+def test_per_participant_stimuli_are_planned_per_participant(study_dir):
+    from evakit.config import load_study
+    from evakit.render.trials import plan_trials
+
+    text = (study_dir / "study.yaml").read_text()
+    text += "participants: {count: 2}\ncounterbalancing: {per_participant_stimuli: true}\n"
+    (study_dir / "pp.yaml").write_text(text)
+    jobs = plan_trials(load_study(study_dir / "pp.yaml"), study_dir / "exp")
+    assert [j.stimulus for j in jobs] == [
+        "mini__baseline__P01", "mini__baseline__P02", "mini__eva-g__P01", "mini__eva-g__P02"
+    ]
+    assert jobs[0].manifest.name == "mini__baseline__P01.npz"
+
+
+def test_help_has_an_example():
+    for cmd in (["render", "trials"], ["render", "gaits"], ["bench", "render"]):
+        res = CliRunner().invoke(cli, [*cmd, "--help"])
+        assert res.exit_code == 0 and "Example" in res.output
