@@ -79,8 +79,8 @@ class PerceptionModel:
     """Walking speed that looks ordinary (m/s; normative comfortable speed)."""
     speed_sd: float = 0.3
     """Speed difference (m/s) that counts as one standard unit."""
-    happy: tuple[float, ...] = (0.0, -1.3, 0.2, 0.8, -0.8, 0.0)
-    """Happy: head up, arms open and swinging, arms loose (not bent)."""
+    happy: tuple[float, ...] = (0.0, -1.0, 0.4, 0.8, -0.8, 0.2)
+    """Happy: head up, arms open, loose (not bent) and swinging, lively."""
     angry: tuple[float, ...] = (0.3, 0.2, 0.0, -0.5, 1.2, 0.3)
     """Angry: bent (fisted) arms, fast, energetic, arms held in rather than open."""
     sad: tuple[float, ...] = (-0.1, 1.3, -0.3, -0.2, 0.2, 0.0)
@@ -89,7 +89,7 @@ class PerceptionModel:
     """Neutral evidence of a gait whose every cue is at the library median."""
     neutral_spread: float = 1.5
     """Loss of neutral evidence per unit of deviation (see :func:`expected_ratings`)."""
-    neutral_saturation: float = 1.0
+    neutral_saturation: float = 1.5
     """Cue deviation (in standard units) beyond which a gait looks no less neutral."""
     slope: float = 2.0
     """Steepness of the evidence -> expected rating map."""

@@ -93,3 +93,20 @@ def test_errors_and_provenance(toy_gaits, tmp_path):
     assert side.name == "r.csv.provenance.json"
     assert payload["simulated"] is True and payload["seed"] == 9
     assert payload["model"]["noise_sd"] == PerceptionModel().noise_sd and payload["model"]["n"] == 3
+
+
+def test_synthetic_library_gives_a_table1_like_structure():
+    # Paper Table 1: happy-sad -0.775; neutral within 0.18 of zero with every emotion. The
+    # simulated raters reproduce happy-sad and keep neutral weakly correlated (docs/gea.md).
+    synth = pytest.importorskip("evakit.gait.synth")
+    gaits = synth.synthesize_library(342, seed=0)
+    gea = label_gaits(simulate_ratings(gaits, seed=2019))
+    corr = response_correlation(gea)
+    assert corr.at["happy", "sad"] < -0.65
+    assert corr.at["happy", "angry"] < 0
+    for e in ("happy", "angry", "sad"):
+        assert abs(corr.at["neutral", e]) < 0.5
+    not_expressive = int(gea["label"].isna().sum())
+    assert 1 <= not_expressive <= 40  # a small share is dropped (paper: 21 of 342)
+    counts = gea["label"].value_counts()
+    assert set(counts.index) == {"happy", "angry", "sad", "neutral"} and counts.min() >= 40
