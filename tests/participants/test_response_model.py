@@ -175,3 +175,21 @@ def test_ordered_probit_matches_statsmodels():
     np.testing.assert_allclose(beta, ref.params[:2], atol=2e-4)
     np.testing.assert_allclose(cuts, ref_cuts, atol=2e-4)
     np.testing.assert_allclose(se, ref.bse[:2], rtol=0.15)  # OPG vs Hessian standard errors
+
+
+def test_ordered_probit_matches_r_polr():
+    """Reference: R 4 MASS::polr(method = "probit") on the same 300 answers.
+
+    Made with: the data below written to CSV (y, x1, x2), then in R
+    ``d$y <- factor(d$y, ordered = TRUE); m <- polr(y ~ x1 + x2, data = d, method = "probit",
+    Hess = TRUE); coef(m); m$zeta; sqrt(diag(vcov(m)))``.
+    """
+    from evakit.participants.responses import ordered_probit
+
+    rng = np.random.default_rng(0)
+    X = np.column_stack([rng.normal(size=300), rng.integers(0, 2, 300).astype(float)])
+    codes = np.digitize(X @ [0.8, -0.5] + rng.normal(size=300), [-1.0, 0.0, 1.2])
+    beta, cuts, se = ordered_probit(codes, X, 4)
+    np.testing.assert_allclose(beta, [0.8005423383, -0.5114491631], atol=5e-5)
+    np.testing.assert_allclose(cuts, [-1.05735395193, 0.05231292245, 1.30436057610], atol=5e-5)
+    np.testing.assert_allclose(se, [0.0746345, 0.1306625], rtol=0.05)  # OPG vs Hessian
