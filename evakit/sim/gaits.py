@@ -4,7 +4,9 @@
   one neutral gait from GEA(neutral) ("all virtual agents were simulated with a single neutral
   gait", Section 5.1).
 - Conditions with emotional gaits (EVA-O, EVA-G): each agent's desired emotion is drawn at
-  random from the study's emotions and its gait from GEA(emotion).
+  random from the study's emotions (stratified: every emotion ``N // 4`` times, the remaining
+  ``N % 4`` agents distinct emotions, then shuffled, so each agent's emotion is uniform over the
+  four and a crowd is never all one emotion) and its gait from GEA(emotion).
 
 Genders alternate through ``study.identification.genders`` from a random (seeded) first one, so
 a crowd is balanced. When the library records genders, an agent's gait is drawn among the
@@ -98,8 +100,10 @@ def assign_gaits(
     genders_cfg = tuple(study.identification.genders) or ("unknown",)
     first = int(rng.integers(len(genders_cfg)))
     genders = [genders_cfg[(first + k) % len(genders_cfg)] for k in range(n_agents)]
-    if emotional:
-        agent_emotions = [str(e) for e in rng.choice(np.array(emotions), size=n_agents)]
+    if emotional:  # stratified: each emotion n // E times, the rest distinct, shuffled
+        reps, rest = divmod(n_agents, len(emotions))
+        pool = list(emotions) * reps + [str(e) for e in rng.permutation(emotions)[:rest]]
+        agent_emotions = [pool[i] for i in rng.permutation(n_agents)]
     else:
         agent_emotions = ["neutral"] * n_agents
     needed = sorted(set(agent_emotions), key=emotions.index) if emotional else ["neutral"]

@@ -234,3 +234,34 @@ def test_study_scenarios_walk_clear_and_in_view(eva_study, library, scenario):
     dist = np.linalg.norm(d, axis=-1)
     cos = (d @ (look / np.linalg.norm(look))) / np.maximum(dist, 1e-9)
     assert np.mean((cos > np.cos(np.radians(60))) & (dist < 25)) > 0.5
+
+
+def test_emotions_are_stratified_and_seeded(eva_study, library):
+    from collections import Counter
+
+    from evakit.sim.gaits import assign_gaits, read_gea_table
+
+    lib, gea = library
+    index, table = read_index(lib), read_gea_table(gea)
+
+    def draw(n, seed, emotional=True):
+        return assign_gaits(
+            eva_study,
+            emotional=emotional,
+            n_agents=n,
+            index=index,
+            gea=table,
+            rng=np.random.default_rng(seed),
+        )
+
+    for seed in range(5):
+        assert Counter(draw(8, seed).emotion) == {e: 2 for e in eva_study.emotions}
+        assert sorted(draw(4, seed).emotion) == sorted(eva_study.emotions)
+        counts = Counter(draw(6, seed).emotion)
+        assert sorted(counts.values()) == [1, 1, 2, 2]
+    assert draw(8, 1) == draw(8, 1) and draw(8, 1).emotion != draw(8, 2).emotion
+    first = [draw(1, s).emotion[0] for s in range(400)]  # each agent's emotion is uniform
+    assert all(abs(first.count(e) / 400 - 0.25) < 0.07 for e in eva_study.emotions)
+    base = draw(8, 0, emotional=False)
+    assert set(base.emotion) == {"neutral"} and len(set(base.gait_id)) == 1
+    assert base.gender == ["male", "female"] * 4 or base.gender == ["female", "male"] * 4
