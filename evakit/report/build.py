@@ -230,6 +230,13 @@ def build_report(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
 
+    sources = list(sources)
+    if not sources:  # data handed over as DataFrames: hash what was analysed
+        sources.append(InputSource("questionnaire answers (canonical CSV of the DataFrame)",
+                                   frame_sha256(responses)))
+        if identification is not None:
+            sources.append(InputSource("identification answers (canonical CSV of the DataFrame)",
+                                       frame_sha256(identification)))
     ra, ia = _run_statistics(responses, identification, spec)
     wilcoxon = ra.wilcoxon.copy()
     adjusted = _order(wilcoxon.assign(_p_adjusted=ra.p_adjusted.to_numpy()), spec)

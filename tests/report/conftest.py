@@ -2,8 +2,20 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
-from report_data import PAPER_TABLES, paper_like_responses, table4_identification
+
+# The test modules import their data helpers from report_data.py beside this file; make that
+# work under every pytest import mode (prepend or importlib).
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from report_data import (  # noqa: E402
+    PAPER_TABLES,
+    paper_like_responses,
+    table4_identification,
+)
 
 
 @pytest.fixture(scope="session")

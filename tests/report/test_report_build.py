@@ -240,3 +240,14 @@ def test_a_cell_without_data_does_not_break_the_report(tmp_path):
     assert "| A | " in md and "–" in md  # undefined statistics print as a dash
     assert summary.friedman_tests == 4
     assert (tmp_path / "responses.png").stat().st_size > 10_000
+
+
+def test_dataframe_inputs_are_hashed(tmp_path):
+    from evakit.report.build import frame_sha256
+
+    df = _small()
+    build_report(df, spec=spec_from_data(df).with_settings(bootstrap_resamples=100),
+                 out_dir=tmp_path)
+    md = (tmp_path / "report.md").read_text()
+    assert frame_sha256(df) in md
+    assert frame_sha256(df) != frame_sha256(df.assign(response=df["response"] + 1))
