@@ -179,10 +179,11 @@ def _where(layout: Layout) -> str:
 def check_layout(layout: Layout, agent_radius: float) -> None:
     """Check that agents can walk the layout; raise :class:`ConfigError` naming what is wrong.
 
-    Checks: obstacle polygons are simple with area; spawn regions lie in the extent and are
-    not wholly covered by obstacles; goals and route waypoints lie in the extent, at least
-    ``agent_radius`` clear of every obstacle and of the participant; route legs (each waypoint
-    to the next, and the last back to the first) keep ``agent_radius`` clear of obstacles.
+    Checks: obstacle polygons are simple with area; the participant stands on free ground in
+    the extent and looks somewhere else; spawn regions lie in the extent; goals and route
+    waypoints lie in the extent, at least ``agent_radius`` clear of every obstacle and of the
+    participant; route legs (each waypoint to the next, and the last back to the first) keep
+    ``agent_radius`` clear of obstacles.
     """
     where = _where(layout)
     polys = navigation_polygons(layout)
@@ -193,6 +194,16 @@ def check_layout(layout: Layout, agent_radius: float) -> None:
     def in_extent(p):
         return bool(np.all(p >= lo) and np.all(p <= hi))
 
+    pv = np.asarray(layout.participant.position, dtype=np.float64)
+    if not in_extent(pv):
+        raise ConfigError(f"{where}: participant.position {pv.tolist()} lies outside the extent")
+    if len(polys) > 1 and distance_to_obstacles(pv[None], polys[:-1])[0] < PARTICIPANT_RADIUS:
+        raise ConfigError(
+            f"{where}: participant.position {pv.tolist()} is inside or within "
+            f"{PARTICIPANT_RADIUS} m of an obstacle; expected free ground"
+        )
+    if np.allclose(pv, layout.participant.look_at):
+        raise ConfigError(f"{where}: participant.look_at must differ from participant.position")
     for k, reg in enumerate(layout.spawn):
         corners = np.array([[reg.x[0], reg.z[0]], [reg.x[1], reg.z[1]]])
         if not (in_extent(corners[0]) and in_extent(corners[1])):

@@ -79,6 +79,9 @@ def test_check_layout_accepts_the_minimal_one():
         ({"spawn": [{"x": [-8, 12], "z": [0, 1]}]}, r"spawn\[0\].*outside"),
         ({"obstacles": [{"polygon": [[0, 0], [3, 3], [3, 0], [0, 2]]}]}, "cross each other"),
         ({"obstacles": [{"polygon": [[0, 0], [1, 1], [2, 2]]}]}, "zero area"),
+        ({"participant": {"position": [0.5, 0.5], "look_at": [0, 5]}}, "participant.*obstacle"),
+        ({"participant": {"position": [0, 11], "look_at": [0, 5]}}, "participant.*outside"),
+        ({"participant": {"position": [0, -9], "look_at": [0, -9]}}, "look_at must differ"),
     ],
 )
 def test_check_layout_errors_name_the_key(kw, message):
