@@ -108,7 +108,8 @@ def _read_csv(path: Path, columns: tuple[str, ...], what: str) -> pd.DataFrame:
     if not path.is_file():
         raise AnalysisError(f"{path}: no such file (expected a CSV of {what})", bad_input=True)
     try:
-        df = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+        df = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True,
+                         encoding="utf-8-sig")
     except pd.errors.EmptyDataError as exc:
         raise AnalysisError(
             f"{path}: the file is empty; expected a header line with columns "
@@ -120,9 +121,12 @@ def _read_csv(path: Path, columns: tuple[str, ...], what: str) -> pd.DataFrame:
     df.columns = [str(c).strip() for c in df.columns]
     missing = [c for c in columns if c not in df.columns]
     if missing:
+        hint = ""
+        if len(df.columns) == 1 and any(sep in df.columns[0] for sep in ";\t"):
+            hint = "; the file looks semicolon- or tab-separated, expected commas"
         raise AnalysisError(
             f"{path}: line 1 (header): missing column(s) {', '.join(missing)}; expected "
-            f"columns {', '.join(columns)} (found {', '.join(df.columns) or 'none'})",
+            f"columns {', '.join(columns)} (found {', '.join(df.columns) or 'none'}){hint}",
             bad_input=True,
         )
     if df.empty:

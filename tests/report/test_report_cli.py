@@ -104,6 +104,8 @@ def test_analyze_simulated_input_says_so(tmp_path):
         ("participant,scenario,condition,item,response\np1,s,a,Q1,3\np2,s,a,Q1,4\n",
          r"only one condition \('a'\); expected at least two"),
         ("", r"the file is empty; expected a header line"),
+        ("participant;scenario;condition;item;response\np1;s;a;Q1;3\n",
+         r"looks semicolon- or tab-separated, expected commas"),
         ("participant,scenario,condition,item,response\n", r"no data rows below the header"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,\np1,s,b,Q1,\n",
          r"every answer is missing"),
@@ -118,6 +120,16 @@ def test_analyze_bad_files(tmp_path, content, pattern):
     assert re.search(pattern, result.output), result.output
     assert "Traceback" not in result.output
     assert not (tmp_path / "o" / "report.md").exists()
+
+
+def test_analyze_reads_a_byte_order_mark_and_extra_columns(tmp_path):
+    path = tmp_path / "excel.csv"
+    rows = ["timestamp,participant,scenario,condition,item,response"]
+    rows += [f"t,p{p},s,{c},Q1,{(p + (c == 'b') * 2) % 7 + 1}" for p in range(6) for c in "ab"]
+    path.write_bytes(b"\xef\xbb\xbf" + "\n".join(rows).encode() + b"\n")
+    result = CliRunner().invoke(cli, ["analyze", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    assert "6 participants" in result.output
 
 
 def test_analyze_missing_file(tmp_path):
