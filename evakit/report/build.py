@@ -292,6 +292,11 @@ def build_report(
                 spec, tables, friedman=res.friedman, wilcoxon=res.wilcoxon, counts=res.counts
             )
             write_csv(res.comparison.long, "paper_comparison.csv", index=False)
+    elif spec.replicates:
+        res.paper_note = (
+            f"analysis.replicates is '{spec.replicates}', but evakit has published values only "
+            f"for '{paper.PAPER_ID}'; no comparison is shown."
+        )
 
     files += assemble.write_documents(res, out)
     n_w = int(len(res.wilcoxon))

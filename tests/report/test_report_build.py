@@ -251,3 +251,11 @@ def test_dataframe_inputs_are_hashed(tmp_path):
     md = (tmp_path / "report.md").read_text()
     assert frame_sha256(df) in md
     assert frame_sha256(df) != frame_sha256(df.assign(response=df["response"] + 1))
+
+
+def test_unknown_replicated_study_gives_a_note(tmp_path):
+    df = _small()
+    spec = spec_from_data(df).with_settings(bootstrap_resamples=100, replicates="smith2021")
+    summary = build_report(df, spec=spec, out_dir=tmp_path)
+    assert not summary.paper_compared
+    assert "only for 'eva2019'" in (tmp_path / "report.md").read_text()
