@@ -38,9 +38,16 @@ def _scale(study, perception) -> tuple[int, int]:
 
 
 def _is_simulated(path: Path) -> bool:
-    """Whether ``path`` has a provenance sidecar that marks it as simulated."""
+    """Whether ``path`` is marked as simulated: its provenance sidecar, or for a study database
+    any simulated ratings ingest."""
     import json
 
+    if path.suffix in {".sqlite", ".db", ".sqlite3"}:
+        from evakit.store.database import read_ingests
+
+        log = read_ingests(path)
+        rated = log[(log["kind"] == "ratings") & (log["rows_added"] + log["rows_replaced"] > 0)]
+        return bool(rated["simulated"].any())
     side = Path(str(path) + ".provenance.json")
     try:
         return bool(json.loads(side.read_text()).get("simulated", False))

@@ -25,49 +25,58 @@ def run(*args):
     return result
 
 
-def test_full_flow(study_dir, eva_config_path):
-    r = run("gait", "features", study_dir / "gaits")
-    assert r.exit_code == 0, r.output
+@pytest.fixture(scope="module")
+def flow(study_dir, eva_config_path):
+    """Run the whole GEA/PEP flow once; the results of every command, by step name."""
+    d = study_dir
+    model = d / "pep" / "model.joblib"
+    steps = {
+        "features": ("gait", "features", d / "gaits"),
+        "ratings": ("simulate", "ratings", d / "gaits", "--seed", 3, "-c", eva_config_path),
+        "label": ("gea", "label", d / "ratings.csv", "-c", eva_config_path),
+        "train": ("gea", "train", d / "features.csv", d / "gea.csv"),
+        "evaluate": (
+            "gea",
+            "evaluate",
+            d / "features.csv",
+            d / "gea.csv",
+            "--folds",
+            3,
+            "--paper-table",
+            d / "absent.csv",
+        ),  # fmt: skip
+        "predict": ("gea", "predict", "--model", model, d / "gaits" / "sad_00.npz"),
+        "strides": ("gea", "predict", "--model", model, d / "gaits", "--strides"),
+    }
+    return {name: run(*args) for name, args in steps.items()}
+
+
+def test_full_flow(flow, study_dir):
+    for name, r in flow.items():
+        assert r.exit_code == 0, (name, r.output)
     features = pd.read_csv(study_dir / "features.csv", dtype={"gait_id": str})
     assert list(features.columns) == ["gait_id", *FEATURES] and len(features) == 24
 
-    r = run("simulate", "ratings", study_dir / "gaits", "--seed", 3, "-c", eva_config_path)
-    assert r.exit_code == 0, r.output
-    assert r.output.startswith("SIMULATED")
+    assert flow["ratings"].output.startswith("SIMULATED")
     ratings = pd.read_csv(study_dir / "ratings.csv")
     assert ratings.groupby("gait_id")["rater"].nunique().min() >= 10  # ratings_per_gait: 10
     side = json.loads((study_dir / "ratings.csv.provenance.json").read_text())
     assert side["simulated"] is True and side["seed"] == 3 and side["model"]["n_gaits"] == 24
 
-    r = run("gea", "label", study_dir / "ratings.csv", "-c", eva_config_path)
-    assert r.exit_code == 0, r.output
-    assert "SIMULATED ratings" in r.output and "theta = 3.5" in r.output
+    out = flow["label"].output
+    assert "SIMULATED ratings" in out and "theta = 3.5" in out
     for name in ("gea.csv", "emotion_distribution.png", "emotion_correlation.csv"):
         assert (study_dir / name).is_file()
 
-    r = run("gea", "train", study_dir / "features.csv", study_dir / "gea.csv")
-    assert r.exit_code == 0, r.output
-    model = study_dir / "pep" / "model.joblib"
-    assert model.is_file()
-
-    r = run(
-        "gea", "evaluate", study_dir / "features.csv", study_dir / "gea.csv", "--folds", 3,
-        "--paper-table", study_dir / "absent.csv",
-    )  # fmt: skip
-    assert r.exit_code == 0, r.output
-    assert "PEP" in r.output and "left out" in r.output
+    assert (study_dir / "pep" / "model.joblib").is_file()
+    assert "PEP" in flow["evaluate"].output and "left out" in flow["evaluate"].output
     table = pd.read_csv(study_dir / "pep" / "table2_pep_accuracy.csv")
     assert (table["source"] == "this library").all() and len(table) == 4
 
-    r = run("gea", "predict", "--model", model, study_dir / "gaits" / "sad_00.npz")
-    assert r.exit_code == 0, r.output
-    lines = r.output.strip().splitlines()
+    lines = flow["predict"].output.strip().splitlines()
     assert lines[0] == "gait,predicted,p_happy,p_angry,p_sad,p_neutral"
     assert lines[1].startswith("sad_00,")
-
-    r = run("gea", "predict", "--model", model, study_dir / "gaits", "--strides")
-    assert r.exit_code == 0, r.output
-    assert "gait,foot,start,end,predicted" in r.output
+    assert "gait,foot,start,end,predicted" in flow["strides"].output
 
 
 def test_threshold_override(study_dir, tmp_path):
@@ -89,7 +98,7 @@ def test_threshold_override(study_dir, tmp_path):
     assert "not expressive" in r.output and "SIMULATED" not in r.output
 
 
-def test_bad_inputs_exit_2(study_dir, tmp_path):
+def test_bad_inputs_exit_2(flow, study_dir, tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("gait_id,rater,emotion,rating\ng,r,happy,9\n")
     r = run("gea", "label", bad)
@@ -138,7 +147,24 @@ def test_help_has_examples():
         assert r.exit_code == 0 and "Example:" in r.output and "evakit " in r.output
 
 
-def test_predict_single_npz_without_library(tmp_path, study_dir, toy_gaits):
+def test_predict_single_npz_without_library(flow, tmp_path, study_dir, toy_gaits):
     save_gait(toy_gaits[1], tmp_path / "one.npz")
     r = run("gea", "predict", "--model", study_dir / "pep" / "model.joblib", tmp_path / "one.npz")
     assert r.exit_code == 0 and r.output.splitlines()[1].startswith(toy_gaits[1].gait_id)
+
+
+def test_label_from_study_database(study_dir, eva_config_path, tmp_path):
+    pytest.importorskip("evakit.store.database")
+    ratings = tmp_path / "ratings.csv"
+    r = run("simulate", "ratings", study_dir / "gaits", "-o", ratings, "--seed", 8)
+    assert r.exit_code == 0, r.output
+    exp = tmp_path / "exp"
+    r = run("ingest", "ratings", ratings, "--config", eva_config_path, "-e", exp)
+    assert r.exit_code == 0, r.output
+    r = run("gea", "label", exp / "study.sqlite", "-o", tmp_path / "db" / "gea.csv")
+    assert r.exit_code == 0, r.output
+    assert r.output.startswith("SIMULATED ratings")
+    r = run("gea", "label", ratings, "-o", tmp_path / "csv" / "gea.csv")
+    assert r.exit_code == 0, r.output
+    from_db = pd.read_csv(tmp_path / "db" / "gea.csv")
+    pd.testing.assert_frame_equal(from_db, pd.read_csv(tmp_path / "csv" / "gea.csv"))
