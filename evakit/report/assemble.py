@@ -260,7 +260,7 @@ def write_documents(res: _Results, out: Path) -> list[Path]:
     sim_sources = [s for s in res.sources if s.simulated]
     sim_line = ""
     if res.simulated:
-        detail = "; ".join(f"{Path(s.label).name}: {s.detail}" for s in sim_sources if s.detail)
+        detail = "; ".join(dict.fromkeys(s.detail for s in sim_sources if s.detail))
         sim_line = SIMULATED_LINE + (f" ({detail})" if detail else "")
 
     fig_resp = res.figures[0]

@@ -462,12 +462,15 @@ def report_study(
     else:
         ident = None
     spec = spec_from_study(study)
+    ingests = database_sources(db)
+    simulated = any(s.simulated for s in ingests)
     sources = [
-        InputSource(f"{db} (questionnaire answers as read)", frame_sha256(responses)),
+        InputSource(f"{db} (questionnaire answers as read)", frame_sha256(responses), simulated),
     ]
     if ident is not None:
-        sources.append(InputSource(f"{db} (identification answers as read)", frame_sha256(ident)))
-    sources += database_sources(db)
+        sources.append(InputSource(f"{db} (identification answers as read)", frame_sha256(ident),
+                                   simulated))
+    sources += ingests
     out = report_dir(study.name, out_dir)
     return build_report(
         responses, ident, spec=spec, out_dir=out, sources=sources,
