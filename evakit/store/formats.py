@@ -360,10 +360,9 @@ def _read_wide(table: Table, spec: KindSpec, out: Records) -> None:
             continue
         parts = _split_column(name, len(spec.column_fields))
         if parts is None:
-            out.header_problems.append((
-                header_row, name, name,
-                f"a column named {'.'.join('<' + f + '>' for f in spec.column_fields)}",
-            ))
+            # not of the answer-column form (``age``, ``notes``, ``Q1.free``): real exports
+            # carry such columns; they are listed as ignored, never read as answers
+            out.ignored_columns.append(name)
             continue
         answer_cols.append((name, i, parts))
     for number, cells in table.rows[1:]:

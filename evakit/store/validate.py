@@ -7,6 +7,7 @@ expected); validation never stops at the first one, so a researcher fixes a file
 from __future__ import annotations
 
 import csv
+import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -94,6 +95,14 @@ def _choices(values: Iterable[str], limit: int = 8) -> str:
     return f"{', '.join(values[:3])}, ..., {values[-1]} ({len(values)} ids)"
 
 
+def did_you_mean(text: str, known: Iterable[str]) -> str:
+    """``"; did you mean 'x'?"`` for the closest known id (case-insensitive), else ``""``."""
+    known = list(known)
+    by_norm = {norm(k): k for k in known}
+    hint = difflib.get_close_matches(norm(text), list(by_norm), n=1, cutoff=0.6)
+    return f"; did you mean '{by_norm[hint[0]]}'?" if hint else ""
+
+
 def _lookup(pairs: Iterable[tuple[str, str]]) -> dict[str, str]:
     """norm(id or display name) -> id."""
     table: dict[str, str] = {}
@@ -177,7 +186,8 @@ def validate_records(
             ):
                 value = table.get(norm(f[name].value))
                 if value is None:
-                    reject(f[name], f"a {name} of the study ({', '.join(what)})")
+                    reject(f[name], f"a {name} of the study ({', '.join(what)})"
+                           + did_you_mean(f[name].value, what))
                 else:
                     resolved[name] = value
             if len(resolved) == 4:
@@ -215,7 +225,8 @@ def validate_records(
                     resolved["emotion"] = desired
             answer = emotions.get(norm(record.value.value))
             if answer is None:
-                reject(record.value, f"an emotion ({', '.join(study.emotions)})")
+                reject(record.value, f"an emotion ({', '.join(study.emotions)})"
+                       + did_you_mean(record.value.value, study.emotions))
         else:  # ratings
             gait = f["gait_id"].value
             if not gait:
@@ -231,7 +242,8 @@ def validate_records(
                 resolved["rater"] = rater
             emotion = emotions.get(norm(f["emotion"].value))
             if emotion is None:
-                reject(f["emotion"], f"an emotion ({', '.join(study.emotions)})")
+                reject(f["emotion"], f"an emotion ({', '.join(study.emotions)})"
+                       + did_you_mean(f["emotion"].value, study.emotions))
             else:
                 resolved["emotion"] = emotion
             answer = parse_scale(record.value.value, perception_scale)

@@ -69,9 +69,23 @@ def test_wide_layout(tmp_path, rows_csv):
         (3, "garden.eva-g.Q2", "Strongly agree")]
     assert _cells(recs.records[0])["scenario"] == (1, "garden.eva-g.Q1", "garden")
     assert recs.skipped == {"blank answer": 1}
-    # a column that is not <scenario>.<condition>.<item> is a header problem, not ignored
-    assert recs.header_problems == [
-        (1, "notes", "notes", "a column named <scenario>.<condition>.<item>")]
+    # a column that is not <scenario>.<condition>.<item> is ignored and listed, never an answer
+    assert recs.header_problems == []
+    assert recs.ignored_columns == ["notes"]
+
+
+def test_wide_ignores_columns_not_of_the_dotted_form(tmp_path, rows_csv):
+    # real wide exports carry demographics and free text beside the answers
+    path = rows_csv(tmp_path / "w.csv", [
+        ["participant", "age", "gender", "garden.eva-g.Q1", "notes", "garden.eva-g",
+         "garden.eva-g.Q1.text", "garden..Q2"],
+        ["P01", "25", "f", "3", "tired", "x", "y", "z"],
+    ])
+    recs = read_records(path, "responses")
+    assert recs.ignored_columns == [
+        "age", "gender", "notes", "garden.eva-g", "garden.eva-g.Q1.text", "garden..Q2"]
+    assert [(r.value.column, r.value.value) for r in recs.records] == [("garden.eva-g.Q1", "3")]
+    assert recs.header_problems == []
 
 
 def test_detection_failure_names_layouts(tmp_path, rows_csv):

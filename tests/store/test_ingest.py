@@ -193,14 +193,42 @@ def test_changed_answer_refused_then_replaced(tmp_path, eva_study, exp, answers)
 def test_wide_header_problem_reported_once(tmp_path, eva_study, exp, schedule6, rows_csv):
     s, c = _trial(schedule6)
     path = rows_csv(tmp_path / "w.csv", [
-        ["participant", f"{s}.{c}.Q1", f"{s}.{c}.Q9", "age"],
-        ["P01", "3", "4", "25"], ["P02", "3", "4", "31"],
+        ["participant", f"{s}.{c}.Q1", f"{s}.{c}.Q9", "age", f"{s}.{c}.Q2"],
+        ["P01", "3", "4", "25", "2"], ["P02", "3", "4", "31", "2"],
     ])
-    with pytest.raises(IngestError):
+    with pytest.raises(IngestError) as err:
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
     rejects = _rejects(tmp_path / "w.rejects.csv")
-    assert [(r["row"], r["column"], r["value"]) for r in rejects] == [
-        ("1", "age", "age"), ("1", f"{s}.{c}.Q9", "Q9")]
+    # 'age' is not a dotted answer column: ignored; the unknown item is one header reject
+    assert [(r["row"], r["column"], r["value"]) for r in rejects] == [("1", f"{s}.{c}.Q9", "Q9")]
+    assert "age" not in str(err.value)
+
+
+def test_wide_ignored_columns_listed_and_typos_hinted(tmp_path, eva_study, exp, schedule6,
+                                                      rows_csv):
+    s, c = _trial(schedule6)
+    good = rows_csv(tmp_path / "wg.csv", [
+        ["participant", "age", "gender", f"{s}.{c}.Q1", "notes"],
+        ["P01", "25", "f", "3", "ok"],
+    ])
+    result = ingest_file(good, eva_study, kind="responses", experiment_dir=exp)
+    assert result.added == 1
+    assert result.ignored_columns == ["age", "gender", "notes"]
+    assert "ignored columns: age, gender, notes" in result.summary()
+    # dotted columns naming an unknown scenario / condition / item stay errors, with a hint
+    bad = rows_csv(tmp_path / "wb.csv", [
+        ["participant", "age", f"{s[:-1]}.{c}.Q1", f"{s}.{c}x.Q2", f"{s}.{c}.q7"],
+        ["P01", "25", "3", "3", "3"],
+    ])
+    with pytest.raises(IngestError) as err:
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    rejects = _rejects(tmp_path / "wb.rejects.csv")
+    assert [(r["column"], r["value"]) for r in rejects] == [
+        (f"{s[:-1]}.{c}.Q1", s[:-1]), (f"{s}.{c}x.Q2", f"{c}x"), (f"{s}.{c}.q7", "q7")]
+    assert rejects[0]["expected"].endswith(f"did you mean '{s}'?")
+    assert rejects[1]["expected"].endswith(f"did you mean '{c}'?")
+    assert "did you mean" not in rejects[2]["expected"]  # q7 is close to no item
+    assert f"did you mean '{s}'?" in str(err.value)
 
 
 def test_identification_ingest_and_rejects(tmp_path, eva_study, exp, schedule6, ident_answers,
