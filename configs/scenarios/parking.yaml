@@ -2,7 +2,8 @@
 # Four store fronts line the north edge (z > 14) behind a 3 m sidewalk. Two rows of parked
 # cars (nose in, 2.6 m bays) leave driving aisles at z ~ 0 and z ~ 9.5 and a 4.4 m walkway
 # through both rows at x ~ 0. The participant stands on the sidewalk by the stores, looking
-# south over the lot; shoppers walk the sidewalk, the aisles and the walkway.
+# south over the lot; shoppers walk the sidewalk, the aisles, the walkway and through an empty
+# bay.
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: parking
 name: Parking
@@ -76,5 +77,5 @@ routes:                                    # agent k walks route k % 4 (two agen
   - [[-1.0, 12.0], [-1.0, -12.0], [1.0, -12.0], [1.0, 12.0]]
   # round the north row of cars
   - [[-21.5, 0.6], [21.5, 0.6], [21.5, 10.0], [-21.5, 10.0]]
-  # round the south row of cars
-  - [[21.5, -1.0], [-21.5, -1.0], [-21.5, -11.0], [21.5, -11.0]]
+  # from the middle aisle up the walkway to the stores, back through an empty bay
+  - [[13.8, -1.0], [1.6, -1.0], [1.6, 10.6], [13.8, 10.6]]

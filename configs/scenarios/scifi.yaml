@@ -1,7 +1,7 @@
 # Scifi: inside a residential pod of a space habitat (the paper's Section 5.2.2, 4 agents).
 # A 20 m square hall with walls; a round hub in the middle, sleeping pods along the east and
-# west walls, consoles by the north wall. The participant stands near the south wall looking
-# into the hall; residents walk between open spots of the floor (goals).
+# west walls, consoles by the north wall. The participant stands between the south wall and the hub, looking
+# into the hall from the entrance area; residents walk between open spots of the floor (goals).
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: scifi
 name: Scifi
@@ -12,9 +12,9 @@ sky_color: [0.05, 0.06, 0.12]             # space, seen over the walls
 duration_s: 30
 
 participant:
-  position: [0.0, -7.6]
+  position: [0.0, -5.2]
   eye_height: 1.65
-  look_at: [0.0, 2.0]
+  look_at: [0.0, 3.0]
 
 surfaces:
   - {kind: marking, color: [0.30, 0.60, 0.75], polygon: [[-0.6, -9.6], [0.6, -9.6], [0.6, -2.6], [-0.6, -2.6]]}

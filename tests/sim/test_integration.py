@@ -34,7 +34,7 @@ def test_trial_with_synthesised_gaits(eva_study, synth_experiment):
     root, gaits = synth_experiment
     t = simulate_trial(
         eva_study,
-        "crossing",
+        "parking",
         "eva-g",
         library_dir=root / "gaits",
         gea_path=root / "gea.csv",

@@ -35,7 +35,7 @@ def test_manifest_layout(eva_study, library, tmp_path):
     assert set(a["gender"]) == {"male", "female"}
     meta = json.loads(str(a["meta"]))
     assert meta["scenario"] == "crossing" and meta["condition"] == "eva-g"
-    assert meta["participant_position"] == [8.6, 8.6] and meta["participant_eye_height"] == 1.65
+    assert meta["participant_position"] == [7.0, 7.0] and meta["participant_eye_height"] == 1.65
     assert meta["participant_look_at"] == [-4.0, -4.0] and meta["study"] == "eva2019"
     assert meta["participant"] == "" and meta["seed"] == default_seed(eva_study, "crossing")
     # joints sit on the agents: root joint within the gait's sway of root_xz
