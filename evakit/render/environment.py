@@ -5,10 +5,13 @@ Obstacles are the layout's ground polygons extruded to their height, shaped by `
 - ``building``: a block with a darker roof slab and a band of dark windows,
 - ``car``: a body up to 55 % of the height and a glass cabin on the shrunk polygon,
 - ``planter``: a low box with a bush on top, ``wall``: a plain block,
-- ``pod``: a sci-fi block with a glowing band, anything else: a plain block.
+- ``pod``: a sci-fi block with a glowing band, ``console``: a block with a glowing top,
+- anything else: a plain block.
 
 Props (agents do not avoid them) by ``kind``: ``tree``, ``lamp``, ``bush``, ``sign``,
-``bollard``, ``light`` (glowing column); anything else is a plain column. A colour given in the
+``bollard``, ``bench``, ``plant`` (potted), ``light`` (glowing column); anything else is a
+plain column. Surfaces (``lawn``, ``road``, ``sidewalk``, ``path``, ``crosswalk``,
+``marking``) are flat slabs stacked a few millimetres apart by kind. A colour given in the
 layout overrides the kind's default. The ground is the layout's extent with a faint 2 m grid
 (depth cue) on a wider darker apron so the horizon is not empty.
 """
@@ -19,11 +22,12 @@ import numpy as np
 import trimesh
 
 from evakit.config.schema import Layout
-from evakit.render.geometry import extrude_xz
+from evakit.render.geometry import extrude_xz, srgb_to_linear
 
 RGB = tuple[float, float, float]
 
 OBSTACLE_COLORS: dict[str, RGB] = {
+    "console": (0.30, 0.33, 0.40),
     "building": (0.72, 0.66, 0.58),
     "car": (0.62, 0.12, 0.12),
     "planter": (0.55, 0.45, 0.36),
@@ -32,15 +36,20 @@ OBSTACLE_COLORS: dict[str, RGB] = {
     "block": (0.60, 0.60, 0.62),
 }
 PROP_COLORS: dict[str, RGB] = {
+    "bench": (0.55, 0.38, 0.22),
+    "plant": (0.25, 0.60, 0.30),
     "tree": (0.22, 0.48, 0.20),
     "lamp": (0.25, 0.25, 0.28),
     "bush": (0.25, 0.52, 0.22),
     "sign": (0.15, 0.35, 0.70),
-    "bollard": (0.85, 0.70, 0.15),
+    "bollard": (0.35, 0.35, 0.38),
     "light": (0.40, 0.90, 1.00),
 }
 _TRUNK: RGB = (0.40, 0.28, 0.18)
 
+
+SUN_INTENSITY = 2.6
+"""Directional sun (pyrender units: about intensity / pi of a white surface's colour)."""
 
 Item = tuple[trimesh.Trimesh, RGB, bool, bool]
 """(mesh in world coordinates, colour, smooth shading, emissive)."""
@@ -65,11 +74,7 @@ def obstacle_items(layout: Layout) -> list[Item]:
         color = tuple(ob.color) if ob.color else default
         h = ob.height
         if ob.kind == "car":
-            items.append((extrude_xz(poly, 0.12, 0.55 * h, where=where), color, False, False))
-            items.append((extrude_xz(_shrink(poly, 0.45), 0.55 * h - 0.02, h, where=where),
-                          (0.20, 0.26, 0.32), False, False))
-            items.append((extrude_xz(_shrink(poly, 0.15), 0.0, 0.14, where=where),
-                          (0.08, 0.08, 0.08), False, False))
+            items.extend(_car_items(poly, h, color, where))
         elif ob.kind == "building":
             items.append((extrude_xz(poly, 0.0, h, where=where), color, False, False))
             items.append((extrude_xz(_shrink(poly, -0.15), h - 0.05, h + 0.25, where=where),
@@ -81,6 +86,10 @@ def obstacle_items(layout: Layout) -> list[Item]:
             items.append((extrude_xz(poly, 0.0, h, where=where), color, False, False))
             items.append((extrude_xz(_shrink(poly, 0.08), h - 0.03, h + 0.35, where=where),
                           PROP_COLORS["bush"], False, False))
+        elif ob.kind == "console":
+            items.append((extrude_xz(poly, 0.0, h, where=where), color, False, False))
+            items.append((extrude_xz(_shrink(poly, 0.06), h - 0.02, h + 0.03, where=where),
+                          (0.30, 0.85, 0.95), False, True))
         elif ob.kind == "pod":
             items.append((extrude_xz(poly, 0.0, h, where=where), color, False, False))
             items.append((extrude_xz(_shrink(poly, -0.03), 0.55 * h, 0.62 * h, where=where),
@@ -88,6 +97,55 @@ def obstacle_items(layout: Layout) -> list[Item]:
         else:
             items.append((extrude_xz(poly, 0.0, h, where=where), color, False, False))
     return items
+
+
+def _principal_axes(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Centroid and unit long/short axes of a ground polygon, with its half extents."""
+    c = poly.mean(axis=0)
+    _, _, vt = np.linalg.svd(poly - c)
+    long_ax, short_ax = vt[0], vt[1]
+    half = np.array([np.abs((poly - c) @ long_ax).max(), np.abs((poly - c) @ short_ax).max()])
+    return c, np.stack([long_ax, short_ax]), half
+
+
+def _car_items(poly: np.ndarray, h: float, color: RGB, where: str) -> list[Item]:
+    """A car: body, a glass cabin over the middle 55 % of its length, four wheels."""
+    c, axes, half = _principal_axes(poly)
+    items: list[Item] = [(extrude_xz(poly, 0.2, 0.6 * h, where=where), color, False, False)]
+    cab = np.array([[sx * 0.52 * half[0], sy * 0.86 * half[1]]
+                    for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+    cab_poly = c + cab @ axes
+    items.append((extrude_xz(cab_poly, 0.6 * h - 0.02, h, where=where), (0.35, 0.45, 0.55),
+                  False, False))
+    wheels = []
+    for sx in (-0.62, 0.62):
+        for sy in (-1.0, 1.0):
+            w = trimesh.creation.cylinder(radius=0.32, height=0.22, sections=12)
+            # cylinder axis (local Z) along the car's short axis
+            ax = np.array([axes[1][0], 0.0, axes[1][1]])
+            rot = trimesh.geometry.align_vectors([0, 0, 1], ax)
+            w.apply_transform(rot)
+            p = c + sx * half[0] * axes[0] + sy * (half[1] - 0.12) * axes[1]
+            w.apply_translation([p[0], 0.32, p[1]])
+            wheels.append(w)
+    items.append((trimesh.util.concatenate(wheels), (0.06, 0.06, 0.07), False, False))
+    return items
+
+
+def _bench_items(x: float, z: float, h: float, r: float, color: RGB) -> list[Item]:
+    """A park bench ``2 r`` long along X: seat slab, backrest, two legs."""
+    length = max(2 * r, 0.8)
+    seat = trimesh.creation.box(extents=[length, 0.06, 0.45])
+    seat.apply_translation([x, h, z])
+    back = trimesh.creation.box(extents=[length, 0.40, 0.05])
+    back.apply_translation([x, h + 0.25, z - 0.2])
+    legs = []
+    for sx in (-0.42, 0.42):
+        leg = trimesh.creation.box(extents=[0.06, h, 0.42])
+        leg.apply_translation([x + sx * length, h / 2, z])
+        legs.append(leg)
+    return [(trimesh.util.concatenate([seat, back]), color, False, False),
+            (trimesh.util.concatenate(legs), (0.20, 0.20, 0.22), False, False)]
 
 
 def _column(x: float, z: float, r: float, y0: float, y1: float, sections: int = 10):
@@ -125,6 +183,15 @@ def prop_items(layout: Layout) -> list[Item]:
             board = trimesh.creation.box(extents=[max(2 * r, 0.5), 0.45, 0.04])
             board.apply_translation([x, h, z])
             items.append((board, color, False, False))
+        elif pr.kind == "bench":
+            items.extend(_bench_items(x, z, h, r, color))
+        elif pr.kind == "plant":
+            items.append((_column(x, z, 0.6 * r, 0.0, 0.35 * h), (0.75, 0.76, 0.80), True,
+                          False))
+            leaves = trimesh.creation.icosphere(subdivisions=1, radius=r)
+            leaves.apply_scale([1.0, 0.65 * h / r, 1.0])
+            leaves.apply_translation([x, 0.35 * h + 0.5 * r, z])
+            items.append((leaves, color, False, False))
         elif pr.kind == "light":
             items.append((_column(x, z, r, 0.0, h), color, True, True))
         else:
@@ -142,6 +209,8 @@ def ground_items(layout: Layout, *, grid_m: float = 2.0, apron_m: float = 40.0) 
     apron.apply_translation([(x0 + x1) / 2, -0.05, (z0 + z1) / 2])
     lines = []
     w = 0.03
+    if grid_m <= 0:
+        return [(ground, tuple(g), False, False), (apron, tuple(0.7 * g), False, False)]
     for x in np.arange(np.ceil(x0 / grid_m) * grid_m, x1 + 1e-9, grid_m):
         b = trimesh.creation.box(extents=[w, 0.01, z1 - z0])
         b.apply_translation([x, 0.0, (z0 + z1) / 2])
@@ -159,12 +228,43 @@ def ground_items(layout: Layout, *, grid_m: float = 2.0, apron_m: float = 40.0) 
     return items
 
 
+SURFACE_LAYERS: dict[str, int] = {
+    "lawn": 0, "road": 0, "sidewalk": 1, "path": 1, "surface": 1, "crosswalk": 2, "marking": 3,
+}
+"""Stacking order of flat ground markings (higher draws on top)."""
+SURFACE_COLORS: dict[str, RGB] = {
+    "lawn": (0.33, 0.52, 0.27), "road": (0.30, 0.30, 0.32), "sidewalk": (0.62, 0.61, 0.58),
+    "path": (0.72, 0.66, 0.52), "crosswalk": (0.90, 0.90, 0.88), "marking": (0.90, 0.90, 0.88),
+}
+
+
+def surface_items(layout: Layout) -> list[Item]:
+    """Flat markings (sidewalks, paths, crosswalks, lines) as thin slabs stacked by kind.
+
+    Each layer is 6 mm above the previous one, so overlapping markings never share a depth
+    (no z-fighting); agents' soles at y = 0 stand a few millimetres into them, unnoticeable.
+    """
+    items: list[Item] = []
+    name = layout.source.name if layout.source else layout.id
+    for i, sf in enumerate(getattr(layout, "surfaces", ())):
+        layer = SURFACE_LAYERS.get(sf.kind, 1)
+        color = tuple(sf.color) if sf.color else SURFACE_COLORS.get(sf.kind, (0.6, 0.6, 0.6))
+        top = 0.004 + 0.006 * layer
+        items.append((extrude_xz(np.asarray(sf.polygon, dtype=np.float64), -0.01, top,
+                                 where=f"{name}: surfaces[{i}]"), color, False, False))
+    return items
+
+
 def environment_items(layout: Layout) -> list[Item]:
-    """Every static mesh of a scenario."""
-    return ground_items(layout) + obstacle_items(layout) + prop_items(layout)
+    """Every static mesh of a scenario (the faint grid only where there are no markings)."""
+    surfaces = surface_items(layout)
+    ground = ground_items(layout, grid_m=0.0 if surfaces else 2.0)
+    return ground + surfaces + obstacle_items(layout) + prop_items(layout)
 
 
-def add_environment(pyrender, scene, layout: Layout, *, sun_intensity: float = 3.2) -> list:
+def add_environment(
+    pyrender, scene, layout: Layout, *, sun_intensity: float = SUN_INTENSITY
+) -> list:
     """Add the scenery and lights of ``layout`` to ``scene``; returns the added nodes.
 
     Static meshes that share a colour are merged into one mesh (fewer draw calls).
@@ -174,9 +274,10 @@ def add_environment(pyrender, scene, layout: Layout, *, sun_intensity: float = 3
         groups.setdefault((tuple(round(c, 4) for c in color), smooth, emissive), []).append(mesh)
     nodes = []
     for (color, smooth, emissive), meshes in groups.items():
+        lin = srgb_to_linear(color)
         mat = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[*color, 1.0], metallicFactor=0.0, roughnessFactor=0.9,
-            emissiveFactor=list(color) if emissive else None,
+            baseColorFactor=[*lin, 1.0], metallicFactor=0.0, roughnessFactor=0.9,
+            emissiveFactor=[0.8 * c for c in lin] if emissive else None,
         )
         mesh = pyrender.Mesh.from_trimesh(
             trimesh.util.concatenate(meshes), material=mat, smooth=smooth
@@ -187,7 +288,7 @@ def add_environment(pyrender, scene, layout: Layout, *, sun_intensity: float = 3
 
 
 def add_lights(
-    pyrender, scene, *, sun_intensity: float = 3.2, sun_from=(4.0, 10.0, 6.0)
+    pyrender, scene, *, sun_intensity: float = SUN_INTENSITY, sun_from=(4.0, 10.0, 6.0)
 ) -> list:
     """One sun (the only shadow caster) shining from ``sun_from`` towards the origin.
 

@@ -44,6 +44,7 @@ from evakit.render.geometry import (
     loft,
     normalize,
     rigid,
+    srgb_to_linear,
     superellipse,
     yaw_of,
     yaw_pitch_matrix,
@@ -394,7 +395,8 @@ def build_mesh(pyrender, items: list[tuple[trimesh.Trimesh, RGB, bool]]):
     prims = []
     for tm, rgb, smooth in items:
         mat = pyrender.MetallicRoughnessMaterial(
-            baseColorFactor=[*rgb, 1.0], metallicFactor=0.0, roughnessFactor=0.85
+            baseColorFactor=[*srgb_to_linear(rgb), 1.0], metallicFactor=0.0,
+            roughnessFactor=0.85,
         )
         prims.extend(pyrender.Mesh.from_trimesh(tm, material=mat, smooth=smooth).primitives)
     return pyrender.Mesh(primitives=prims)

@@ -12,6 +12,15 @@ import trimesh
 from evakit.errors import RenderError
 
 
+def srgb_to_linear(rgb) -> list[float]:
+    """Display (sRGB-like) colour -> the linear value pyrender's shader expects.
+
+    pyrender treats material colours as linear and writes ``color ** (1 / 2.2)``; raising to
+    2.2 first makes a surface under unit light show the colour written in the layout.
+    """
+    return [float(c) ** 2.2 for c in rgb]
+
+
 def normalize(v: np.ndarray, eps: float = 1e-9) -> np.ndarray:
     """Unit vectors along the last axis (zero vectors stay zero)."""
     n = np.linalg.norm(v, axis=-1, keepdims=True)

@@ -17,8 +17,9 @@ from evakit.render.backend import current_platform, import_pyrender
 from evakit.render.camera import CameraSpec
 from evakit.render.environment import add_environment, add_lights
 from evakit.render.figure import AgentFigure, figure_style
+from evakit.render.geometry import srgb_to_linear
 
-AMBIENT = 0.42
+AMBIENT = 0.38
 """Ambient light level (linear RGB) added to the sun."""
 
 
@@ -175,7 +176,8 @@ def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -
                 faces += [(b, b + 2, b + 1), (b, b + 3, b + 2)]
         mesh = trimesh.Trimesh(np.array(verts, dtype=float), np.array(faces), process=False)
         mat = pr.MetallicRoughnessMaterial(
-            baseColorFactor=[*(scale * c for c in color), 1.0], metallicFactor=0.0,
+            baseColorFactor=[*srgb_to_linear([scale * c for c in color]), 1.0],
+            metallicFactor=0.0,
             roughnessFactor=0.9,
         )
         scene.add(pr.Mesh.from_trimesh(mesh, material=mat, smooth=False))

@@ -211,6 +211,7 @@ def render_trials(
     out_dir.mkdir(parents=True, exist_ok=True)
     bar = tqdm(total=len(jobs), desc="render trials", unit="trial", disable=not progress)
     rows: list[dict] = []
+    n_jobs = max(1, min(n_jobs, len(jobs)))
     try:
         if n_jobs == 1:
             for job in jobs:

@@ -40,24 +40,26 @@ def test_render_trials_writes_videos_posters_and_index(study_dir, experiment):
         assert r["seed"] == "3"
 
 
-def test_same_manifest_renders_to_the_same_bytes_and_duration_resamples(study_dir, experiment):
+def test_parallel_render_gives_the_same_bytes_and_only_merges(study_dir, experiment):
     cfg = str(study_dir / "study.yaml")
-    r1 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS,
-                                  "--only", "mini__eva-g"])
+    r1 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS])
     assert r1.exit_code == 0, r1.output
-    first = _rows(experiment / "stimuli" / "stimuli.csv")
-    assert [r["stimulus"] for r in first] == ["mini__eva-g"]
+    first = {r["stimulus"]: r["sha256"] for r in _rows(experiment / "stimuli" / "stimuli.csv")}
+    # two worker processes, each selecting its own backend: same manifests -> same bytes
     r2 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS,
-                                  "--only", "mini__eva-g", "--jobs", "2"])
+                                  "--jobs", "2"])
     assert r2.exit_code == 0, r2.output
-    assert _rows(experiment / "stimuli" / "stimuli.csv")[0]["sha256"] == first[0]["sha256"]
-    # 20 fps over 0.4 s: frames interpolated between manifest frames
+    second = {r["stimulus"]: r["sha256"] for r in _rows(experiment / "stimuli" / "stimuli.csv")}
+    assert second == first
+    # 20 fps over 0.4 s: frames interpolated between manifest frames; --only keeps other rows
     r3 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), "--width",
                                   "96", "--height", "72", "--fps", "20", "--duration", "0.4",
                                   "--no-progress", "--only", "mini__baseline"])
     assert r3.exit_code == 0, r3.output
     rows = {r["stimulus"]: r for r in _rows(experiment / "stimuli" / "stimuli.csv")}
-    assert set(rows) == {"mini__baseline", "mini__eva-g"}  # --only keeps earlier rows
+    assert set(rows) == {"mini__baseline", "mini__eva-g"}
+    assert rows["mini__eva-g"]["sha256"] == first["mini__eva-g"]
+    assert rows["mini__baseline"]["frames"] == "8"
     info = read_video_info(experiment / "stimuli" / "mini__baseline.mp4")
     assert info.frames == 8 and info.fps == pytest.approx(20.0)
 
