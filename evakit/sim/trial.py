@@ -27,6 +27,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import zipfile
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -146,7 +147,7 @@ def load_trial(path: str | Path) -> Trial:
                     f"{path}: not a trial manifest: missing {', '.join(missing)}", bad_input=True
                 )
             arrays = {k: data[k] for k in MANIFEST_KEYS}
-    except (OSError, ValueError, zlib.error) as exc:
+    except (OSError, ValueError, EOFError, zlib.error, zipfile.BadZipFile) as exc:
         raise SimulationError(f"{path}: not a readable .npz file ({exc})", bad_input=True) from exc
     root = arrays["root_xz"]
     if root.ndim != 3 or root.shape[2] != 2:

@@ -194,6 +194,10 @@ def test_load_trial_errors(eva_study, library, tmp_path):
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
     with pytest.raises(SimulationError, match="not a readable"):
         load_trial(tmp_path / "junk.npz")
+    good = sim(eva_study, library, duration_s=0.2).save(tmp_path / "good.npz").read_bytes()
+    (tmp_path / "cut.npz").write_bytes(good[: len(good) // 2])
+    with pytest.raises(SimulationError, match="not a readable"):
+        load_trial(tmp_path / "cut.npz")
     a = sim(eva_study, library, duration_s=0.2).arrays()
     np.savez(tmp_path / "short.npz", **{k: v for k, v in a.items() if k != "joints"})
     with pytest.raises(SimulationError, match="missing joints"):
