@@ -220,7 +220,7 @@ def confusion_figure(
     import numpy as np
     from matplotlib.figure import Figure
 
-    from evakit.report.tables import percent_text
+    from evakit.report.tables import row_percent_texts
 
     out_dir = Path(out_dir)
     labels = list(spec.emotions) or [str(c) for c in counts.index]
@@ -236,6 +236,7 @@ def confusion_figure(
     totals = c.sum(axis=1)
     pct = np.divide(100.0 * c, totals[:, None], out=np.zeros(c.shape, float),
                     where=totals[:, None] > 0)
+    texts = row_percent_texts(counts, labels)
     n = len(labels)
     with mpl.rc_context(_rc()):
         names = [spec.name(x) for x in labels]
@@ -252,7 +253,7 @@ def confusion_figure(
         im = ax.imshow(pct, cmap="Blues", vmin=0, vmax=100)
         for i in range(n):
             for j in range(n):
-                text = f"{percent_text(c[i, j], totals[i])} %\n({c[i, j]})"
+                text = f"{texts[labels[i], labels[j]]} %\n({c[i, j]})"
                 ax.text(j, i, text, ha="center", va="center", fontsize=8,
                         color="white" if pct[i, j] > 55 else "#111111")
         ax.set_xticks(range(n), names)

@@ -23,7 +23,7 @@ from evakit.report.tables import (
     format_p,
     ordered_pairs,
     pair_label,
-    percent_text,
+    row_percent_texts,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -247,13 +247,14 @@ def _compare_wilcoxon(spec, paper5, wilcoxon, long_rows) -> PaperTable:
 def _compare_confusion(spec, paper4, counts, long_rows) -> PaperTable:
     theirs = {r["desired"]: r for r in paper4.to_dict("records")}
     labels = list(spec.emotions) or [str(c) for c in counts.index]
+    texts = row_percent_texts(counts, labels)
     rows, marks = [], []
     for d in labels:
         total = int(counts.loc[d].sum()) if d in counts.index else 0
         cells, mk = [], []
         for r in labels:
             count = int(counts.loc[d, r]) if (d in counts.index and r in counts.columns) else 0
-            o_text = percent_text(count, total)
+            o_text = texts[d, r]
             t = theirs.get(d)
             t_text = t.get(r, DASH) if t is not None else DASH
             agree = None if t_text == DASH else (o_text == t_text)
@@ -271,11 +272,10 @@ def _compare_confusion(spec, paper4, counts, long_rows) -> PaperTable:
         key="table4-paper",
         title="Table 4 beside the paper: identification row percentages, this study (paper)",
         caption=(
-            "Each cell: this study's percentage rounded half up from the exact counts, the "
-            "paper's printed value in parentheses. †: the printed values differ. The paper "
-            "printed 29/48 = 60.4166... % as 60.41 but 2/48 = 4.1666... % as 4.17: its values "
-            "are rounded half up and then each row forced to sum to 100.00 by adjusting its "
-            "largest entry (60.42 + 4.17 + 4.17 + 31.25 = 100.01)."
+            "Each cell: this study's percentage, the paper's printed value in parentheses. "
+            "†: the printed values differ. Both are rounded the paper's way: half up from the "
+            "exact counts, then each row made to sum to 100.00 by adjusting its largest entry "
+            "(so 29/48 = 60.4166... % prints as 60.41 beside 2/48 = 4.17)."
         ),
         row_header="Desired \\ Response",
         groups=(),

@@ -1,9 +1,12 @@
 """Paper-layout tables (the EVA paper's Tables 3, 4 and 5) and number formatting.
 
 The CSV tables keep full precision; rounding happens only here, for report.md and report.html:
-p-values to 3 decimals with ``<.001`` below 0.001, chi-squared to 2 decimals, percentages to 2
-decimals rounded half up from the exact fraction of counts (so 29/48 = 60.41666... prints as
-60.42 and 2/48 = 4.1666... as 4.17).
+p-values to 3 decimals with ``<.001`` below 0.001, chi-squared to 2 decimals, single
+percentages (accuracies) to 2 decimals rounded half up from the exact fraction of counts. The
+rows of a confusion matrix (Table 4) are printed so that each row sums to exactly 100.00: each
+entry rounded half up, then the row's rounding excess taken off its largest entry. That is the
+rule the EVA paper printed its Table 4 with (29/48 = 60.41666... prints as 60.41 beside
+2/48 = 4.17), so the paper's answers reproduce its table digit for digit.
 """
 
 from __future__ import annotations
@@ -71,6 +74,24 @@ def percent_text(count: int, total: int, decimals: int = 2) -> str:
     if total == 0:
         return DASH
     return round_half_up(Fraction(100 * int(count), int(total)), decimals)
+
+
+def row_percent_texts(counts: pd.DataFrame, labels: list[str]) -> dict[tuple[str, str], str]:
+    """Row percentages of a confusion matrix as printed in Table 4 (rows sum to 100.00).
+
+    Uses :func:`evakit.stats.identification.display_percent` with ``rule="sum_to_100"``;
+    rows without answers print a dash.
+
+    Returns
+    -------
+    dict
+        ``(desired, response) -> text`` for every pair of ``labels``.
+    """
+    from evakit.stats.identification import display_percent
+
+    full = counts.reindex(index=labels, columns=labels, fill_value=0).fillna(0).astype(int)
+    texts = display_percent(full, rule="sum_to_100")
+    return {(d, r): (texts.loc[d, r] or DASH) for d in labels for r in labels}
 
 
 # --------------------------------------------------------------------------- the table value
@@ -401,18 +422,17 @@ def wilcoxon_table(wilcoxon: pd.DataFrame, spec: ReportSpec) -> PaperTable:
 def confusion_table(counts: pd.DataFrame, spec: ReportSpec) -> PaperTable:
     """The paper's Table 4: desired emotion x response, row percentages to 2 decimals.
 
-    Percentages are computed from the counts exactly and rounded half up; a last column gives
-    the number of answers per desired emotion.
+    Percentages are computed from the counts exactly and each row is printed to sum to
+    100.00 (:func:`row_percent_texts`); a last column gives the number of answers per desired
+    emotion.
     """
     labels = list(spec.emotions) or [str(c) for c in counts.index]
+    texts = row_percent_texts(counts, labels)
     rows, marks = [], []
     for d in labels:
         row = counts.loc[d] if d in counts.index else None
         total = int(row.sum()) if row is not None else 0
-        cells = [
-            percent_text(int(row[r]) if (row is not None and r in row.index) else 0, total)
-            for r in labels
-        ]
+        cells = [texts[d, r] for r in labels]
         cells.append(str(total))
         rows.append(tuple(cells))
         marks.append(tuple("diag" if r == d else "" for r in labels) + ("",))
@@ -421,7 +441,9 @@ def confusion_table(counts: pd.DataFrame, spec: ReportSpec) -> PaperTable:
         title="Table 4. Confusion matrix of the emotion identification task (%)",
         caption=(
             "Rows: the desired emotion shown; columns: the participants' responses; row "
-            "percentages (the diagonal, in bold, is the accuracy per emotion); n = answers."
+            "percentages (the diagonal, in bold, is the accuracy per emotion); n = answers. "
+            "Each row is rounded to sum to 100.00, as in the paper; exact values in "
+            "confusion.csv."
         ),
         row_header="Desired \\ Response",
         groups=(),

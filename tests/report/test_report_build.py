@@ -123,17 +123,15 @@ def test_paper_values_beside(paper_report, paper_tables_or_none):
     assert summary.paper_compared
     md = (summary.out_dir / "report.md").read_text()
     assert "## Beside the paper" in md
-    # Table 4 beside the paper: the correctly rounded 60.42 with the paper's 60.41.
-    assert "| Happy | 60.42 (60.41) † | 4.17 (4.17) | 4.17 (4.17) | 31.25 (31.25) |" in md
+    # Table 4 beside the paper: every printed cell agrees, 60.41 included.
+    assert "| Happy | **60.41 (60.41)** | 4.17 (4.17) | 4.17 (4.17) | 31.25 (31.25) |" in md
     # Friedman chi-squared of the paper beside ours (crossing Q1: 9.75 in the paper).
     assert re.search(r"^\| Q1 \| \d+\.\d\d \(9\.75\) \|", md, re.M)
     comp = pd.read_csv(summary.out_dir / "paper_comparison.csv", keep_default_na=False)
     t4 = comp[comp["table"] == "table4"]
     assert len(t4) == 16
     differs = t4[t4["agree"].astype(str) == "False"]
-    assert differs[["row", "column", "ours_text", "paper_text"]].values.tolist() == [
-        ["happy", "happy", "60.42", "60.41"]
-    ]
+    assert differs.empty
     assert len(comp[comp["table"] == "table5"]) == 60
     assert len(comp[(comp["table"] == "table3") & (comp["quantity"] == "chi2")]) == 20
 

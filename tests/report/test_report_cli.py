@@ -67,7 +67,7 @@ def test_analyze_paper_sized_study_with_identification(tmp_path):
     assert "identification accuracy: 70.83 %" in result.output
     md = (out / "report.md").read_text()
     assert "Overall accuracy: **70.83 %**." in md
-    assert "| Happy | **60.42** | 4.17 | 4.17 | 31.25 | 48 |" in md
+    assert "| Happy | **60.41** | 4.17 | 4.17 | 31.25 | 48 |" in md
     assert "Holm step-down" in md and "SPSS" in md
     assert "| p | p Holm | r |" in md  # the details table shows Holm-adjusted p
     meta = json.loads((out / "report.json").read_text())

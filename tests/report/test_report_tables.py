@@ -124,7 +124,7 @@ def test_wilcoxon_table_without_the_omnibus_gate_shows_every_p():
     assert t.cell("Q1", "Baseline vs EVA-G", "Garden") == "0.005"
 
 
-def test_table4_reproduces_the_paper_except_its_unrounded_cell(paper_tables_or_none):
+def test_table4_reproduces_the_paper_digit_for_digit(paper_tables_or_none):
     t = confusion_table(_counts(), _spec())
     # The paper's Table 4 (../shared/data/paper_tables/table4_confusion_percent.csv).
     paper = {
@@ -138,13 +138,8 @@ def test_table4_reproduces_the_paper_except_its_unrounded_cell(paper_tables_or_n
         assert {r["desired"]: tuple(r[list(EMOTIONS)]) for _, r in csv.iterrows()} == paper
     for d in EMOTIONS:
         for r, text in zip(EMOTIONS, paper[d], strict=True):
-            ours = t.cell(d.capitalize(), r.capitalize())
-            if (d, r) == ("happy", "happy"):
-                # 29/48 = 60.41666...%: correctly rounded 60.42; the paper printed 60.41.
-                assert ours == "60.42"
-                assert text == "60.41"
-            else:
-                assert ours == text, (d, r)
+            # 29/48 = 60.41666...% prints 60.41: the row is made to sum to 100.00.
+            assert t.cell(d.capitalize(), r.capitalize()) == text, (d, r)
         assert t.cell(d.capitalize(), "n") == "48"
     assert overall_accuracy_text(_counts(), _spec()) == "70.83"  # 136/192, Section 5.5
 
@@ -157,8 +152,9 @@ def test_table4_rounding_matches_the_stats_display_rules():
     paper_rule = display_percent(_counts(), rule="sum_to_100")
     for d in EMOTIONS:
         for r in EMOTIONS:
-            assert t.cell(d.capitalize(), r.capitalize()) == half_up.loc[d, r]
-    # The paper's 60.41 is what a row forced to sum to 100.00 gives.
+            assert t.cell(d.capitalize(), r.capitalize()) == paper_rule.loc[d, r]
+    # Plain half-up rounding would print 60.42; the paper's 60.41 is the row summing to 100.00.
+    assert half_up.loc["happy", "happy"] == "60.42"
     assert paper_rule.loc["happy", "happy"] == "60.41"
 
 
