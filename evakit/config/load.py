@@ -13,7 +13,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from evakit.config.schema import Layout, Study
+from evakit.config.schema import KeyPathError, Layout, Study
 from evakit.errors import ConfigError
 
 M = TypeVar("M", bound=BaseModel)
@@ -79,18 +79,28 @@ def _load(path: Path, model: type[M]) -> M:
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(_format_errors(path, exc, model, lines)) from exc
+        raise ConfigError(_format_errors(path, exc, model, lines, data)) from exc
 
 
-def _format_errors(path: Path, exc: ValidationError, model: type[BaseModel], lines) -> str:
+def _format_errors(
+    path: Path, exc: ValidationError, model: type[BaseModel], lines, data: Any = None
+) -> str:
     messages = []
     for err in exc.errors():
         loc = tuple(err["loc"])
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, KeyPathError):  # a cross-check that knows its key path
+            loc = (*loc, *cause.loc)
         key_path = _key_path(loc) or "(top level)"
         line = _find_line(lines, loc)
         where = f"{path}:{line}" if line else str(path)
         found = err.get("input")
-        if err["type"] == "extra_forbidden":
+        if isinstance(cause, KeyPathError):
+            found = _value_at(data, loc)
+            msg = f"{where}: {key_path}: {cause}"
+            if found is not _MISSING:
+                msg += f"; found {_short(found)}"
+        elif err["type"] == "extra_forbidden":
             known = _known_keys(model, loc[:-1])
             hint = difflib.get_close_matches(str(loc[-1]), known, n=1)
             msg = f"{where}: {key_path}: unknown key"
@@ -105,6 +115,22 @@ def _format_errors(path: Path, exc: ValidationError, model: type[BaseModel], lin
         messages.append(msg)
     head = f"{path}: invalid {model.__name__.lower()} config ({len(messages)} problem(s))"
     return head + "\n  " + "\n  ".join(messages)
+
+
+_MISSING = object()
+
+
+def _value_at(data: Any, loc: tuple) -> Any:
+    """The raw YAML value at a key path, or ``_MISSING``."""
+    current = data
+    for part in loc:
+        if str(part).startswith("function-"):
+            continue
+        try:
+            current = current[part]
+        except (KeyError, IndexError, TypeError):
+            return _MISSING
+    return current
 
 
 def _key_path(loc: tuple) -> str:

@@ -38,12 +38,13 @@ class Scale(Model):
     @model_validator(mode="after")
     def _check(self) -> Scale:
         if self.max <= self.min:
-            raise ValueError(f"max ({self.max}) must be greater than min ({self.min})")
+            raise KeyPathError(("max",), f"max must be greater than min ({self.min})")
         n = self.max - self.min + 1
         if self.labels and len(self.labels) != n:
-            raise ValueError(
+            raise KeyPathError(
+                ("labels",),
                 f"labels has {len(self.labels)} entries but the scale {self.min}..{self.max} "
-                f"has {n} points"
+                f"has {n} points; expected {n} labels",
             )
         return self
 
@@ -280,25 +281,35 @@ class Study(Model):
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Study:
-        for what, ids in (
-            ("scenarios", [s.id for s in self.scenarios]),
-            ("conditions", [c.id for c in self.conditions]),
-            ("questionnaire", [q.id for q in self.questionnaire]),
-            ("emotions", list(self.emotions)),
+        for what, ids, field in (
+            ("scenarios", [s.id for s in self.scenarios], "id"),
+            ("conditions", [c.id for c in self.conditions], "id"),
+            ("questionnaire", [q.id for q in self.questionnaire], "id"),
+            ("emotions", list(self.emotions), None),
         ):
             if not ids:
-                raise ValueError(f"{what} must not be empty")
-            dupes = sorted({i for i in ids if ids.count(i) > 1})
-            if dupes:
-                raise ValueError(f"{what} has duplicate ids: {', '.join(dupes)}")
-        for q in self.questionnaire:
+                raise KeyPathError((what,), f"{what} must not be empty")
+            for i, ident in enumerate(ids):
+                if ident in ids[:i]:
+                    loc = (what, i) if field is None else (what, i, field)
+                    raise KeyPathError(
+                        loc, f"duplicate id '{ident}' (also {what}[{ids.index(ident)}]); "
+                        f"expected unique {what} ids"
+                    )
+        for i, q in enumerate(self.questionnaire):
             if q.scale not in self.scales:
-                raise ValueError(
+                raise KeyPathError(
+                    ("questionnaire", i, "scale"),
                     f"questionnaire item {q.id} uses scale '{q.scale}', which is not among "
-                    f"scales ({', '.join(self.scales)})"
+                    f"scales; expected one of {', '.join(self.scales)}"
+                    + _did_you_mean(q.scale, self.scales),
                 )
         if self.perception.scale not in self.scales:
-            raise ValueError(f"perception.scale '{self.perception.scale}' is not among scales")
+            raise KeyPathError(
+                ("perception", "scale"),
+                f"scale '{self.perception.scale}' is not among scales; expected one of "
+                f"{', '.join(self.scales)}" + _did_you_mean(self.perception.scale, self.scales),
+            )
         sc, co, it = self.scenario_ids, self.condition_ids, self.item_ids
         rm = self.simulation.responses
         _check_keys("simulation.responses.item_effects", rm.item_effects, it)
@@ -377,15 +388,53 @@ class Study(Model):
         return self.analysis.replicates == "eva2019"
 
 
+class KeyPathError(ValueError):
+    """A cross-check failure at a key path, so the loader can name the line and the value.
+
+    ``loc`` is relative to the model that raises it, e.g. ``("questionnaire", 0, "scale")``.
+    """
+
+    def __init__(self, loc: tuple, message: str) -> None:
+        super().__init__(message)
+        self.loc = tuple(loc)
+
+
+def _parse_loc(where: str) -> tuple:
+    """``"power.primary[0].a"`` -> ``("power", "primary", 0, "a")``."""
+    loc: list = []
+    for part in where.split("."):
+        name, *indices = part.replace("]", "").split("[")
+        loc.append(name)
+        loc.extend(int(i) for i in indices)
+    return tuple(loc)
+
+
+def _did_you_mean(value: str, allowed) -> str:
+    import difflib
+
+    hint = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=1)
+    return f" (did you mean '{hint[0]}'?)" if hint else ""
+
+
 def _check_keys(where: str, mapping: dict, allowed) -> None:
+    allowed = tuple(allowed)
     for k in mapping:
-        _check_value(where, k, allowed, what="key")
+        if k not in allowed:
+            raise KeyPathError(
+                (*_parse_loc(where), k),
+                f"unknown key '{k}'{_did_you_mean(k, allowed)}; expected one of "
+                f"{', '.join(allowed)}",
+            )
 
 
-def _check_value(where: str, value: str, allowed, what: str = "value") -> None:
+def _check_value(where: str, value: str, allowed) -> None:
     allowed = tuple(allowed)
     if value not in allowed:
-        raise ValueError(f"{where}: unknown {what} '{value}'; expected one of {', '.join(allowed)}")
+        raise KeyPathError(
+            _parse_loc(where),
+            f"unknown value '{value}'{_did_you_mean(value, allowed)}; expected one of "
+            f"{', '.join(allowed)}",
+        )
 
 
 # --------------------------------------------------------------------------- scenario layouts

@@ -82,10 +82,21 @@ def test_validate_cli_summary(tmp_path):
         (lambda t: t + "analysis: {alpha: 2}\n",
          [":9: analysis.alpha: Input should be less than 1; found 2"]),
         (lambda t: t + "questionaire: []\n", ["did you mean 'questionnaire'?"]),
-        (lambda t: t.replace("- {id: b}", "- {id: a}"), ["conditions has duplicate ids: a"]),
+        # cross-checks name the line and key path of the offending value, not "(top level)"
+        (lambda t: t.replace("- {id: b}", "- {id: a}"),
+         [":6: conditions[1].id: duplicate id 'a' (also conditions[0])", "found 'a'"]),
         (lambda t: t.replace('- {id: Q1, text:', '- {id: Q1, scale: likert9, text:'),
-         ["uses scale 'likert9', which is not among scales"]),
+         [":8: questionnaire[0].scale: questionnaire item Q1 uses scale 'likert9', which is not "
+          "among scales", "found 'likert9'"]),
+        (lambda t: t + "identification: {scenario: rooom}\n",
+         [":9: identification.scenario: unknown value 'rooom' (did you mean 'room'?); expected "
+          "one of room; found 'rooom'"]),
+        (lambda t: t + "power:\n  primary:\n    - {scenario: room, item: Q1, a: a, b: bb}\n",
+         [":11: power.primary[0].b: unknown value 'bb' (did you mean 'b'?)", "found 'bb'"]),
         (lambda t: t.replace("name: mini\n", ""), ["name: required key is missing"]),
+        (lambda t: t + "scales:\n  likert: {min: 1, max: 3, labels: [low, high]}\n",
+         [":10: scales.likert.labels: labels has 2 entries but the scale 1..3 has 3 points; "
+          "expected 3 labels; found ['low', 'high']"]),
         (lambda t: t.replace("conditions:", "conditions: [oops"), ["not valid YAML"]),
         (lambda t: "- just\n- a list\n", ["expected a mapping of keys at the top level"]),
     ],
@@ -119,5 +130,6 @@ def test_missing_file(tmp_path):
 
 def test_unknown_condition_in_simulation_effects(tmp_path):
     text = MINIMAL + "simulation:\n  responses:\n    condition_effects: {Q1: {c: 1.0}}\n"
-    with pytest.raises(ConfigError, match="unknown key 'c'; expected one of a, b"):
+    with pytest.raises(ConfigError, match=r"study.yaml:11: simulation.responses.condition_"
+                                          r"effects.Q1.c: unknown key 'c'; expected one of a, b"):
         load_study(_write(tmp_path, text))
