@@ -249,7 +249,7 @@ class Study(Model):
 
     name: str
     title: str = ""
-    seed: int = 0
+    seed: int = Field(default=0, ge=0)
     participants: Participants = Participants()
     emotions: tuple[str, ...] = EMOTIONS
     scenarios: tuple[Scenario, ...]

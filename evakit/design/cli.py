@@ -11,7 +11,8 @@ import click
               help="Experiment directory (default: experiments/<study name>/).")
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Number of participants (default: the config's participants.count).")
-@click.option("--seed", type=int, default=None, help="Seed of the assignment (default: config).")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Seed of the assignment (default: config).")
 @click.option("--replace", is_flag=True,
               help="Replace a different schedule already recorded in study.sqlite.")
 def schedule_command(config: str, experiment_dir: str | None, participants: int | None,

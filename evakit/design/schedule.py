@@ -100,6 +100,8 @@ def build_schedule(study: Study, *, participants: int | None = None, seed: int |
     if n < 1:
         raise ScheduleError(f"need at least one participant, got {n}", bad_input=True)
     seed = study.seed if seed is None else int(seed)
+    if seed < 0:
+        raise ScheduleError(f"seed must be a non-negative integer, got {seed}", bad_input=True)
     rng = np.random.default_rng(np.random.SeedSequence([seed, _SCHEDULE_STREAM]))
     ids = tuple(study.participants.ids(n))
     scen_ids = study.scenario_ids

@@ -22,7 +22,8 @@ DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
     help="Number of gaits [default: the config's gaits.library_size, else 342].",
 )
 @click.option(
-    "--seed", type=int, default=None, help="Random seed [default: the config's seed, else 0]."
+    "--seed", type=click.IntRange(min=0), default=None,
+    help="Random seed [default: the config's seed, else 0]."
 )
 @click.option(
     "-o",

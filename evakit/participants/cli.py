@@ -22,7 +22,8 @@ _DEFAULT_NAMES = {"long": "responses.csv", "wide": "responses_wide.csv",
 @click.option("--identification-output", type=click.Path(dir_okay=False), default=None,
               help="Identification answers (long/wide; default: identification_<output name> "
                    "beside the output). The Qualtrics layout holds both in one export.")
-@click.option("--seed", type=int, default=None, help="Seed (default: the config's seed).")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Seed (default: the config's seed).")
 @click.option("--format", "layout", type=click.Choice(["long", "wide", "qualtrics"]),
               default="long", show_default=True, help="Layout of the answer files.")
 @click.option("--participants", type=click.IntRange(min=1), default=None,

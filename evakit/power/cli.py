@@ -12,7 +12,8 @@ import click
                    "config's participants.count).")
 @click.option("--reps", type=click.IntRange(min=1), default=10_000, show_default=True,
               help="Simulated studies per participant count.")
-@click.option("--seed", type=int, default=None, help="Seed (default: the config's seed).")
+@click.option("--seed", type=click.IntRange(min=0), default=None,
+              help="Seed (default: the config's seed).")
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False), default=None,
               help="Output directory (default: reports/<study name>/power/).")
 @click.option("--pilot", type=click.Path(exists=True, dir_okay=False), default=None,

@@ -133,3 +133,9 @@ def test_unknown_condition_in_simulation_effects(tmp_path):
     with pytest.raises(ConfigError, match=r"study.yaml:11: simulation.responses.condition_"
                                           r"effects.Q1.c: unknown key 'c'; expected one of a, b"):
         load_study(_write(tmp_path, text))
+
+
+def test_negative_seed_in_config(tmp_path):
+    with pytest.raises(ConfigError, match=r"study.yaml:9: seed: Input should be greater than "
+                                          r"or equal to 0; found -4"):
+        load_study(_write(tmp_path, MINIMAL + "seed: -4\n"))

@@ -117,3 +117,15 @@ def test_schedule_cli_records_database_and_refuses_a_different_one(eva_config_pa
     replaced = runner.invoke(cli, [*args, "--seed", "2", "--replace"])
     assert replaced.exit_code == 0, replaced.output
     assert (tmp_path / "schedule.csv").read_bytes() != before
+
+
+def test_negative_seed_is_bad_input(tmp_path, eva_study, eva_config_path):
+    # a negative seed used to end in numpy's SeedSequence traceback (exit 1)
+    from evakit.errors import ScheduleError
+
+    with pytest.raises(ScheduleError, match="seed must be a non-negative integer, got -1"):
+        build_schedule(eva_study, participants=4, seed=-1)
+    result = CliRunner().invoke(
+        cli, ["schedule", str(eva_config_path), "-e", str(tmp_path), "--seed", "-1"])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "'--seed': -1 is not in the range x>=0" in result.output

@@ -119,3 +119,10 @@ def test_too_short_clip_is_refused(tmp_path, mocap_dir):
 def test_help_has_an_example(command):
     result = invoke("gait", command, "--help")
     assert result.exit_code == 0 and "Example:" in result.output
+
+
+def test_synth_negative_seed_is_bad_input(tmp_path):
+    result = CliRunner().invoke(cli, ["gait", "synth", "--n", "2", "--seed", "-1",
+                                      "-o", str(tmp_path / "g")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "'--seed': -1 is not in the range x>=0" in result.output

@@ -110,3 +110,10 @@ def test_without_schedule_uses_build_schedule(eva_config_path, tmp_path):
 def test_help_has_example():
     res = CliRunner().invoke(cli, ["simulate", "responses", "--help"])
     assert res.exit_code == 0 and "Example:" in res.output
+
+
+def test_negative_seed_is_bad_input(tmp_path, eva_config_path):
+    result = CliRunner().invoke(cli, ["simulate", "responses", str(eva_config_path), "-e",
+                                      str(tmp_path), "--seed", "-1"])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "'--seed': -1 is not in the range x>=0" in result.output

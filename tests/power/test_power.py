@@ -190,3 +190,10 @@ def test_cli_bad_pilot_columns(eva_config_path, tmp_path):
                                  "--reps", "10", "--pilot", str(pilot), "-o", str(tmp_path)])
     assert r.exit_code == 2
     assert "lack column" in r.output
+
+
+def test_negative_seed_is_bad_input(tmp_path, eva_config_path):
+    result = CliRunner().invoke(cli, ["power", str(eva_config_path), "--participants", "6",
+                                      "--reps", "10", "--seed", "-1", "-o", str(tmp_path)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "'--seed': -1 is not in the range x>=0" in result.output
