@@ -69,8 +69,6 @@ props:
   - {kind: tree, position: [-14, -7.4], height: 4, radius: 0.8}
   - {kind: tree, position: [-14, 7.4], height: 4, radius: 0.8}
   - {kind: tree, position: [14, -7.4], height: 4, radius: 0.8}
-  - {kind: bollard, position: [3.7, 6.3], height: 0.9, radius: 0.1}
-  - {kind: bollard, position: [6.3, 3.7], height: 0.9, radius: 0.1}
 
 spawn:                                     # the four corners (the participant's one smaller)
   - {x: [4.0, 5.6], z: [4.0, 5.6]}

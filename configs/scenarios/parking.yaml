@@ -61,8 +61,6 @@ props:
   - {kind: sign, position: [6.0, 13.9], height: 3.0, radius: 1.2, color: [0.15, 0.40, 0.75]}
   - {kind: sign, position: [-18.5, 13.9], height: 3.0, radius: 1.0, color: [0.85, 0.65, 0.15]}
   - {kind: sign, position: [18.5, 13.9], height: 3.4, radius: 1.0, color: [0.20, 0.60, 0.35]}
-  - {kind: bollard, position: [-2.4, 11.1], height: 0.9, radius: 0.1}
-  - {kind: bollard, position: [2.4, 11.1], height: 0.9, radius: 0.1}
 
 spawn:
   - {x: [-16, -3], z: [11.6, 12.6]}
