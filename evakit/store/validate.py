@@ -162,10 +162,11 @@ def validate_records(
     def reject(cell, expected: str) -> None:
         nonlocal bad
         bad = True
-        if (cell.row, cell.column) in bad_header_cells and cell.row != record.row:
-            return  # a bad header cell is reported once, not again for every row
-        if cell.row != record.row:
-            bad_header_cells.add((cell.row, cell.column))
+        if (cell.row, cell.column) in bad_header_cells:
+            # a cell shared by many answers (a wide header cell, a wide row's participant
+            # id) is reported once, not again for every answer it belongs to
+            return
+        bad_header_cells.add((cell.row, cell.column))
         rejects.append(Reject(file, cell.row, cell.column, cell.value, expected))
 
     for record in records.records:
@@ -186,7 +187,8 @@ def validate_records(
             ):
                 value = table.get(norm(f[name].value))
                 if value is None:
-                    reject(f[name], f"a {name} of the study ({', '.join(what)})"
+                    article = "an" if name[0] in "aeiou" else "a"
+                    reject(f[name], f"{article} {name} of the study ({', '.join(what)})"
                            + did_you_mean(f[name].value, what))
                 else:
                     resolved[name] = value

@@ -228,6 +228,7 @@ def test_wide_ignored_columns_listed_and_typos_hinted(tmp_path, eva_study, exp, 
     assert rejects[0]["expected"].endswith(f"did you mean '{s}'?")
     assert rejects[1]["expected"].endswith(f"did you mean '{c}'?")
     assert "did you mean" not in rejects[2]["expected"]  # q7 is close to no item
+    assert rejects[2]["expected"].startswith("an item of the study (Q1, Q2, Q3, Q4, Q5)")
     assert f"did you mean '{s}'?" in str(err.value)
 
 
@@ -453,3 +454,19 @@ def test_rejects_beside_a_read_only_input(tmp_path, eva_study, exp, rows_csv, mo
     monkeypatch.setattr(ingest_module, "write_rejects", refuse)
     with pytest.raises(IngestError, match="could not write .*bad.rejects.csv: Permission denied"):
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
+
+
+def test_wide_bad_participant_reported_once(tmp_path, eva_study, exp, schedule6, rows_csv):
+    # the participant cell of a wide row belongs to every answer of the row; it used to be
+    # reported once per answer (here 3 times)
+    s, c = _trial(schedule6)
+    path = rows_csv(tmp_path / "w.csv", [
+        ["participant", f"{s}.{c}.Q1", f"{s}.{c}.Q2", f"{s}.{c}.Q3"],
+        ["P7", "3", "4", "9"], ["P01", "3", "4", "5"],
+    ])
+    with pytest.raises(IngestError) as err:
+        ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
+    rejects = _rejects(tmp_path / "w.rejects.csv")
+    assert [(r["row"], r["column"], r["value"]) for r in rejects] == [
+        ("2", "participant", "P7"), ("2", f"{s}.{c}.Q3", "9")]
+    assert "2 bad value(s)" in str(err.value)
