@@ -13,13 +13,18 @@ emotion:
    z-scores about the median (in standard deviations, clipped to +-3) within the rated library:
    viewers calibrate to the stimulus set.
 3. *Evidence* for happy, angry and sad: a weighted sum of the standardised cues (weights in
-   :class:`PerceptionModel`); for neutral: ``neutral_base - neutral_spread * d`` with ``d`` the
-   root mean square of ``tanh(z / neutral_saturation)`` over the cues (an ordinary walk looks
-   neutral; a gait far off on any cue does not, and farther off counts little more).
+   :class:`PerceptionModel`). Neutral depends on the *absence of strong cues* only weakly:
+   ``neutral_base - neutral_spread * tanh(max(0, s_max - offset) / neutral_saturation)`` with
+   ``s_max`` the strongest of the three emotions' evidence (a walk that shows no emotion
+   strongly looks a little more neutral). With the defaults the expected neutral rating spans
+   only 2.8..3.8 (the other three 1..5), so rater bias and noise (below) are a large share of
+   the neutral response and it does not mirror the other three.
 4. A gait's expected rating of emotion e is ``1 + 4 * sigmoid(slope * (s_e - offset))``; a
    rater's rating is ``round(3 + gain_r * (mu_e - 3) + bias_r + noise)`` clipped to the scale,
-   with a per-rater bias ``bias_r ~ N(0, bias_sd)``, a per-rater gain
-   ``gain_r ~ LogNormal(0, gain_sd)`` and per-rating noise ``N(0, noise_sd)``.
+   with a per-rater bias ``bias_r ~ N(0, bias_sd)`` (all four emotions), a per-rater gain
+   ``gain_r ~ LogNormal(0, gain_sd)``, per-rating noise ``N(0, noise_sd)`` and, on neutral
+   alone, a second per-rater bias ``N(0, neutral_bias_sd)`` (how readily a rater calls a walk
+   neutral) and noise ``N(0, neutral_noise_sd)``.
 """
 
 from __future__ import annotations
@@ -79,25 +84,34 @@ class PerceptionModel:
     """Walking speed that looks ordinary (m/s; normative comfortable speed)."""
     speed_sd: float = 0.3
     """Speed difference (m/s) that counts as one standard unit."""
-    happy: tuple[float, ...] = (0.0, -1.0, 0.4, 0.8, -0.8, 0.2)
-    """Happy: head up, arms open, loose (not bent) and swinging, lively."""
-    angry: tuple[float, ...] = (0.3, 0.2, 0.0, -0.5, 1.2, 0.3)
-    """Angry: bent (fisted) arms, fast, energetic, arms held in rather than open."""
+    happy: tuple[float, ...] = (0.5, -0.7, 0.6, 0.8, -0.8, 0.0)
+    """Happy: brisk, head up, arms open, loose (not bent) and swinging."""
+    angry: tuple[float, ...] = (0.6, 0.0, -0.2, -0.6, 1.2, 0.0)
+    """Angry: bent (fisted) arms, fast, arms held in rather than open and swinging less."""
     sad: tuple[float, ...] = (-0.1, 1.3, -0.3, -0.2, 0.2, 0.0)
     """Sad: head down, little arm swing, compact, slow."""
-    neutral_base: float = 1.5
-    """Neutral evidence of a gait whose every cue is at the library median."""
-    neutral_spread: float = 1.5
-    """Loss of neutral evidence per unit of deviation (see :func:`expected_ratings`)."""
-    neutral_saturation: float = 1.5
-    """Cue deviation (in standard units) beyond which a gait looks no less neutral."""
+    neutral_base: float = 0.95
+    """Neutral evidence of a gait that shows no emotion (strongest evidence <= ``offset``)."""
+    neutral_spread: float = 0.55
+    """Most neutral evidence a strong emotional cue takes away (see :func:`expected_ratings`)."""
+    neutral_saturation: float = 1.0
+    """Evidence above ``offset`` at which the loss of neutral evidence is tanh(1) = 76 % of
+    ``neutral_spread``."""
     slope: float = 2.0
     """Steepness of the evidence -> expected rating map."""
     offset: float = 0.5
     """Evidence at which the expected rating is 3 (the scale midpoint)."""
     bias_sd: float = 0.35
+    """SD of a rater's bias, added to all four of the rater's ratings (scale points)."""
     gain_sd: float = 0.2
+    """SD of the log of a rater's gain (how strongly the rater follows the cues)."""
     noise_sd: float = 0.75
+    """SD of the per-rating noise (scale points)."""
+    neutral_bias_sd: float = 0.4
+    """SD of a rater's own extra bias on neutral alone (how readily the rater calls a walk
+    neutral), independent of ``bias_sd``."""
+    neutral_noise_sd: float = 0.75
+    """SD of the per-rating noise of the neutral rating (scale points)."""
     z_clip: float = 3.0
     """Standardised cues are clipped to +- this many standard deviations."""
 
@@ -190,8 +204,9 @@ def expected_ratings(cues: pd.DataFrame, model: PerceptionModel = PerceptionMode
         ]
     )
     evidence = {e: z @ np.array(getattr(model, e), dtype=float) for e in ("happy", "angry", "sad")}
-    deviation = np.sqrt(np.mean(np.tanh(z / model.neutral_saturation) ** 2, axis=1))
-    evidence["neutral"] = model.neutral_base - model.neutral_spread * deviation
+    strongest = np.max(np.column_stack(list(evidence.values())), axis=1)
+    excess = np.maximum(strongest - model.offset, 0.0) / model.neutral_saturation
+    evidence["neutral"] = model.neutral_base - model.neutral_spread * np.tanh(excess)
     out = pd.DataFrame(index=cues.index)
     for e in EMOTIONS:
         out[e] = 1.0 + 4.0 / (1.0 + np.exp(-model.slope * (evidence[e] - model.offset)))
@@ -280,10 +295,13 @@ def simulate_ratings(
     n_raters = len(hands)
     bias = rng.normal(0.0, model.bias_sd, n_raters)
     gain = rng.lognormal(0.0, model.gain_sd, n_raters)
+    neutral_bias = rng.normal(0.0, model.neutral_bias_sd, n_raters)
     seen = np.concatenate(hands)
     who = np.repeat(np.arange(n_raters), [len(h) for h in hands])
     latent = 3.0 + gain[who, None] * (mu[seen] - 3.0) + bias[who, None]
-    latent = latent + rng.normal(0.0, model.noise_sd, latent.shape)
+    sd = np.array([model.noise_sd] * 3 + [model.neutral_noise_sd])
+    latent = latent + rng.normal(0.0, 1.0, latent.shape) * sd
+    latent[:, 3] += neutral_bias[who]
     lo, hi = scale
     rating = np.clip(np.rint(latent), lo, hi).astype(int)
     width = len(str(n_raters))
