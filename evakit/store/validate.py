@@ -80,11 +80,19 @@ def parse_scale(text: str, scale: Scale) -> int | None:
     return None
 
 
-def scale_expected(scale: Scale) -> str:
-    """What a valid answer on ``scale`` looks like, for messages."""
+def scale_expected(scale: Scale, given: str | None = None) -> str:
+    """What a valid answer on ``scale`` looks like, for messages.
+
+    With ``given`` (the bad answer), a misspelt label gets a "did you mean".
+    """
     text = f"an integer from {scale.min} to {scale.max}"
     if scale.labels:
         text += f" or a label ({_choices(scale.labels, limit=10)})"
+        if given is not None:
+            try:
+                float(given)
+            except ValueError:
+                text += did_you_mean(given, scale.labels)
     return text
 
 
@@ -205,7 +213,7 @@ def validate_records(
                 scale = study.item_scale(resolved["item"])
                 answer = parse_scale(record.value.value, scale)
                 if answer is None:
-                    reject(record.value, scale_expected(scale))
+                    reject(record.value, scale_expected(scale, record.value.value))
         elif records.kind == "identification":
             agent = f["agent"].value
             if "participant" in resolved:
@@ -250,7 +258,7 @@ def validate_records(
                 resolved["emotion"] = emotion
             answer = parse_scale(record.value.value, perception_scale)
             if answer is None:
-                reject(record.value, scale_expected(perception_scale))
+                reject(record.value, scale_expected(perception_scale, record.value.value))
         if bad:
             continue
         key = tuple(resolved[k] for k in spec.keys)

@@ -470,3 +470,17 @@ def test_wide_bad_participant_reported_once(tmp_path, eva_study, exp, schedule6,
     assert [(r["row"], r["column"], r["value"]) for r in rejects] == [
         ("2", "participant", "P7"), ("2", f"{s}.{c}.Q3", "9")]
     assert "2 bad value(s)" in str(err.value)
+
+
+def test_misspelt_label_gets_a_hint(tmp_path, eva_study, exp, schedule6, rows_csv):
+    s, c = _trial(schedule6)
+    path = rows_csv(tmp_path / "l.csv", [
+        ["participant", "scenario", "condition", "item", "response"],
+        ["P01", s, c, "Q1", "Strongly agreee"], ["P01", s, c, "Q2", "very much"],
+        ["P01", s, c, "Q3", "9"],
+    ])
+    with pytest.raises(IngestError):
+        ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
+    expected = [r["expected"] for r in _rejects(tmp_path / "l.rejects.csv")]
+    assert expected[0].endswith("Strongly agree); did you mean 'Strongly agree'?")
+    assert expected[1].endswith("Strongly agree)") and expected[2].endswith("Strongly agree)")
