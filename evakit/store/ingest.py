@@ -293,7 +293,19 @@ def _validate_or_fail(records: Records, study: Study, context: Context, path: Pa
     if rejects:
         _fail(path, rejects, f"{len(rejects)} bad value(s); nothing was ingested")
     if not rows:
-        raise IngestError(f"{path}: no {records.kind} answers in this file; nothing was ingested")
+        hint = ""
+        if records.ignored_columns:
+            spec = SPECS[records.kind]
+            hint = (
+                f" (ignored columns: {', '.join(records.ignored_columns)}"
+                + (f"; answer columns are named "
+                   f"{'.'.join('<' + f + '>' for f in spec.column_fields)}"
+                   if records.format.endswith("wide") else "")
+                + ")"
+            )
+        raise IngestError(
+            f"{path}: no {records.kind} answers in this file{hint}; nothing was ingested"
+        )
     return rows
 
 

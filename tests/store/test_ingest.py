@@ -484,3 +484,12 @@ def test_misspelt_label_gets_a_hint(tmp_path, eva_study, exp, schedule6, rows_cs
     expected = [r["expected"] for r in _rejects(tmp_path / "l.rejects.csv")]
     assert expected[0].endswith("Strongly agree); did you mean 'Strongly agree'?")
     assert expected[1].endswith("Strongly agree)") and expected[2].endswith("Strongly agree)")
+
+
+def test_wide_file_with_only_ignored_columns_says_so(tmp_path, eva_study, exp, rows_csv):
+    path = rows_csv(tmp_path / "w.csv", [
+        ["participant", "age", "crossing.eva-g"], ["P01", "25", "3"]])
+    with pytest.raises(IngestError, match=r"no responses answers in this file \(ignored "
+                                          r"columns: age, crossing.eva-g; answer columns are "
+                                          r"named <scenario>.<condition>.<item>\)"):
+        ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
