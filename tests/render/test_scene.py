@@ -15,14 +15,13 @@ W, H = 96, 72
 
 
 @pytest.fixture(scope="module")
-def renders():
+def renders(layout_yaml):
     """Background-only and with-agent renders of the same layout and camera."""
     import yaml
-    from render_testdata import LAYOUT_YAML
 
     from evakit.config.schema import Layout
 
-    layout = Layout.model_validate(yaml.safe_load(LAYOUT_YAML))
+    layout = Layout.model_validate(yaml.safe_load(layout_yaml))
     cam = participant_camera((0, 0), 1.65, (0, 8), 70.0)
     j = place(procedural_walk(4, 10.0), 0.5, 5.0, np.pi)  # towards the participant
     track = AgentTrack(j, "male")

@@ -7,7 +7,6 @@ import csv
 import numpy as np
 import pytest
 from click.testing import CliRunner
-from render_testdata import make_manifest
 
 from evakit.cli import cli
 from evakit.render.video import read_video_info, sha256_of
@@ -82,8 +81,8 @@ def test_broken_manifest_names_the_file_and_field(study_dir, experiment):
     assert "mini__eva-g.npz" in res.output and "'heading'" in res.output
 
 
-def test_manifest_of_another_condition_is_refused(study_dir, experiment):
-    make_manifest(experiment / "trials" / "mini__eva-g.npz", condition="baseline")
+def test_manifest_of_another_condition_is_refused(study_dir, experiment, manifest_factory):
+    manifest_factory(experiment / "trials" / "mini__eva-g.npz", condition="baseline")
     res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
                                    "-e", str(experiment), *ARGS, "--only", "mini__eva-g"])
     assert res.exit_code == 2
