@@ -1,7 +1,8 @@
 """``evakit bench sim``: the full EVA-G step against the bare RVO2 step, in the same run.
 
 The crowd: ``N`` agents in a square plaza at about 0.25 agents per square metre, four square
-pillars as obstacles, 16 goals spread over the plaza, each agent with one of 8 walking gaits
+pillars as obstacles, ``max(16, N // 10)`` goals spread over the plaza (so the crowd stays
+spread out instead of jamming at a few points), each agent with one of 8 walking gaits
 and a random desired emotion, gaze on, the participant standing in the middle (so most agents
 are within the gaze distance at some time).
 
@@ -153,7 +154,7 @@ def bench_crowd(agents: int, *, seed: int = 0, density: float = 0.25) -> EvaEngi
     grid = grid[distance_to_obstacles(grid, pillars) > 0.6]
     pos = grid[rng.permutation(len(grid))[:agents]] + rng.uniform(-0.1, 0.1, (agents, 2))
     crowd.add_agents(pos)
-    goals = rng.uniform(-0.9 * h, 0.9 * h, (16, 2))
+    goals = rng.uniform(-0.9 * h, 0.9 * h, (max(16, agents // 10), 2))
     goals = goals[distance_to_obstacles(goals, pillars) > 1.0]
     succ = visibility_matrix(goals, pillars, 0.3)
     np.fill_diagonal(succ, False)

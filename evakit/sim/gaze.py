@@ -183,21 +183,38 @@ class GazeController:
             ``local`` (the same array).
         """
         own = gait_flexion(local)
+        self.flexion = own
         if not self.enabled:
-            self.flexion = own
             return local
-        eye = np.empty((own.size, 3))
+        # Only agents that may gaze (non-neutral, near) or are still relaxing are computed.
         c, s = np.cos(heading), np.sin(heading)
         hx, hz = local[:, HEAD, 0], local[:, HEAD, 2]
-        eye[:, 0] = hx * c + hz * s + position[:, 0]
-        eye[:, 1] = local[:, HEAD, 1]
-        eye[:, 2] = hz * c - hx * s + position[:, 1]
-        flex, rot, _ = gaze_targets(self.codes, eye, heading, participant_eye, own, self.settings)
+        ex = hx * c + hz * s + position[:, 0]
+        ez = hz * c - hx * s + position[:, 1]
+        near = (
+            np.hypot(participant_eye[0] - ex, participant_eye[2] - ez) <= self.settings.max_distance
+        )
+        busy = (near & (self.codes != NEUTRAL)) | (self.flex_offset != 0) | (self.rotation != 0)
+        idx = np.flatnonzero(busy)
+        if idx.size == 0:
+            return local
+        eye = np.stack([ex[idx], local[idx, HEAD, 1], ez[idx]], axis=1)
+        own_k = own[idx]
+        flex, rot, _ = gaze_targets(
+            self.codes[idx], eye, heading[idx], participant_eye, own_k, self.settings
+        )
         step = self.settings.rate * dt
-        self.flex_offset += np.clip(flex - own - self.flex_offset, -step, step)
-        self.rotation += np.clip(rot - self.rotation, -step, step)
-        self.flexion = own + self.flex_offset
-        rotate_head(local, self.flex_offset, self.rotation)
+        off = self.flex_offset[idx]
+        off += np.clip(flex - own_k - off, -step, step)
+        rt = self.rotation[idx]
+        rt += np.clip(rot - rt, -step, step)
+        self.flex_offset[idx] = off
+        self.rotation[idx] = rt
+        self.flexion = own.copy()
+        self.flexion[idx] += off
+        sub = local[idx]
+        rotate_head(sub, off, rt)
+        local[idx, HEAD] = sub[:, HEAD]
         return local
 
 
