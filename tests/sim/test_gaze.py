@@ -181,3 +181,17 @@ def test_settings_from_config(eva_study):
     assert np.degrees(s.happy_flexion) == pytest.approx(-5.0)
     assert np.degrees(s.sad_flexion) == pytest.approx(10.0)
     assert s.max_distance == 10.0
+
+
+def test_far_agents_are_left_untouched_near_ones_gaze():
+    ctl = GazeController(np.array([HAPPY, HAPPY, ANGRY]), S)
+    pos = np.array([[0.0, 0.0], [0.0, -40.0], [40.0, 0.0]])  # participant 3 m ahead of agent 0
+    part = np.array([0.0, 1.7, 3.0])
+    for _ in range(5):
+        local = local_pose(3, pitch_deg=4.0)
+        before = local.copy()
+        ctl.update(local, np.zeros(3), pos, part, 1 / 30)
+    assert np.array_equal(local[1:], before[1:])
+    assert np.degrees(ctl.flexion[1:]) == pytest.approx([4.0, 4.0], abs=1e-4)
+    assert not np.array_equal(local[0], before[0])
+    assert np.degrees(ctl.flexion[0]) == pytest.approx(-5.0)
