@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import click
 
+from evakit.errors import ConfigError
+from evakit.store.cliutil import os_errors_as
+
 
 @click.command("validate")
 @click.argument("config", type=click.Path(dir_okay=False))
+@os_errors_as(ConfigError)
 def validate_command(config: str) -> None:
     """Check a study config and its scenario layouts; print a summary.
 

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from evakit.errors import ScheduleError
+from evakit.store.cliutil import os_errors_as
+
 
 @click.command("schedule")
 @click.argument("config", type=click.Path(dir_okay=False))
@@ -15,6 +18,7 @@ import click
               help="Seed of the assignment (default: config).")
 @click.option("--replace", is_flag=True,
               help="Replace a different schedule already recorded in study.sqlite.")
+@os_errors_as(ScheduleError)
 def schedule_command(config: str, experiment_dir: str | None, participants: int | None,
                      seed: int | None, replace: bool) -> None:
     """Write counterbalanced schedules for a study.

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from evakit.errors import GaitError
+from evakit.store.cliutil import os_errors_as
+
 EMOTIONS = ("happy", "angry", "sad", "neutral")
 GENDERS = ("female", "male", "unknown")
 
@@ -23,6 +26,7 @@ GENDERS = ("female", "male", "unknown")
 @click.option("--subject", default=None, help="Subject id of every file (default: file stem).")
 @click.option("--append", is_flag=True,
               help="Add to the library in OUTPUT instead of replacing its index.")
+@os_errors_as(GaitError)
 def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
                    gender: str | None, emotion: str | None, subject: str | None,
                    append: bool) -> None:
@@ -82,6 +86,7 @@ def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
               help="Folder for the exported files (one <gait_id>.bvh a gait).")
 @click.option("--gait", "gait_ids", multiple=True, metavar="GAIT_ID",
               help="Export only this gait (repeatable; default: every gait).")
+@os_errors_as(GaitError)
 def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...]) -> None:
     """Export a gait library as BVH (canonical skeleton, metres, Y up).
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import click
 
 from evakit.errors import GaitError
+from evakit.store.cliutil import os_errors_as
 
 DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
 
@@ -63,6 +64,7 @@ DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
     show_default=True,
     help="Whole strides per looping clip.",
 )
+@os_errors_as(GaitError)
 def synth_command(
     n: int | None,
     seed: int | None,

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import click
 
-from evakit.errors import ConfigError
+from evakit.errors import ConfigError, SimulationError
+from evakit.store.cliutil import os_errors_as
 
 _DEFAULT_NAMES = {"long": "responses.csv", "wide": "responses_wide.csv",
                   "qualtrics": "qualtrics_export.csv"}
@@ -28,6 +29,7 @@ _DEFAULT_NAMES = {"long": "responses.csv", "wide": "responses_wide.csv",
               default="long", show_default=True, help="Layout of the answer files.")
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Simulate the first N participants of the schedule only.")
+@os_errors_as(SimulationError)
 def responses_command(config, experiment_dir, output, identification_output, seed, layout,
                       participants) -> None:
     """Simulate participants' questionnaire and identification answers.

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import click
 
+from evakit.errors import PowerError
+from evakit.store.cliutil import os_errors_as
+
 
 @click.command("power")
 @click.argument("config", type=click.Path(dir_okay=False))
@@ -19,6 +22,7 @@ import click
 @click.option("--pilot", type=click.Path(exists=True, dir_okay=False), default=None,
               help="Pilot answers (long-format CSV) to estimate the effects from, instead of "
                    "the config's simulation.responses.")
+@os_errors_as(PowerError)
 def power_command(config: str, participants_spec: str | None, reps: int, seed: int | None,
                   output_dir: str | None, pilot: str | None) -> None:
     """Power of the study's tests by simulation, per participant count.

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import click
 
-from evakit.errors import StoreError
+from evakit.errors import IngestError, StoreError
+from evakit.store.cliutil import os_errors_as
 
 _FORMATS = ("long", "wide", "qualtrics", "xlsx")
 
@@ -48,6 +49,7 @@ def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
 
 @click.command("responses")
 @_ingest_options
+@os_errors_as(IngestError)
 def ingest_responses_command(file, config, experiment_dir, fmt, mapping, participant_column,
                              sheet, replace) -> None:
     """Ingest questionnaire answers (all-or-nothing).
@@ -69,6 +71,7 @@ def ingest_responses_command(file, config, experiment_dir, fmt, mapping, partici
 
 @click.command("identification")
 @_ingest_options
+@os_errors_as(IngestError)
 def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
                                   participant_column, sheet, replace) -> None:
     """Ingest emotion-identification answers (all-or-nothing).
@@ -88,6 +91,7 @@ def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
 
 @click.command("ratings")
 @_ingest_options
+@os_errors_as(IngestError)
 def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participant_column,
                            sheet, replace) -> None:
     """Ingest perception-study ratings (all-or-nothing).
@@ -108,6 +112,7 @@ def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participa
 @click.argument("config", required=False, type=click.Path(dir_okay=False))
 @click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
               help="Experiment directory (default: experiments/<study name>/).")
+@os_errors_as(StoreError)
 def status_command(config: str | None, experiment_dir: str | None) -> None:
     """What the study database holds: participants, answers per cell, ingests.
 

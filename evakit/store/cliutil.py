@@ -1,0 +1,35 @@
+"""Helpers shared by the stages' click commands (light: stdlib and evakit.errors only)."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any
+
+from evakit.errors import EvakitError
+
+
+def os_message(exc: OSError) -> str:
+    """``"cannot write /x/y: Not a directory"`` from an OSError, naming its path."""
+    target = exc.filename if exc.filename is not None else ""
+    reason = exc.strerror or str(exc)
+    return f"cannot read or write {target}: {reason}" if target else f"file system error: {reason}"
+
+
+def os_errors_as(error: type[EvakitError]) -> Callable:
+    """Decorate a command so an OSError (an output path under a file, a full disk, no
+    permission) ends as ``error`` with the path and reason: a clean message, exit 1,
+    instead of a traceback.
+    """
+
+    def decorate(func: Callable) -> Callable:
+        @functools.wraps(func)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            try:
+                return func(*args, **kwargs)
+            except OSError as exc:
+                raise error(os_message(exc), bad_input=False) from exc
+
+        return wrapper
+
+    return decorate
