@@ -95,18 +95,85 @@ def test_errors_and_provenance(toy_gaits, tmp_path):
     assert payload["model"]["noise_sd"] == PerceptionModel().noise_sd and payload["model"]["n"] == 3
 
 
-def test_synthetic_library_gives_a_table1_like_structure():
-    # Paper Table 1: happy-sad -0.775; neutral within 0.18 of zero with every emotion. The
-    # simulated raters reproduce happy-sad and keep neutral weakly correlated (docs/gea.md).
-    synth = pytest.importorskip("evakit.gait.synth")
-    gaits = synth.synthesize_library(342, seed=0)
-    gea = label_gaits(simulate_ratings(gaits, seed=2019))
-    corr = response_correlation(gea)
-    assert corr.at["happy", "sad"] < -0.65
-    assert corr.at["happy", "angry"] < 0
+def test_neutral_depends_weakly_on_the_cues(toy_gaits):
+    # The neutral expected rating only falls from 1 + 4 sigmoid(slope (base - offset)) (no strong
+    # cue; 3.84 with the defaults) towards 1 + 4 sigmoid(slope (base - spread - offset)) (2.80);
+    # happy, angry and sad use 1..5.
+    m = PerceptionModel()
+    hi = 1.0 + 4.0 / (1.0 + np.exp(-m.slope * (m.neutral_base - m.offset)))
+    lo = 1.0 + 4.0 / (1.0 + np.exp(-m.slope * (m.neutral_base - m.neutral_spread - m.offset)))
+    assert hi - lo < 1.2
+    mu = expected_ratings(perception_cues(toy_gaits))
+    assert mu["neutral"].max() <= hi + 1e-9 and mu["neutral"].min() >= lo - 1e-9
+    assert mu["neutral"].max() - mu["neutral"].min() > 0.5  # it does depend on the cues
     for e in ("happy", "angry", "sad"):
-        assert abs(corr.at["neutral", e]) < 0.5
+        assert mu[e].max() - mu[e].min() > 3.0
+    # ... and it falls as the strongest emotional evidence rises, never the other way
+    strongest = mu[["happy", "angry", "sad"]].max(axis=1).to_numpy()
+    order = np.argsort(strongest)
+    assert np.all(np.diff(mu["neutral"].to_numpy()[order]) <= 1e-12)
+    # a gait whose strongest evidence is below the offset is as neutral as it gets
+    calm = expected_ratings(perception_cues(toy_gaits), PerceptionModel(offset=50.0))
+    model = PerceptionModel(offset=50.0)
+    top = 1.0 + 4.0 / (1.0 + np.exp(-model.slope * (model.neutral_base - model.offset)))
+    assert np.allclose(calm["neutral"], top)
+
+
+def test_neutral_rater_bias_moves_only_the_neutral_ratings(toy_gaits):
+    a = simulate_ratings(toy_gaits, seed=3, ratings_per_gait=4)
+    b = simulate_ratings(
+        toy_gaits, seed=3, ratings_per_gait=4, model=PerceptionModel(neutral_bias_sd=2.0)
+    )
+    other = a["emotion"] != "neutral"
+    assert a[other].equals(b[other])  # same draws: the neutral bias is a stream of its own
+    assert not a[~other].equals(b[~other])
+    # between-rater spread of the mean neutral rating grows with the neutral bias
+    spread_a = a[~other].groupby("rater")["rating"].mean().std()
+    spread_b = b[~other].groupby("rater")["rating"].mean().std()
+    assert spread_b > 1.5 * spread_a
+
+
+SYNTH_LIBRARIES = (0, 2019)
+
+
+@pytest.fixture(scope="module")
+def synthetic_gea():
+    """Labels of the synthetic libraries (342 gaits, library seeds 0 and 2019) by the simulated
+    raters with seed 2019 (the demo: ``evakit simulate ratings -c configs/eva2019.yaml``)."""
+    synth = pytest.importorskip("evakit.gait.synth")
+    return {
+        seed: label_gaits(simulate_ratings(synth.synthesize_library(342, seed=seed), seed=2019))
+        for seed in SYNTH_LIBRARIES
+    }
+
+
+@pytest.mark.parametrize("library_seed", SYNTH_LIBRARIES)
+def test_synthetic_library_gives_a_table1_like_structure(synthetic_gea, library_seed):
+    # Paper Table 1 (../shared/data/paper_tables/table1_emotion_response_correlation.csv):
+    # happy-sad -0.775, happy-angry -0.268, angry-sad -0.086; neutral -0.175 (happy), -0.058
+    # (angry), -0.036 (sad). Measured values are in docs/gea.md; the tolerances leave room for
+    # the synthesiser's small changes, not for the old model (neutral -0.41 with sad, +0.23 with
+    # happy) or a neutral response that mirrors the others.
+    corr = response_correlation(synthetic_gea[library_seed])
+    assert -0.85 < corr.at["happy", "sad"] < -0.65
+    assert -0.40 < corr.at["happy", "angry"] < -0.10
+    assert abs(corr.at["angry", "sad"]) < 0.20
+    for e in ("happy", "angry", "sad"):
+        assert -0.30 < corr.at["neutral", e] < 0.10, (e, corr.at["neutral", e])
+    # the paper's neutral correlations are all slightly negative, none positive
+    assert corr.loc["neutral", ["happy", "angry", "sad"]].mean() < 0
+
+
+@pytest.mark.parametrize("library_seed", SYNTH_LIBRARIES)
+def test_synthetic_library_drops_a_few_gaits_and_favours_happy(synthetic_gea, library_seed):
+    # Paper Section 3.4 / Fig. 4: 21 of 342 gaits not expressive; happy the largest class
+    # (32.07 %), neutral the smallest (16.35 %).
+    gea = synthetic_gea[library_seed]
     not_expressive = int(gea["label"].isna().sum())
-    assert 1 <= not_expressive <= 40  # a small share is dropped (paper: 21 of 342)
-    counts = gea["label"].value_counts()
-    assert set(counts.index) == {"happy", "angry", "sad", "neutral"} and counts.min() >= 40
+    assert 10 <= not_expressive <= 35
+    share = gea["label"].value_counts(normalize=True)
+    assert set(share.index) == {"happy", "angry", "sad", "neutral"}
+    assert share.idxmax() == "happy" and 0.27 <= share["happy"] <= 0.37
+    assert 0.14 <= share["neutral"] <= 0.25
+    assert share["neutral"] < share["sad"] and share["neutral"] < share["happy"]
+    assert share.min() >= 0.15
