@@ -345,11 +345,18 @@ def _agreement_line(comparison) -> str:
     return "Agreement with the paper: " + "; ".join(parts) + "." if parts else ""
 
 
+def _simulated_cell(source) -> str:
+    """'yes', 'no', or the note of a simulated input that the report does not analyse."""
+    if source.simulated:
+        return "yes"
+    return source.detail if source.detail.startswith("simulated") else "no"
+
+
 def _provenance_md(res) -> list[str]:
     md = ["## Provenance", ""]
     md += ["| Input | SHA-256 | Simulated |", "|:---|:---|:---|"]
     for s in res.sources:
-        md.append(f"| {s.label} | `{s.sha256 or '–'}` | {'yes' if s.simulated else 'no'} |")
+        md.append(f"| {s.label} | `{s.sha256 or '–'}` | {_simulated_cell(s)} |")
     md += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in res.versions.items()) + ".", ""]
     return md
 
@@ -442,7 +449,7 @@ def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings
              "<th>SHA-256</th><th>Simulated</th></tr></thead><tbody>")
     for s in res.sources:
         h.append(f"<tr><td>{e(s.label)}</td><td><code>{e(s.sha256 or '–')}</code></td>"
-                 f"<td>{'yes' if s.simulated else 'no'}</td></tr>")
+                 f"<td>{e(_simulated_cell(s))}</td></tr>")
     h.append("</tbody></table><p>Software: "
              + e(", ".join(f"{k} {v}" for k, v in res.versions.items())) + ".</p>")
     h.append("</body></html>")

@@ -379,21 +379,30 @@ def analyze_files(
     )
 
 
+REPORTED_KINDS = ("responses", "identification")
+"""Ingest kinds whose answers a report analyses (perception ratings are not among them)."""
+
+
 def database_sources(db_path: str | Path) -> list[InputSource]:
     """The ingests recorded in a study database, as :class:`InputSource` rows.
 
-    An ingest counts as simulated when its file was marked simulated and it added or replaced
-    answers (the rule of :func:`evakit.store.database.database_is_simulated`).
+    An ingest marks the report as simulated when its file was marked simulated, it added or
+    replaced answers, and its answers are analysed by the report (questionnaire or
+    identification answers, :data:`REPORTED_KINDS`). Simulated perception ratings in the same
+    database are listed as such but do not mark a report on real participants' answers.
     """
     from evakit.store.database import read_ingests
 
     out = []
     for r in read_ingests(db_path).to_dict("records"):
         changed = int(r.get("rows_added") or 0) + int(r.get("rows_replaced") or 0)
-        simulated = bool(r["simulated"]) and changed > 0
+        marked = bool(r["simulated"]) and changed > 0
+        simulated = marked and str(r["kind"]) in REPORTED_KINDS
         detail = ""
-        if simulated and r.get("provenance"):
+        if marked and r.get("provenance"):
             detail = _provenance_detail(str(r["provenance"]))
+        if marked and not simulated:
+            detail = ", ".join(p for p in ("simulated, not analysed in this report", detail) if p)
         out.append(
             InputSource(
                 f"ingest {r['id']}: {r['kind']} from {r['file_name']} ({r['format']}, "

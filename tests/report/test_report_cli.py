@@ -255,3 +255,38 @@ def test_report_default_output_is_reports_study_name(tmp_path, eva_study, monkey
     result = CliRunner().invoke(cli, ["report", str(CONFIG), "-e", str(exp)])
     assert result.exit_code == 0, result.output
     assert (tmp_path / "reports" / "eva2019" / "report.html").is_file()
+
+
+def test_simulated_ratings_do_not_mark_a_report_on_real_answers(tmp_path, eva_study):
+    """Real questionnaire answers + simulated perception ratings: the report is not 'simulated'."""
+    from evakit.store.ingest import ingest_file
+
+    exp, _ = _ingested_study(tmp_path, eva_study, participants=4)
+    (exp / "responses.csv.provenance.json").unlink()
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    for name in ("responses.csv", "identification_responses.csv"):
+        (fresh / name).write_bytes((exp / name).read_bytes())
+    from evakit.design.schedule import build_schedule
+    from evakit.store.database import record_schedule
+
+    record_schedule(fresh / "study.sqlite", eva_study,
+                    build_schedule(eva_study, participants=4, seed=5))
+    ingest_file(fresh / "responses.csv", eva_study, kind="responses", experiment_dir=fresh)
+    ingest_file(fresh / "identification_responses.csv", eva_study, kind="identification",
+                experiment_dir=fresh)
+    ratings = fresh / "ratings.csv"
+    pd.DataFrame({"gait_id": ["g1"] * 4, "rater": ["r1"] * 4,
+                  "emotion": ["happy", "angry", "sad", "neutral"],
+                  "rating": [4, 2, 1, 3]}).to_csv(ratings, index=False)
+    (fresh / "ratings.csv.provenance.json").write_text(
+        json.dumps({"simulated": True, "generator": "test-raters", "seed": 1}))
+    ingest_file(ratings, eva_study, kind="ratings", experiment_dir=fresh)
+    out = tmp_path / "rep"
+    result = CliRunner().invoke(cli, ["report", str(CONFIG), "-e", str(fresh), "-o", str(out),
+                                      "--paper-tables", str(tmp_path / "none")])
+    assert result.exit_code == 0, result.output
+    assert not result.output.startswith("SIMULATED DATA")
+    md = (out / "report.md").read_text()
+    assert not md.startswith("> **SIMULATED")
+    assert "simulated, not analysed in this report" in md
