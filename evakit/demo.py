@@ -14,6 +14,8 @@ from pathlib import Path
 
 import click
 
+from evakit.errors import EvakitError
+
 DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "eva2019.yaml"
 
 
@@ -80,10 +82,7 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     exp = experiment_dir(study.name, settings.experiment_dir)
     out = report_dir(study.name, settings.report_dir)
     exp.mkdir(parents=True, exist_ok=True)
-    db = exp / "study.sqlite"
-    if db.exists():  # a demo starts from scratch: its answers are simulated anew
-        for suffix in ("", "-wal", "-shm"):
-            Path(f"{db}{suffix}").unlink(missing_ok=True)
+    _clear_simulated_database(exp / "study.sqlite")
     config = str(settings.config)
     result = DemoResult(experiment_dir=exp, report_dir=out)
     n_part = [] if settings.participants is None else ["--participants", str(settings.participants)]
@@ -137,6 +136,30 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
         echo(f"  ({seconds:.1f} s)")
     result.summary = summarise(exp, out)
     return result
+
+
+def _clear_simulated_database(db: Path) -> None:
+    """Delete a previous demo's database; refuse if it holds answers that were not simulated.
+
+    A demo starts from scratch (its answers are simulated anew), but it must never wipe a real
+    study's answers because someone pointed it at that study's experiment directory.
+    """
+    if not db.exists():
+        return
+    from evakit.store.database import read_ingests
+
+    ingests = read_ingests(db)
+    real = ingests[~ingests["simulated"].astype(bool)] if len(ingests) else ingests
+    if len(real):
+        files = ", ".join(sorted(set(real["file_name"].astype(str))))
+        raise EvakitError(
+            f"{db} holds answers that were not simulated (ingested from {files}); the demo "
+            "starts from an empty database and would delete them. Give the demo another "
+            "experiment directory with -e DIR.",
+            bad_input=True,
+        )
+    for suffix in ("", "-wal", "-shm"):
+        Path(f"{db}{suffix}").unlink(missing_ok=True)
 
 
 def summarise(exp: Path, out: Path) -> list[str]:
