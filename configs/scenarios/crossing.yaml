@@ -70,10 +70,9 @@ props:
   - {kind: tree, position: [-14, 7.4], height: 4, radius: 0.8}
   - {kind: tree, position: [14, -7.4], height: 4, radius: 0.8}
 
-spawn:                                     # the four corners (the participant's one smaller)
-  - {x: [4.0, 5.6], z: [4.0, 5.6]}
+spawn:                                     # the corners next to the participant's zebras
+  - {x: [4.0, 6.2], z: [4.0, 6.2]}
   - {x: [-7.5, -4.0], z: [4.0, 7.5]}
-  - {x: [-7.5, -4.0], z: [-7.5, -4.0]}
   - {x: [4.0, 7.5], z: [-7.5, -4.0]}
 
 routes:                                    # agent k walks route k % 4 (two agents each)

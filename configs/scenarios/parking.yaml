@@ -62,11 +62,11 @@ props:
   - {kind: sign, position: [-18.5, 13.9], height: 3.0, radius: 1.0, color: [0.85, 0.65, 0.15]}
   - {kind: sign, position: [18.5, 13.9], height: 3.4, radius: 1.0, color: [0.20, 0.60, 0.35]}
 
-spawn:
-  - {x: [-16, -3], z: [11.6, 12.6]}
-  - {x: [3, 16], z: [11.6, 12.6]}
-  - {x: [-16, 16], z: [-1.5, 1.5]}
-  - {x: [-1.5, 1.5], z: [-12, -9]}
+spawn:                                     # near the stores, so shoppers pass close early
+  - {x: [-14, -2], z: [11.6, 12.6]}
+  - {x: [2, 14], z: [11.6, 12.6]}
+  - {x: [-14, 14], z: [8.7, 10.8]}
+  - {x: [-8, 14], z: [-1.5, 1.5]}
 
 routes:                                    # agent k walks route k % 4 (two agents each)
   # along the sidewalk, back along the aisle in front of the stores
