@@ -47,6 +47,10 @@ def test_agent_ids_are_checked():
             c.position(bad)
         with pytest.raises(SimulationError, match="out of range"):
             c.set_pref_velocity(bad, (1, 0))
+    c.set_position(0, (1.5, -2.0))
+    assert c.position(0) == pytest.approx((1.5, -2.0))
+    with pytest.raises(SimulationError, match="out of range"):
+        c.set_position(2, (0, 0))
     with pytest.raises(SimulationError, match="must be an int"):
         c.velocity(1.0)  # type: ignore[arg-type]
     with pytest.raises(SimulationError, match="out of range"):
