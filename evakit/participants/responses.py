@@ -13,6 +13,7 @@ default the ``points - 1`` cut-points are equally spaced, one latent unit apart,
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -233,7 +234,7 @@ class OrdinalModel:
         if len(parts) < 2:
             raise ConfigError("pilot responses: need answers from at least 2 participants")
         data["participant"] = data["participant"].astype(str)
-        data["response"] = data["response"].astype(int)
+        data["response"] = _pilot_answers(data, study)
 
         cuts, mins = _default_cutpoints(study)
         item_eff = np.zeros(len(I))
@@ -369,6 +370,32 @@ def ordered_probit(
     return beta, cuts, se
 
 
+def _pilot_answers(data: pd.DataFrame, study: Study) -> np.ndarray:
+    """Pilot answers as integers on each item's scale (numbers or the scale's labels).
+
+    Raises ConfigError listing the bad answers with their rows (as in a CSV file whose header
+    is row 1, for a frame with the default index).
+    """
+    from evakit.store.validate import parse_scale, scale_expected
+
+    values, bad = [], []
+    for pos, (item, text) in enumerate(zip(data["item"], data["response"], strict=True)):
+        scale = study.item_scale(str(item))
+        text = str(text)
+        value = parse_scale(text, scale)
+        if value is None:
+            row = data.index[pos] + 2 if isinstance(data.index[pos], (int, np.integer)) else pos
+            bad.append(f"row {row}: item {item}: '{text}': {scale_expected(scale, text)}")
+        values.append(value)
+    if bad:
+        more = f"\n  ... and {len(bad) - 10} more" if len(bad) > 10 else ""
+        raise ConfigError(
+            f"pilot responses: {len(bad)} answer(s) not on the item's scale:\n  "
+            + "\n  ".join(bad[:10]) + more
+        )
+    return np.asarray(values, dtype=int)
+
+
 def _default_cutpoints(study: Study) -> tuple[np.ndarray, np.ndarray]:
     points = [study.item_scale(i).points for i in study.item_ids]
     k = max(points) - 1
@@ -451,10 +478,16 @@ def simulate_responses(
 
     model = model or OrdinalModel.from_study(study)
     seed = study.seed if seed is None else int(seed)
-    rng = np.random.default_rng(np.random.SeedSequence([seed, RESPONSE_STREAM]))
     parts = list(dict.fromkeys(trials["participant"].astype(str)))
-    answers = model.sample(rng, len(parts))
-    dropped = model.missing_mask(rng, answers.shape)
+    # One random stream per participant id, so a participant's answers depend only on the seed
+    # and their id, not on how many others are simulated.
+    answers = np.empty((len(parts), *model.shape), dtype=np.int64)
+    dropped = np.zeros(answers.shape, dtype=bool)
+    for k, pid in enumerate(parts):
+        rng = np.random.default_rng(
+            np.random.SeedSequence([seed, RESPONSE_STREAM, zlib.crc32(pid.encode("utf-8"))]))
+        answers[k] = model.sample(rng, 1)[0]
+        dropped[k] = model.missing_mask(rng, answers.shape[1:])
     pi = {p: k for k, p in enumerate(parts)}
     si = {s: k for k, s in enumerate(model.scenarios)}
     ci = {c: k for k, c in enumerate(model.conditions)}

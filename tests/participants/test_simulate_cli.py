@@ -117,3 +117,20 @@ def test_negative_seed_is_bad_input(tmp_path, eva_config_path):
                                       str(tmp_path), "--seed", "-1"])
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "'--seed': -1 is not in the range x>=0" in result.output
+
+
+def test_a_participants_answers_do_not_depend_on_how_many_are_simulated(eva_study):
+    """Simulating 3 or 4 participants gives P01..P03 the same answers (one stream per id)."""
+    from evakit.design.schedule import build_schedule
+    from evakit.participants.responses import simulate_responses
+
+    sched = build_schedule(eva_study, participants=4, seed=1)
+    four = simulate_responses(eva_study, sched.trials, seed=7)
+    three = simulate_responses(eva_study, sched.trials[sched.trials.participant != "P04"],
+                               seed=7)
+    key = ["participant", "scenario", "condition", "item"]
+    merged = three.merge(four, on=key, suffixes=("_3", "_4"))
+    assert len(merged) == len(three) > 0
+    assert (merged["response_3"] == merged["response_4"]).all()
+    other = simulate_responses(eva_study, sched.trials, seed=8)
+    assert not four["response"].equals(other["response"])
