@@ -44,7 +44,7 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
     import time
 
     from evakit.config import load_study
-    from evakit.errors import PowerError
+    from evakit.errors import ConfigError, PowerError
     from evakit.paths import report_dir
     from evakit.power.power import parse_participants, power_analysis, power_figure
 
@@ -63,7 +63,10 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
         except (OSError, ValueError) as exc:
             raise PowerError(f"--pilot {pilot}: cannot read it as CSV ({exc}).",
                              bad_input=True) from exc
-        model = OrdinalModel.fit(frame, study)
+        try:
+            model = OrdinalModel.fit(frame, study)
+        except ConfigError as exc:
+            raise PowerError(f"--pilot {pilot}: {exc.message}", bad_input=True) from exc
         source = f"fitted to pilot {pilot}"
     out = report_dir(study.name, None) / "power" if output_dir is None else report_dir(
         study.name, output_dir)

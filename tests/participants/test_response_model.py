@@ -193,3 +193,29 @@ def test_ordered_probit_matches_r_polr():
     np.testing.assert_allclose(beta, [0.8005423383, -0.5114491631], atol=5e-5)
     np.testing.assert_allclose(cuts, [-1.05735395193, 0.05231292245, 1.30436057610], atol=5e-5)
     np.testing.assert_allclose(se, [0.0746345, 0.1306625], rtol=0.05)  # OPG vs Hessian
+
+
+def test_fit_reads_labels_and_refuses_answers_off_the_scale(eva_study):
+    # pilot answers used to be cast with astype(int): labels crashed with a ValueError and
+    # out-of-range numbers (9 on a 1..7 scale) were fitted silently
+    import pandas as pd
+
+    from evakit.errors import ConfigError
+
+    rows = [(f"P{p}", s, c, i, 1 + (p * 7 + len(s) + len(c) + int(i[1])) % 7)
+            for p in range(1, 5) for s in eva_study.scenario_ids
+            for c in eva_study.condition_ids for i in eva_study.item_ids]
+    df = pd.DataFrame(rows, columns=["participant", "scenario", "condition", "item",
+                                     "response"])
+    labels = eva_study.item_scale("Q1").labels
+    as_text = df.assign(response=[labels[v - 1] for v in df["response"]])
+    a, b = OrdinalModel.fit(df, eva_study), OrdinalModel.fit(as_text, eva_study)
+    np.testing.assert_array_equal(a.condition_effects, b.condition_effects)
+    np.testing.assert_array_equal(a.cutpoints, b.cutpoints)
+    bad = df.astype({"response": object})
+    bad.loc[3, "response"] = 9
+    bad.loc[5, "response"] = "lots"
+    with pytest.raises(ConfigError, match=r"2 answer\(s\) not on the item's scale:\n  row 5: "
+                                          r"item Q4: '9': an integer from 1 to 7.*\n  row 7: "
+                                          r"item Q1: 'lots'"):
+        OrdinalModel.fit(bad, eva_study)

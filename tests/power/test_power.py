@@ -197,3 +197,17 @@ def test_negative_seed_is_bad_input(tmp_path, eva_config_path):
                                       "--reps", "10", "--seed", "-1", "-o", str(tmp_path)])
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "'--seed': -1 is not in the range x>=0" in result.output
+
+
+def test_pilot_errors_name_the_file(tmp_path, eva_config_path):
+    pilot = tmp_path / "pilot.csv"
+    pilot.write_text("participant,scenario,condition,item,response\n"
+                     "P01,garden,eva-g,Q1,3\nP02,garden,eva-g,Q1,Agreee\n")
+    result = CliRunner().invoke(cli, ["power", str(eva_config_path), "--participants", "6",
+                                      "--reps", "5", "--pilot", str(pilot), "-o",
+                                      str(tmp_path / "out")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert f"--pilot {pilot}: pilot responses: 1 answer(s) not on the item's scale" in (
+        result.output)
+    assert "row 3: item Q1: 'Agreee'" in result.output and "did you mean 'Agree'?" in (
+        result.output)
