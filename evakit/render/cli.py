@@ -27,7 +27,7 @@ from evakit.errors import RenderError
               help="Render only these stimuli (e.g. crossing__eva-g); repeatable.")
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing trial manifests first (needs <exp>/gaits and gea.csv).")
-@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (about 2x faster on CPU).")
+@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
 @click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
 def trials_command(config, experiment_dir, width, height, fps, duration, jobs, only,
                    simulate_missing, no_shadows, no_progress):
@@ -44,6 +44,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
       evakit render trials configs/eva2019.yaml --only crossing__eva-g --duration 5
     """
     from evakit.config import load_study
+    from evakit.paths import experiment_dir as default_experiment_dir
     from evakit.render.trials import (
         ensure_manifests,
         options_from_study,
@@ -53,7 +54,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     )
 
     study = load_study(config)
-    exp = experiment_dir or Path("experiments") / study.name
+    exp = default_experiment_dir(study.name, experiment_dir)
     options = options_from_study(study, width=width, height=height, fps=fps,
                                  duration_s=duration, shadows=not no_shadows)
     jobs_list = plan_trials(study, exp)

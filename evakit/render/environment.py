@@ -115,7 +115,7 @@ def _car_items(poly: np.ndarray, h: float, color: RGB, where: str) -> list[Item]
     cab = np.array([[sx * 0.52 * half[0], sy * 0.86 * half[1]]
                     for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
     cab_poly = c + cab @ axes
-    items.append((extrude_xz(cab_poly, 0.6 * h - 0.02, h, where=where), (0.35, 0.45, 0.55),
+    items.append((extrude_xz(cab_poly, 0.6 * h - 0.02, h, where=where), (0.16, 0.20, 0.26),
                   False, False))
     wheels = []
     for sx in (-0.62, 0.62):

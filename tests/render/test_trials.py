@@ -117,3 +117,31 @@ def test_help_has_an_example():
     for cmd in (["render", "trials"], ["render", "gaits"], ["bench", "render"]):
         res = CliRunner().invoke(cli, [*cmd, "--help"])
         assert res.exit_code == 0 and "Example" in res.output
+
+
+def test_simulate_missing_makes_manifests_with_the_simulator(eva_config_path, tmp_path):
+    """--simulate-missing runs evakit.sim.trial.simulate_trial on the library and gea.csv."""
+    import pandas as pd
+
+    from evakit.gait.library import save_library
+    from evakit.gait.synth import synthesize_library
+
+    exp = tmp_path / "exp"
+    gaits = synthesize_library(16, seed=0)
+    save_library(gaits, exp / "gaits")
+    pd.DataFrame([
+        {"gait_id": g.gait_id, "label": g.meta["intended_emotion"],
+         **{f"mean_{e}": 4.0 if e == g.meta["intended_emotion"] else 2.0
+            for e in ("happy", "angry", "sad", "neutral")}, "n_ratings": 10}
+        for g in gaits
+    ]).to_csv(exp / "gea.csv", index=False)
+    args = ["render", "trials", str(eva_config_path), "-e", str(exp), "--width", "96",
+            "--height", "72", "--fps", "10", "--duration", "0.3", "--no-progress",
+            "--only", "garden__baseline"]
+    refused = CliRunner().invoke(cli, args)
+    assert refused.exit_code == 2 and "--simulate-missing" in refused.output
+    res = CliRunner().invoke(cli, [*args, "--simulate-missing"])
+    assert res.exit_code == 0, res.output
+    assert (exp / "trials" / "garden__baseline.npz").is_file()
+    rows = _rows(exp / "stimuli" / "stimuli.csv")
+    assert [(r["stimulus"], r["frames"]) for r in rows] == [("garden__baseline", "3")]
