@@ -1075,6 +1075,64 @@ def write_bvh(gait: Gait, path: str | Path) -> Path:
 # Importing into a library
 
 
+EXPORT_META = "gaits.csv"
+"""Written by ``evakit gait export`` beside the BVH files: each gait's ``gait_id, subject,
+gender, intended_emotion`` (BVH has no place for them), read back by :func:`import_bvh`."""
+EXPORT_META_COLUMNS: tuple[str, ...] = ("gait_id", "subject", "gender", "intended_emotion")
+
+
+def write_export_meta(gaits: Iterable[Gait], folder: str | Path) -> Path:
+    """Write :data:`EXPORT_META` (gait_id, subject, gender, intended_emotion) into ``folder``."""
+    import csv
+
+    path = Path(folder) / EXPORT_META
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(EXPORT_META_COLUMNS)
+        for g in gaits:
+            writer.writerow([g.gait_id, *(
+                "" if g.meta.get(c) is None or str(g.meta.get(c)) == "nan" else g.meta[c]
+                for c in EXPORT_META_COLUMNS[1:])])
+    return path
+
+
+def read_export_meta(folder: str | Path) -> dict[str, dict[str, str]]:
+    """gait_id -> {subject, gender, intended_emotion} from :data:`EXPORT_META` in ``folder``
+    ({} when there is none). Empty cells are left out, except ``intended_emotion`` (empty =
+    not expressive)."""
+    import csv
+
+    path = Path(folder) / EXPORT_META
+    if not path.is_file():
+        return {}
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise GaitError(f"{path}: cannot read it ({exc})", bad_input=True) from exc
+    if rows and "gait_id" not in rows[0]:
+        raise GaitError(
+            f"{path}:1: no gait_id column; expected {', '.join(EXPORT_META_COLUMNS)}",
+            bad_input=True,
+        )
+    allowed = {"gender": ("female", "male", "unknown"),
+               "intended_emotion": ("", *sorted(set(EMOTION_WORDS.values())))}
+    out: dict[str, dict[str, str]] = {}
+    for line, row in enumerate(rows, start=2):
+        known = {c: (row.get(c) or "").strip() for c in EXPORT_META_COLUMNS[1:] if c in row}
+        for c, values in allowed.items():
+            if c in known and (known[c] or c == "intended_emotion") and known[c] not in values:
+                raise GaitError(
+                    f"{path}:{line}: column '{c}': '{known[c]}'; expected one of "
+                    f"{', '.join(v or '(empty)' for v in values)}",
+                    bad_input=True,
+                )
+        out[row["gait_id"]] = {
+            c: v for c, v in known.items() if v or c == "intended_emotion"
+        }
+    return out
+
+
 def emotion_from_filename(name: str) -> str | None:
     """The intended emotion named in a file name (``dataset-1_walk_angry_001`` -> ``angry``).
 
@@ -1103,12 +1161,14 @@ def import_bvh(
     skeleton : str, Path, SkeletonMapping or None, default None
         As in :func:`read_bvh` (None = detect per file).
     gender : str or None, default None
-        Recorded in every gait's ``gender`` (None = ``"unknown"``).
+        Recorded in every gait's ``gender``; None = the gait's row of :data:`EXPORT_META`
+        beside the file (written by ``evakit gait export``), else ``"unknown"``.
     emotion : str or None, default None
-        Intended emotion of every gait; None = read from each file name
-        (:func:`emotion_from_filename`), ``""`` when it names none.
+        Intended emotion of every gait; None = the gait's row of :data:`EXPORT_META`, else
+        read from each file name (:func:`emotion_from_filename`), ``""`` when it names none.
     subject : str or None, default None
-        Subject id for every gait; None = the file stem.
+        Subject id for every gait; None = the gait's row of :data:`EXPORT_META`, else the
+        file stem.
 
     Returns
     -------
@@ -1126,18 +1186,24 @@ def import_bvh(
 
     mapping = resolve_skeleton(skeleton)
     gaits = []
+    sidecars: dict[Path, dict[str, dict[str, str]]] = {}
     for path in paths:
         gait = read_bvh(path, skeleton=mapping)
         try:
             summary = cycle_summary(gait.positions, gait.fps)
         except GaitError as exc:
             raise GaitError(f"{path}: {exc.message}", bad_input=True) from exc
+        folder = Path(path).parent
+        if folder not in sidecars:
+            sidecars[folder] = read_export_meta(folder)
+        known = sidecars[folder].get(gait.gait_id, {})
         meta = dict(gait.meta)
         meta.update(
-            subject=subject if subject is not None else gait.gait_id,
-            gender=gender or "unknown",
+            subject=subject if subject is not None else (known.get("subject") or gait.gait_id),
+            gender=gender or known.get("gender") or "unknown",
             intended_emotion=emotion if emotion is not None else (
-                emotion_from_filename(str(path)) or ""
+                known.get("intended_emotion") if "intended_emotion" in known
+                else emotion_from_filename(str(path)) or ""
             ),
             **summary,
         )

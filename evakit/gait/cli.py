@@ -19,11 +19,14 @@ GENDERS = ("female", "male", "unknown")
               help="Skeleton preset (bandai-namco, cmu, mixamo, evakit) or a mapping YAML "
                    "file; default: detect the preset from the joint names.")
 @click.option("--gender", type=click.Choice(GENDERS, case_sensitive=False), default=None,
-              help="Gender of the walker(s) (default: unknown).")
+              help="Gender of the walker(s) (default: from gaits.csv beside the files, as "
+                   "'evakit gait export' writes it, else unknown).")
 @click.option("--emotion", type=click.Choice(EMOTIONS, case_sensitive=False), default=None,
-              help="Intended (acted) emotion of every file (default: read from the file name, "
-                   "e.g. dataset-1_walk_angry_001 -> angry, normal -> neutral).")
-@click.option("--subject", default=None, help="Subject id of every file (default: file stem).")
+              help="Intended (acted) emotion of every file (default: from gaits.csv beside "
+                   "the files, else read from the file name, e.g. dataset-1_walk_angry_001 -> "
+                   "angry, normal -> neutral).")
+@click.option("--subject", default=None,
+              help="Subject id of every file (default: from gaits.csv, else the file stem).")
 @click.option("--append", is_flag=True,
               help="Add to the library in OUTPUT instead of replacing its index.")
 @os_errors_as(GaitError)
@@ -91,7 +94,8 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
     """Export a gait library as BVH (canonical skeleton, metres, Y up).
 
     The files read back with 'evakit gait import' (preset evakit) to the same joint
-    positions.
+    positions; gaits.csv beside them keeps each gait's subject, gender and intended emotion,
+    which the import takes unless --subject/--gender/--emotion are given.
 
     \b
     Example:
@@ -100,7 +104,7 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
     from pathlib import Path
 
     from evakit.errors import GaitError
-    from evakit.gait.bvh import write_bvh
+    from evakit.gait.bvh import write_bvh, write_export_meta
     from evakit.gait.library import load_gait, read_index
 
     index = read_index(library)
@@ -113,6 +117,12 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
             )
         ids = list(gait_ids)
     out = Path(output)
+    gaits = []
     for gait_id in ids:
-        write_bvh(load_gait(Path(library) / f"{gait_id}.npz"), out / f"{gait_id}.{fmt}")
-    click.echo(f"wrote {len(ids)} {fmt.upper()} file(s) to {out}")
+        gait = load_gait(Path(library) / f"{gait_id}.npz")
+        write_bvh(gait, out / f"{gait_id}.{fmt}")
+        gaits.append(gait)
+    out.mkdir(parents=True, exist_ok=True)
+    meta = write_export_meta(gaits, out)
+    click.echo(f"wrote {len(ids)} {fmt.upper()} file(s) to {out} (subject, gender and "
+               f"emotion in {meta.name}, read back by 'evakit gait import')")

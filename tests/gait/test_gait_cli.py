@@ -78,7 +78,8 @@ def test_export_selected_gait(library, tmp_path):
     result = invoke("gait", "export", library, "-o", tmp_path / "one", "--gait",
                     "dataset-1_walk_sad_001")
     assert result.exit_code == 0
-    assert [p.name for p in (tmp_path / "one").iterdir()] == ["dataset-1_walk_sad_001.bvh"]
+    assert sorted(p.name for p in (tmp_path / "one").iterdir()) == [
+        "dataset-1_walk_sad_001.bvh", "gaits.csv"]
     result = invoke("gait", "export", library, "-o", tmp_path / "x", "--gait", "nobody")
     assert result.exit_code == 2 and "no gait nobody in index.csv" in result.output
 
@@ -126,3 +127,38 @@ def test_synth_negative_seed_is_bad_input(tmp_path):
                                       "-o", str(tmp_path / "g")])
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "'--seed': -1 is not in the range x>=0" in result.output
+
+
+def test_export_import_keeps_subject_gender_and_emotion(tmp_path):
+    # BVH has no place for them: they used to come back as unknown / "" (synthetic gaits'
+    # names carry no emotion word); export now writes gaits.csv and import reads it
+    from evakit.gait.library import read_index
+
+    runner = CliRunner()
+    lib, out = tmp_path / "lib", tmp_path / "bvh"
+    assert runner.invoke(cli, ["gait", "synth", "--n", "4", "--seed", "2", "-o", str(lib)],
+                         catch_exceptions=False).exit_code == 0
+    result = runner.invoke(cli, ["gait", "export", str(lib), "-o", str(out)])
+    assert result.exit_code == 0 and "gaits.csv" in result.output
+    files = sorted(str(p) for p in out.glob("*.bvh"))
+    back = tmp_path / "back"
+    assert runner.invoke(cli, ["gait", "import", *files, "-o", str(back)]).exit_code == 0
+    cols = ["gait_id", "subject", "gender", "intended_emotion"]
+    before = read_index(lib)[cols].fillna("")
+    after = read_index(back)[cols].fillna("")
+    assert before.to_dict("records") == after.to_dict("records")
+    assert set(after["gender"]) <= {"female", "male"} and all(after["intended_emotion"])
+    # options still win over the sidecar
+    one = tmp_path / "one"
+    assert runner.invoke(cli, ["gait", "import", files[0], "--gender", "male", "--emotion",
+                               "sad", "-o", str(one)]).exit_code == 0
+    row = read_index(one).iloc[0]
+    assert (row["gender"], row["intended_emotion"]) == ("male", "sad")
+    # a bad sidecar value is bad input naming file, line and column
+    text = (out / "gaits.csv").read_text().splitlines()
+    text[2] = ",".join([text[2].split(",")[0], "s1", "robot", "happy"])
+    (out / "gaits.csv").write_text("\n".join(text) + "\n")
+    result = runner.invoke(cli, ["gait", "import", *files, "-o", str(tmp_path / "bad")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "gaits.csv:3: column 'gender': 'robot'; expected one of female, male, unknown" in (
+        result.output)
