@@ -250,9 +250,36 @@ def surface_items(layout: Layout) -> list[Item]:
         layer = SURFACE_LAYERS.get(sf.kind, 1)
         color = tuple(sf.color) if sf.color else SURFACE_COLORS.get(sf.kind, (0.6, 0.6, 0.6))
         top = 0.004 + 0.006 * layer
-        items.append((extrude_xz(np.asarray(sf.polygon, dtype=np.float64), -0.01, top,
-                                 where=f"{name}: surfaces[{i}]"), color, False, False))
+        where = f"{name}: surfaces[{i}]"
+        poly = np.asarray(sf.polygon, dtype=np.float64)
+        polys = _zebra_stripes(poly) if sf.kind == "crosswalk" else [poly]
+        for p in polys:
+            items.append((extrude_xz(p, -0.01, top, where=where), color, False, False))
     return items
+
+
+def _zebra_stripes(poly: np.ndarray, stripe_m: float = 0.5) -> list[np.ndarray]:
+    """A crosswalk's bounding rectangle as stripes ``stripe_m`` wide and apart.
+
+    The stripes run along the walking direction (the rectangle's short axis) and repeat along
+    its long axis, like a zebra crossing. Non-rectangular polygons stay solid.
+    """
+    if len(poly) != 4:
+        return [poly]
+    c, axes, half = _principal_axes(poly)
+    area = 0.5 * abs(np.dot(poly[:, 0], np.roll(poly[:, 1], -1))
+                     - np.dot(poly[:, 1], np.roll(poly[:, 0], -1)))
+    if abs(area - 4 * half[0] * half[1]) > 0.02 * area or half[0] < 2 * stripe_m:
+        return [poly]
+    n = int((2 * half[0] + stripe_m) // (2 * stripe_m))
+    span = n * 2 * stripe_m - stripe_m
+    stripes = []
+    for k in range(n):
+        a = -span / 2 + k * 2 * stripe_m
+        corners = [(a, -half[1]), (a + stripe_m, -half[1]), (a + stripe_m, half[1]),
+                   (a, half[1])]
+        stripes.append(np.array([c + u * axes[0] + v * axes[1] for u, v in corners]))
+    return stripes
 
 
 def environment_items(layout: Layout) -> list[Item]:
@@ -283,8 +310,25 @@ def add_environment(
             trimesh.util.concatenate(meshes), material=mat, smooth=smooth
         )
         nodes.append(scene.add(mesh))
-    nodes.extend(add_lights(pyrender, scene, sun_intensity=sun_intensity))
+    nodes.extend(add_lights(pyrender, scene, sun_intensity=sun_intensity,
+                            sun_from=sun_position(layout)))
     return nodes
+
+
+def sun_position(layout: Layout, *, elevation_deg: float = 58.0,
+                 offset_deg: float = 35.0) -> tuple[float, float, float]:
+    """Where the sun shines from: behind the participant, over the right shoulder, high.
+
+    Agents walking towards the participant are then lit from the front (faces and gaze read).
+    The price: tall buildings behind the participant shade part of the foreground.
+    """
+    pv = layout.participant
+    d = np.array([pv.look_at[0] - pv.position[0], pv.look_at[1] - pv.position[1]], float)
+    d /= max(np.linalg.norm(d), 1e-9)
+    a = np.radians(offset_deg)
+    back = -np.array([d[0] * np.cos(a) - d[1] * np.sin(a), d[0] * np.sin(a) + d[1] * np.cos(a)])
+    e = np.radians(elevation_deg)
+    return (float(back[0] * np.cos(e)), float(np.sin(e)), float(back[1] * np.cos(e)))
 
 
 def add_lights(
