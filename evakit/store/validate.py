@@ -148,6 +148,7 @@ def validate_records(
     file = records.path.name
     rejects = [Reject(file, r, c, v, e) for r, c, v, e in records.header_problems]
     spec = SPECS[records.kind]
+    _ignore_foreign_wide_columns(records, study, context)
     scen = _lookup((s.id, s.name) for s in study.scenarios)
     cond = _lookup((c.id, c.name) for c in study.conditions)
     items = _lookup((q.id, "") for q in study.questionnaire)
@@ -222,6 +223,7 @@ def validate_records(
                     reject(f["agent"], (
                         f"an agent of {resolved['participant']}'s identification plan "
                         f"({_choices(agents_of.get(resolved['participant'], []))})"
+                        + did_you_mean(agent, agents_of.get(resolved["participant"], []))
                     ))
                 else:
                     resolved["agent"] = agent
@@ -275,6 +277,38 @@ def validate_records(
         else:
             rows.append((*key, answer, record.row, record.value.column))
     return rows, rejects
+
+
+def _ignore_foreign_wide_columns(records: Records, study: Study, context: Context) -> None:
+    """Wide identification and ratings files: drop the answer columns that name no agent
+    (emotion) and are not close to one (``age``, ``notes``), listing them as ignored.
+
+    A column close to a known id (``id1`` for ``id01``) stays, so it is reported with a
+    "did you mean". Responses need no such step: their answer columns are the dotted
+    ``<scenario>.<condition>.<item>`` ones (:mod:`evakit.store.formats`).
+    """
+    if not records.format.endswith("wide") or records.kind == "responses":
+        return
+    field = SPECS[records.kind].column_fields[0]
+    if records.kind == "identification":
+        known = sorted({a for _, a in context.plan})
+        if not known:
+            return  # no plan recorded: nothing to tell an agent column by
+        keys = {norm(a) for a in known}
+    else:
+        known = list(study.emotions)
+        keys = {norm(e) for e in known}
+    norms = [norm(k) for k in known]
+    foreign: dict[str, None] = {}  # in header order (records come row by row, left to right)
+    for record in records.records:
+        column = record.value.column
+        if column in foreign or norm(record.fields[field].value) in keys:
+            continue
+        if not difflib.get_close_matches(norm(column), norms, n=1, cutoff=0.6):
+            foreign[column] = None
+    if foreign:
+        records.records = [r for r in records.records if r.value.column not in foreign]
+        records.ignored_columns.extend(c for c in foreign if c not in records.ignored_columns)
 
 
 def write_rejects(rejects: list[Reject], path: Path) -> Path:

@@ -493,3 +493,29 @@ def test_wide_file_with_only_ignored_columns_says_so(tmp_path, eva_study, exp, r
                                           r"columns: age, crossing.eva-g; answer columns are "
                                           r"named <scenario>.<condition>.<item>\)"):
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
+
+
+def test_wide_identification_and_ratings_ignore_foreign_columns(tmp_path, eva_study, exp,
+                                                                 ident_answers, rows_csv):
+    # demographics beside the agent (emotion) columns used to be rejected as unknown agents
+    wide = to_wide(ident_answers, "identification")
+    wide.insert(1, "age", 30)
+    wide["notes"] = "ok"
+    path = tmp_path / "iw.csv"
+    wide.to_csv(path, index=False)
+    result = ingest_file(path, eva_study, kind="identification", experiment_dir=exp)
+    assert result.added == 48 and result.ignored_columns == ["age", "notes"]
+    assert "ignored columns: age, notes" in result.summary()
+    # a column close to an agent id stays an error, with a hint
+    bad = rows_csv(tmp_path / "ib.csv", [["participant", "id1", "age"], ["P01", "happy", "3"]])
+    with pytest.raises(IngestError, match=r"did you mean 'id0\d'\?"):
+        ingest_file(bad, eva_study, kind="identification", experiment_dir=exp)
+    assert [r["column"] for r in _rejects(tmp_path / "ib.rejects.csv")] == ["id1"]
+    ratings = rows_csv(tmp_path / "rw.csv", [
+        ["gait_id", "rater", "happy", "sad", "notes", "gender"],
+        ["g1", "r1", "4", "2", "tired", "f"]])
+    result = ingest_file(ratings, eva_study, kind="ratings", experiment_dir=exp)
+    assert result.added == 2 and result.ignored_columns == ["notes", "gender"]
+    typo = rows_csv(tmp_path / "rt.csv", [["gait_id", "rater", "hapy"], ["g1", "r2", "4"]])
+    with pytest.raises(IngestError, match=r"'hapy': an emotion .*did you mean 'happy'\?"):
+        ingest_file(typo, eva_study, kind="ratings", experiment_dir=exp)
