@@ -72,8 +72,9 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
         study.name, output_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    # off a terminal click prints only the bare label: show the bar on terminals only
     with click.progressbar(length=len(counts), label="participant counts",
-                           file=sys.stderr) as bar:
+                           file=sys.stderr, hidden=not sys.stderr.isatty()) as bar:
         result = power_analysis(study, counts, reps=reps, seed=seed, model=model,
                                 progress=lambda n: bar.update(1))
     elapsed = time.perf_counter() - t0

@@ -211,3 +211,11 @@ def test_pilot_errors_name_the_file(tmp_path, eva_config_path):
         result.output)
     assert "row 3: item Q1: 'Agreee'" in result.output and "did you mean 'Agree'?" in (
         result.output)
+
+
+def test_no_bare_progress_label_off_a_terminal(tmp_path, eva_config_path):
+    # click's progress bar off a terminal printed a lone "participant counts" line
+    result = CliRunner().invoke(cli, ["power", str(eva_config_path), "--participants", "6",
+                                      "--reps", "5", "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert "participant counts" not in result.output
