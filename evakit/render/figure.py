@@ -52,8 +52,11 @@ from evakit.render.geometry import (
 
 RGB = tuple[float, float, float]
 
+SKULL = 16
+"""Index of the skull centre appended to the 16 joints (see :func:`with_skull`)."""
+
 CAPSULE_BONES: tuple[tuple[str, int, int], ...] = (
-    ("neck", NECK, HEAD),
+    ("neck", NECK, SKULL),
     ("upper_arm_l", L_SHOULDER, L_ELBOW),
     ("forearm_l", L_ELBOW, L_HAND),
     ("upper_arm_r", R_SHOULDER, R_ELBOW),
@@ -70,8 +73,27 @@ NODE_NAMES: tuple[str, ...] = (
 )
 """The agent's scene nodes, in the order of :func:`figure_poses`."""
 
-HEAD_CENTRE_OFFSET = 0.25
-"""Skull centre = head joint + this fraction of the neck->head vector."""
+SKULL_OVER_NECK = 1.25
+"""The skull centre is at least this many neck->head lengths from the neck joint, ..."""
+SKULL_OVER_TORSO = 0.55
+"""... and at least this fraction of the root->neck length (skeletons whose head joint sits
+at the base of the skull, as in BVH mocap, still get a head above the shoulders)."""
+
+
+def with_skull(joints: np.ndarray) -> np.ndarray:
+    """Joints ``(T, 16, 3)`` plus the skull centre as joint 16, ``(T, 17, 3)``.
+
+    The centre lies on the neck->head line at a constant distance per clip:
+    ``max(SKULL_OVER_NECK * |head - neck|, SKULL_OVER_TORSO * |neck - root|)`` (medians).
+    The canonical head joint sits near eye level in synthetic gaits but at the skull's base
+    in mocap; both then get a skull whose top is near the body's height.
+    """
+    j = np.asarray(joints, dtype=np.float64)
+    neck_len = float(np.median(np.linalg.norm(j[:, HEAD] - j[:, NECK], axis=-1)))
+    torso = float(np.median(np.linalg.norm(j[:, NECK] - j[:, ROOT], axis=-1)))
+    dist = max(SKULL_OVER_NECK * neck_len, SKULL_OVER_TORSO * torso)
+    centre = j[:, NECK] + dist * normalize(j[:, HEAD] - j[:, NECK])
+    return np.concatenate([j, centre[:, None]], axis=1)
 
 FOOT_DROP = 0.06
 """Height of the sole below the foot (ankle) joint, metres."""
@@ -151,7 +173,7 @@ class BodyMeasures:
 
 def body_measures(joints: np.ndarray) -> BodyMeasures:
     """Median bone lengths and widths over the frames of ``joints`` ``(T, 16, 3)``."""
-    j = np.asarray(joints, dtype=np.float64)
+    j = with_skull(joints)
     bones = {
         name: float(np.median(np.linalg.norm(j[:, b] - j[:, a], axis=-1)))
         for name, a, b in CAPSULE_BONES
@@ -159,7 +181,7 @@ def body_measures(joints: np.ndarray) -> BodyMeasures:
     torso = float(np.median(np.linalg.norm(j[:, NECK] - j[:, ROOT], axis=-1)))
     sw = float(np.median(np.linalg.norm(j[:, L_SHOULDER] - j[:, R_SHOULDER], axis=-1)))
     hw = float(np.median(np.linalg.norm(j[:, L_HIP] - j[:, R_HIP], axis=-1)))
-    head_r = float(np.clip(0.55 * bones["neck"], 0.095, 0.125))
+    head_r = float(np.clip(0.42 * bones["neck"], 0.095, 0.125))
     return BodyMeasures(bones, max(torso, 0.2), max(sw, 0.2), max(hw, 0.14), head_r)
 
 
@@ -309,15 +331,13 @@ def figure_poses(
     ndarray, shape (T, 13, 4, 4)
         One 4x4 matrix per node of :data:`NODE_NAMES`.
     """
-    j = np.asarray(joints, dtype=np.float64).copy()
+    j = with_skull(joints)
     j[..., 1] += lift
     T = j.shape[0]
     out = np.empty((T, len(NODE_NAMES), 4, 4))
     left, up, forward = body_frames(j)
     out[:, 0] = rigid(np.stack([left, up, forward], axis=-1), j[:, ROOT])
-    # The head joint sits near eye level: the skull's centre is a little above it.
-    centre = j[:, HEAD] + HEAD_CENTRE_OFFSET * (j[:, HEAD] - j[:, NECK])
-    out[:, 1] = rigid(yaw_pitch_matrix(head_yaw, head_pitch), centre)
+    out[:, 1] = rigid(yaw_pitch_matrix(head_yaw, head_pitch), j[:, SKULL])
     for k, (_, a, b) in enumerate(CAPSULE_BONES, start=2):
         d = j[:, b] - j[:, a]
         out[:, k] = rigid(frames_from_axis(d, hint=np.broadcast_to(left, d.shape)),

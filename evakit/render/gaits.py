@@ -124,7 +124,7 @@ def contact_sheet(
         ax.axis("off")
     for ax, img, lab in zip(axes.ravel(), imgs, labels, strict=False):
         ax.imshow(img)
-        ax.set_title(lab, fontsize=8)
+        ax.set_title(lab, fontsize=8 if len(lab) <= 20 else max(4.5, 8 * 20 / len(lab)))
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()

@@ -5,15 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evakit.gait.skeleton import HEAD, L_FOOT, NECK, R_FOOT
+from evakit.gait.skeleton import HEAD, L_FOOT, R_FOOT
 from evakit.render.figure import (
     FOOT_DROP,
-    HEAD_CENTRE_OFFSET,
     NODE_NAMES,
+    SKULL,
     figure_poses,
     figure_style,
     ground_lift,
     head_angles_from_joints,
+    with_skull,
 )
 from evakit.render.walker import place, procedural_walk
 
@@ -36,8 +37,10 @@ def test_head_pose_follows_yaw_and_pitch():
     fwd = head[:, :3, 2]  # the nose points along local +Z
     assert np.degrees(np.arctan2(fwd[:, 0], fwd[:, 2])) == pytest.approx(np.full(4, 40.0))
     assert np.degrees(np.arcsin(-fwd[:, 1])) == pytest.approx(np.full(4, 20.0))
-    centre = j[:, HEAD] + HEAD_CENTRE_OFFSET * (j[:, HEAD] - j[:, NECK])
+    centre = with_skull(j)[:, SKULL]
     assert np.allclose(head[:, :3, 3], centre, atol=1e-5)
+    # the skull sits above the head joint, on the neck->head line
+    assert np.all(centre[:, 1] > j[:, HEAD, 1])
 
 
 def test_head_angles_from_joints_see_the_walking_direction():

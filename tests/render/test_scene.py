@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from evakit.gait.skeleton import HEAD, L_KNEE, NECK, ROOT, SPINE
+from evakit.gait.skeleton import HEAD, L_KNEE, ROOT, SPINE
 from evakit.render.camera import participant_camera, project
-from evakit.render.figure import HEAD_CENTRE_OFFSET
+from evakit.render.figure import SKULL, with_skull
 from evakit.render.scene import AgentTrack, SceneRenderer, agent_colors_differ
 from evakit.render.walker import place, procedural_walk
 
@@ -77,7 +77,7 @@ def test_gaze_direction_shows_on_the_head():
         with SceneRenderer([tr], cam, W, H) as r:
             looks[name] = r.render(0)
             jj = j[0].astype(float) + [0, r.figures[0].lift, 0]
-    centre = jj[HEAD] + HEAD_CENTRE_OFFSET * (jj[HEAD] - jj[NECK])
+    centre = with_skull(jj[None])[0, SKULL]
     c, row = project(centre, cam, W, H)
     box = (slice(int(row) - 3, int(row) + 4), slice(int(c) - 3, int(c) + 4))
     d = np.abs(looks["towards"][box].astype(int) - looks["away"][box].astype(int)).max(-1)
