@@ -72,11 +72,18 @@ class RootGroup(LazyGroup):
             return super().invoke(ctx)
         except EvakitError as exc:
             raise EvakitClickError(exc) from exc
+        except OSError as exc:  # a path the file system refuses: a message, not a traceback
+            where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
+            error = click.ClickException(f"{where}{exc.strerror or exc}")
+            error.exit_code = 1
+            raise error from exc
 
 
-def lazy_group(name: str, help_text: str, commands: dict[str, tuple[str, str]]) -> LazyGroup:
-    """Build a sub-group of lazily imported commands."""
-    return LazyGroup(name=name, help=help_text, lazy_commands=commands)
+def lazy_group(name: str, help_text: str, commands: dict[str, tuple[str, str]],
+               example: str) -> LazyGroup:
+    """Build a sub-group of lazily imported commands, with an example in its ``--help``."""
+    return LazyGroup(name=name, help=f"{help_text}\n\n\b\nExample:\n  {example}",
+                     short_help=help_text, lazy_commands=commands)
 
 
 gait_group = lazy_group(
@@ -88,6 +95,7 @@ gait_group = lazy_group(
         "export": ("evakit.gait.cli:export_command", "Export a gait library as BVH."),
         "features": ("evakit.gea.cli:features_command", "Compute the paper's 29 gait features."),
     },
+    example="evakit gait synth --config configs/eva2019.yaml",
 )
 
 gea_group = lazy_group(
@@ -99,6 +107,7 @@ gea_group = lazy_group(
         "evaluate": ("evakit.gea.cli:evaluate_command", "10-fold cross-validation of PEP."),
         "predict": ("evakit.gea.cli:predict_command", "Predict the perceived emotion of gaits."),
     },
+    example="evakit gea label experiments/eva2019/ratings.csv -c configs/eva2019.yaml",
 )
 
 simulate_group = lazy_group(
@@ -112,15 +121,17 @@ simulate_group = lazy_group(
         ),
         "ratings": ("evakit.gea.cli:ratings_command", "Simulate perception-study raters."),
     },
+    example="evakit simulate trial configs/eva2019.yaml --all",
 )
 
 bench_group = lazy_group(
     "bench",
-    "Built-in benchmarks (each against a baseline measured in the same run).",
+    "Benchmarks against baselines measured in the same run.",
     {
         "sim": ("evakit.sim.cli:bench_command", "Full EVA-G step vs bare RVO2 step."),
         "render": ("evakit.render.cli:bench_command", "evakit renderer vs bare pyrender."),
     },
+    example="evakit bench sim --agents 1000 --steps 200",
 )
 
 render_group = lazy_group(
@@ -130,6 +141,7 @@ render_group = lazy_group(
         "trials": ("evakit.render.cli:trials_command", "Render every trial's stimulus video."),
         "gaits": ("evakit.render.cli:gaits_command", "Render gait clips for a perception study."),
     },
+    example="evakit render trials configs/eva2019.yaml --width 640 --height 480",
 )
 
 ingest_group = lazy_group(
@@ -143,6 +155,7 @@ ingest_group = lazy_group(
         ),
         "ratings": ("evakit.store.cli:ingest_ratings_command", "Ingest perception ratings."),
     },
+    example="evakit ingest responses answers.csv --config configs/eva2019.yaml",
 )
 
 

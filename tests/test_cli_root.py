@@ -34,3 +34,25 @@ def test_help_does_not_import_heavy_modules():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "HEAVY []" in out.stdout
+
+
+def test_every_group_help_has_an_example():
+    for group in ("gait", "gea", "simulate", "bench", "render", "ingest"):
+        result = CliRunner().invoke(cli, [group, "--help"])
+        assert result.exit_code == 0
+        assert "Example:" in result.output and "evakit " in result.output
+
+
+def test_a_refused_output_path_is_a_message_not_a_traceback(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    responses = tmp_path / "r.csv"
+    responses.write_text(
+        "participant,scenario,condition,item,response\n"
+        + "".join(f"P{p},s,{c},Q1,{(p + i) % 7 + 1}\n" for p in range(1, 7)
+                  for i, c in enumerate(("a", "b", "c")))
+    )
+    result = CliRunner().invoke(cli, ["analyze", str(responses), "-o", str(blocker / "out")])
+    assert result.exit_code == 1
+    assert "Traceback" not in result.output
+    assert "a_file" in result.output
