@@ -96,7 +96,8 @@ def run_bench(
 ) -> list[dict]:
     """Frames/s of evakit vs bare pyrender; rows in the benchmarks' common layout.
 
-    Runs alternate (bare, evakit, bare, evakit, ...) so drifting machine load hits both.
+    Runs alternate (bare, evakit, evakit, bare, ...) so drifting machine load and order
+    effects hit both.
     ``subject_median_s`` / ``baseline_median_s`` are medians of the per-frame times of the
     repeats; the ratio > 1 means evakit is slower. A second row reports the setup time
     (meshes + all poses) of evakit per clip.
@@ -112,11 +113,16 @@ def run_bench(
     pv = layout.participant
     cam = participant_camera(pv.position, pv.eye_height, pv.look_at, 100.0)
     ev, bare, setup = [], [], []
-    for _ in range(repeats):
-        bare.append(_bare_run(tracks, cam, width, height, layout, frames) / frames)
-        s, t = _evakit_run(tracks, cam, width, height, layout, frames)
-        setup.append(s)
-        ev.append(t / frames)
+    for k in range(repeats):
+        # alternate which goes first (ABBA...), so order effects cancel
+        order = ("bare", "evakit") if k % 2 == 0 else ("evakit", "bare")
+        for which in order:
+            if which == "bare":
+                bare.append(_bare_run(tracks, cam, width, height, layout, frames) / frames)
+            else:
+                s, t = _evakit_run(tracks, cam, width, height, layout, frames)
+                setup.append(s)
+                ev.append(t / frames)
     ev_m, bare_m = float(np.median(ev)), float(np.median(bare))
     platform = current_platform()
     return [
