@@ -68,6 +68,9 @@ class SceneRenderer:
         A moving camera: its pose in every frame.
     shadows : bool, default True
         Directional-light shadows (grounds the feet; one extra pass per frame).
+    frames : int, optional
+        Number of frames of a clip without agents (an empty scene); checked against the
+        agents' frame count otherwise.
     """
 
     def __init__(
@@ -82,6 +85,7 @@ class SceneRenderer:
         ground: tuple[float, float, float] = (0.55, 0.56, 0.55),
         camera_poses: np.ndarray | None = None,
         shadows: bool = True,
+        frames: int | None = None,
     ) -> None:
         if width < 16 or height < 16:
             raise RenderError(f"image size {width}x{height} is too small (at least 16x16)",
@@ -89,9 +93,14 @@ class SceneRenderer:
         lengths = {a.frames for a in agents}
         if len(lengths) > 1:
             raise RenderError(f"agents have different frame counts: {sorted(lengths)}")
-        self.n_frames = lengths.pop() if lengths else (
-            len(camera_poses) if camera_poses is not None else 1
-        )
+        if lengths:
+            self.n_frames = lengths.pop()
+        elif camera_poses is not None:
+            self.n_frames = len(camera_poses)
+        else:
+            self.n_frames = int(frames) if frames else 1
+        if frames is not None and frames != self.n_frames:
+            raise RenderError(f"frames={frames} but the agents have {self.n_frames} frames")
         pr = import_pyrender()
         self._pr = pr
         if sky is None:

@@ -171,7 +171,7 @@ def render_trial(job: TrialJob, out_dir: str | Path, options: RenderOptions) -> 
     out = Path(out_dir)
     mp4, png = out / f"{job.stimulus}.mp4", out / f"{job.stimulus}.png"
     with SceneRenderer(man.tracks(times), cam, options.width, options.height, layout=layout,
-                       shadows=options.shadows) as r:
+                       shadows=options.shadows, frames=n) as r:
         frames = write_mp4(r.frames(), mp4, fps=options.fps, poster=png, poster_frame=n // 2)
     return {
         "stimulus": job.stimulus, "scenario": job.scenario, "condition": job.condition,

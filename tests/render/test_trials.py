@@ -145,3 +145,17 @@ def test_simulate_missing_makes_manifests_with_the_simulator(eva_config_path, tm
     assert (exp / "trials" / "garden__baseline.npz").is_file()
     rows = _rows(exp / "stimuli" / "stimuli.csv")
     assert [(r["stimulus"], r["frames"]) for r in rows] == [("garden__baseline", "3")]
+
+
+def test_a_trial_without_agents_still_lasts_its_duration(study_dir, tmp_path):
+    from evakit.render.manifest import write_manifest
+
+    exp = tmp_path / "exp"
+    for cond in ("baseline", "eva-g"):
+        write_manifest(exp / "trials" / f"mini__{cond}.npz", fps=10.0,
+                       joints=np.zeros((5, 0, 16, 3)), heading=np.zeros((5, 0)), gender=[],
+                       meta={"scenario": "mini", "condition": cond, "seed": 1})
+    res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"), "-e",
+                                   str(exp), *ARGS, "--only", "mini__eva-g"])
+    assert res.exit_code == 0, res.output
+    assert read_video_info(exp / "stimuli" / "mini__eva-g.mp4").frames == 5
