@@ -92,7 +92,7 @@ def _bare_run(tracks, cam, width, height, layout, frames) -> float:
 
 def run_bench(
     *, quick: bool = False, n_agents: int = 8, width: int = 640, height: int = 480,
-    repeats: int | None = None,
+    repeats: int | None = None, frames: int | None = None,
 ) -> list[dict]:
     """Frames/s of evakit vs bare pyrender; rows in the benchmarks' common layout.
 
@@ -106,7 +106,7 @@ def run_bench(
     from evakit.render.camera import participant_camera
 
     select_platform()
-    frames = 15 if quick else 60
+    frames = frames or (15 if quick else 60)
     repeats = repeats or (3 if quick else 5)
     layout = Layout.model_validate(BENCH_LAYOUT)
     tracks = bench_agents(n_agents, frames)

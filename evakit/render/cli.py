@@ -100,8 +100,10 @@ def _merge_rows(csv_path: Path, new_rows: list[dict]) -> list[dict]:
 @click.option("--fps", type=click.FloatRange(min=1), default=30.0, show_default=True)
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Seconds per clip [default: the whole gait].")
+@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
 @click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
-def gaits_command(library, out_dir, limit, width, height, fps, duration, no_progress):
+def gaits_command(library, out_dir, limit, width, height, fps, duration, no_shadows,
+                  no_progress):
     """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
 
     Writes <OUT>/<gait_id>.mp4 and .png, gait_clips.csv and contact_sheet.png (the
@@ -124,7 +126,8 @@ def gaits_command(library, out_dir, limit, width, height, fps, duration, no_prog
     if not gaits:
         raise RenderError(f"{library}: the gait library is empty", bad_input=True)
     out = out_dir or library.parent / "gait_clips"
-    opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration)
+    opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration,
+                           shadows=not no_shadows)
     rows = render_gaits(gaits, out, opts, progress=not no_progress)
     click.echo(f"rendered {len(rows)} gait clips to {out}; contact sheet "
                f"{out / 'contact_sheet.png'}")

@@ -34,6 +34,7 @@ class GaitClipOptions:
     """None: the whole gait clip."""
     distance_m: float = 4.0
     fov_deg: float = 35.0
+    shadows: bool = True
 
 
 def gait_scene_inputs(gait: Gait, options: GaitClipOptions):
@@ -90,7 +91,7 @@ def render_gait_clip(gait: Gait, out_dir: str | Path, options: GaitClipOptions) 
     out = Path(out_dir)
     mp4, png = out / f"{gait.gait_id}.mp4", out / f"{gait.gait_id}.png"
     with SceneRenderer([AgentTrack(joints, gender)], cam, options.width, options.height,
-                       camera_poses=poses) as r:
+                       camera_poses=poses, shadows=options.shadows) as r:
         n = write_mp4(r.frames(), mp4, fps=options.fps, poster=png,
                       poster_frame=len(poses) // 2)
     return {

@@ -10,7 +10,7 @@ KEYS = {"benchmark", "subject", "baseline", "subject_median_s", "baseline_median
 def test_bench_rows_have_the_common_layout():
     from evakit.render.bench import format_rows, run_bench
 
-    rows = run_bench(quick=True, n_agents=2, width=32, height=24, repeats=1)
+    rows = run_bench(quick=True, n_agents=2, width=32, height=24, repeats=1, frames=2)
     assert [r["benchmark"] for r in rows] == ["render_frame", "render_setup"]
     for r in rows:
         assert set(r) >= KEYS

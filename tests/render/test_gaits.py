@@ -26,7 +26,7 @@ def test_gait_clips_and_contact_sheet(tmp_path):
     out = tmp_path / "clips"
     res = CliRunner().invoke(cli, ["render", "gaits", str(lib), "-o", str(out), "--limit", "2",
                                    "--width", "64", "--height", "80", "--fps", "15",
-                                   "--no-progress"])
+                                   "--no-progress", "--no-shadows"])
     assert res.exit_code == 0, res.output
     with open(out / "gait_clips.csv", newline="") as f:
         rows = list(csv.DictReader(f))

@@ -11,7 +11,9 @@ from click.testing import CliRunner
 from evakit.cli import cli
 from evakit.render.video import read_video_info, sha256_of
 
-ARGS = ["--width", "96", "--height", "72", "--fps", "10", "--no-progress"]
+ARGS = ["--width", "96", "--height", "72", "--fps", "10", "--no-progress", "--no-shadows"]
+"""Small and without the shadow pass (whose 2048x2048 map costs the same at any image size);
+the first test renders with shadows."""
 
 
 def _rows(path):
@@ -21,7 +23,7 @@ def _rows(path):
 
 def test_render_trials_writes_videos_posters_and_index(study_dir, experiment):
     res = CliRunner().invoke(cli, ["render", "trials", str(study_dir / "study.yaml"),
-                                   "-e", str(experiment), *ARGS])
+                                   "-e", str(experiment), *ARGS[:-1]])
     assert res.exit_code == 0, res.output
     out = experiment / "stimuli"
     rows = _rows(out / "stimuli.csv")
@@ -53,7 +55,7 @@ def test_parallel_render_gives_the_same_bytes_and_only_merges(study_dir, experim
     # 20 fps over 0.4 s: frames interpolated between manifest frames; --only keeps other rows
     r3 = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), "--width",
                                   "96", "--height", "72", "--fps", "20", "--duration", "0.4",
-                                  "--no-progress", "--only", "mini__baseline"])
+                                  "--no-progress", "--no-shadows", "--only", "mini__baseline"])
     assert r3.exit_code == 0, r3.output
     rows = {r["stimulus"]: r for r in _rows(experiment / "stimuli" / "stimuli.csv")}
     assert set(rows) == {"mini__baseline", "mini__eva-g"}
@@ -137,7 +139,7 @@ def test_simulate_missing_makes_manifests_with_the_simulator(eva_config_path, tm
     ]).to_csv(exp / "gea.csv", index=False)
     args = ["render", "trials", str(eva_config_path), "-e", str(exp), "--width", "96",
             "--height", "72", "--fps", "10", "--duration", "0.3", "--no-progress",
-            "--only", "garden__baseline"]
+            "--no-shadows", "--only", "garden__baseline"]
     refused = CliRunner().invoke(cli, args)
     assert refused.exit_code == 2 and "--simulate-missing" in refused.output
     res = CliRunner().invoke(cli, [*args, "--simulate-missing"])
