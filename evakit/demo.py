@@ -31,9 +31,11 @@ class DemoSettings:
     width: int = 320
     height: int = 240
     fps: float = 15.0
-    duration: float = 4.0
+    duration: float | None = 4.0
+    """Seconds of each rendered stimulus; None renders the whole trial."""
     jobs: int = 2
     render: bool = True
+    shadows: bool = False
     trial_duration: float | None = None
 
 
@@ -112,8 +114,10 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     if settings.render:
         stages.append(("render stimuli", [[
             "render", "trials", config, *e, "--width", str(settings.width), "--height",
-            str(settings.height), "--fps", f"{settings.fps:g}", "--duration",
-            f"{settings.duration:g}", "--jobs", str(settings.jobs)]]))
+            str(settings.height), "--fps", f"{settings.fps:g}",
+            *([] if settings.duration is None else ["--duration", f"{settings.duration:g}"]),
+            "--jobs", str(settings.jobs),
+            *([] if settings.shadows else ["--no-shadows"])]]))
     stages += [
         ("simulated participants", [["simulate", "responses", config, *e, *n_part]]),
         ("ingest into study database", [
@@ -224,10 +228,12 @@ def _pep_accuracy(pep_dir: Path) -> float | None:
 @click.option("-j", "--jobs", type=click.IntRange(min=1), default=2, show_default=True,
               help="Parallel render processes.")
 @click.option("--no-render", is_flag=True, help="Skip rendering the stimuli.")
+@click.option("--shadows", is_flag=True,
+              help="Render shadows (about twice the render time; on with --full-size).")
 def demo_command(config: Path, experiment_dir: Path | None, output_dir: Path | None,
                  participants: int | None, gaits: int | None, full_size: bool, width: int,
                  height: int, fps: float, duration: float, trial_duration: float | None,
-                 jobs: int, no_render: bool) -> None:
+                 jobs: int, no_render: bool, shadows: bool) -> None:
     """Run the EVA study of the paper end to end on simulated participants.
 
     Schedule, synthetic gait library, simulated perception study, gait-emotion association
@@ -245,11 +251,13 @@ def demo_command(config: Path, experiment_dir: Path | None, output_dir: Path | N
 
         study = load_study(config)
         width, height, fps = study.render.width, study.render.height, float(study.render.fps)
-        duration = study.render.duration_s or 1e9  # the whole trial
+        duration = study.render.duration_s  # None: the whole trial
+        shadows = True
     settings = DemoSettings(
         config=config, experiment_dir=experiment_dir, report_dir=output_dir,
         participants=participants, gaits=gaits, width=width, height=height, fps=fps,
-        duration=duration, jobs=jobs, render=not no_render, trial_duration=trial_duration,
+        duration=duration, jobs=jobs, render=not no_render, shadows=shadows,
+        trial_duration=trial_duration,
     )
     t0 = time.perf_counter()
     result = run_demo(settings)
