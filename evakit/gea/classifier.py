@@ -353,6 +353,7 @@ def evaluate_model(
     seed: int = 0,
     n_splits: int = 10,
     grid: bool = False,
+    progress: bool = False,
 ) -> Evaluation:
     """Stratified k-fold cross-validation of PEP and of three baselines on the same folds.
 
@@ -368,6 +369,8 @@ def evaluate_model(
     grid : bool, default False
         Nested grid search: inside every training fold, ``C`` and ``gamma`` are chosen by an
         inner stratified cross-validation over :data:`DEFAULT_GRID`.
+    progress : bool, default False
+        Show a progress bar over the folds (on standard error).
 
     Returns
     -------
@@ -401,7 +404,11 @@ def evaluate_model(
     fold_rows = []
     oof = np.empty(len(y), dtype=object)
     oof_fold = np.zeros(len(y), dtype=int)
-    for f, (train, test) in enumerate(folds, start=1):
+    from tqdm import tqdm
+
+    for f, (train, test) in enumerate(
+        tqdm(folds, desc="cross-validation", unit="fold", disable=not progress), start=1
+    ):
         for name, (cols, _) in methods.items():
             if name == "majority":
                 est = DummyClassifier(strategy="most_frequent")

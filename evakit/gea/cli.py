@@ -234,11 +234,14 @@ def evaluate_command(
       evakit gea evaluate experiments/eva2019/features.csv experiments/eva2019/gea.csv
       evakit gea evaluate features.csv gea.csv -o pep_eval --grid --seed 1
     """
+    import sys
+
     from evakit.gea.association import read_gea
     from evakit.gea.classifier import evaluate_model, write_evaluation
 
     evaluation = evaluate_model(
-        _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid
+        _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid,
+        progress=sys.stderr.isatty(),
     )
     output_dir = output_dir or gea.parent / "pep"
     paths = write_evaluation(evaluation, output_dir, paper_table=paper_table)
