@@ -139,6 +139,9 @@ render_group = lazy_group(
     "Render trial stimuli and gait visualisations (headless pyrender).",
     {
         "trials": ("evakit.render.cli:trials_command", "Render every trial's stimulus video."),
+        "identification": (
+            "evakit.render.cli:identification_command", "Render the emotion identification agents."
+        ),
         "gaits": ("evakit.render.cli:gaits_command", "Render gait clips for a perception study."),
     },
     example="evakit render trials configs/eva2019.yaml --width 640 --height 480",

@@ -1,4 +1,4 @@
-"""``evakit render trials|gaits`` and ``evakit bench render``."""
+"""``evakit render trials|identification|gaits`` and ``evakit bench render``."""
 
 from __future__ import annotations
 
@@ -87,6 +87,67 @@ def _merge_rows(csv_path: Path, new_rows: list[dict]) -> list[dict]:
         old = list(csv.DictReader(f))
     fresh = {r["stimulus"] for r in new_rows}
     return [r for r in old if r.get("stimulus") not in fresh] + new_rows
+
+
+@click.command("identification")
+@click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
+              default=None, help="Experiment directory [default: experiments/<study name>].")
+@click.option("--width", type=click.IntRange(16), default=None,
+              help="Frame width in pixels, even [default: study render.width].")
+@click.option("--height", type=click.IntRange(16), default=None,
+              help="Frame height in pixels, even [default: study render.height].")
+@click.option("--fps", type=click.FloatRange(min=1), default=None,
+              help="Frames per second [default: study render.fps].")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Seconds per stimulus [default: render.duration_s, else the whole trial].")
+@click.option("-j", "--jobs", type=click.IntRange(1), default=1, show_default=True,
+              help="Agents rendered in parallel processes.")
+@click.option("--simulate-missing", is_flag=True,
+              help="Simulate missing agent manifests first (needs <exp>/gaits and gea.csv).")
+@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
+@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+def identification_command(config, experiment_dir, width, height, fps, duration, jobs,
+                           simulate_missing, no_shadows, no_progress):
+    """Render the emotion identification agents (id01..id08), one stimulus each.
+
+    Each agent walks alone in the identification scenario (identification.scenario, default
+    the first) with EVA-G gait + gaze and its planned emotion and gender. Reads
+    <exp>/trials/identification__<agent>.npz (simulated here with --simulate-missing) and
+    writes <exp>/stimuli/identification__<agent>.mp4 + .png, adding their rows (condition
+    identification:<emotion>) to stimuli.csv and keeping the other rows.
+
+    \b
+    Example:
+      evakit render identification configs/eva2019.yaml --simulate-missing
+      evakit render identification configs/eva2019.yaml --width 640 --height 360 --jobs 2
+    """
+    from evakit.config import load_study
+    from evakit.paths import experiment_dir as default_experiment_dir
+    from evakit.render.identification import (
+        ensure_identification_manifests,
+        merge_stimuli_rows,
+        plan_identification,
+    )
+    from evakit.render.trials import options_from_study, render_trials, write_stimuli_csv
+
+    study = load_study(config)
+    exp = default_experiment_dir(study.name, experiment_dir)
+    options = options_from_study(study, width=width, height=height, fps=fps,
+                                 duration_s=duration, shadows=not no_shadows)
+    jobs_list = plan_identification(study, exp)
+    made = ensure_identification_manifests(study, jobs_list, exp, simulate=simulate_missing,
+                                           duration_s=options.duration_s)
+    if made:
+        click.echo(f"simulated {len(made)} missing identification manifest(s)")
+    out = exp / "stimuli"
+    rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
+    csv_path = out / "stimuli.csv"
+    write_stimuli_csv(merge_stimuli_rows(csv_path, rows), csv_path)
+    frames = sum(int(r["frames"]) for r in rows)
+    click.echo(f"rendered {len(rows)} identification stimuli ({frames} frames, "
+               f"{options.width}x{options.height} at {options.fps:g} fps) to {out}; "
+               f"index {csv_path}")
 
 
 @click.command("gaits")

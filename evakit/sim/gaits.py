@@ -19,6 +19,7 @@ random``, the paper's choice) or the gait whose speed is nearest ``gaits.preferr
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,6 +62,8 @@ def assign_gaits(
     gea,
     rng: np.random.Generator,
     gea_path: str | Path = "gea.csv",
+    emotions: Sequence[str] | None = None,
+    genders: Sequence[str] | None = None,
 ) -> Assignment:
     """Draw each agent's emotion, gender and gait.
 
@@ -77,17 +80,23 @@ def assign_gaits(
     rng : numpy.random.Generator
     gea_path : path
         Only for error messages.
+    emotions, genders : sequence of str, optional
+        Force the agents' desired emotions (needs ``emotional``) or genders instead of drawing
+        them (length ``n_agents``); used by the identification task, whose agents have
+        planned emotions and genders. The gaits are still drawn from GEA(emotion), among the
+        agent's gender where the library records genders. Without them the random stream is
+        the same as before, so existing trials are unchanged.
 
     Raises
     ------
     SimulationError
-        (bad input) An emotion needed has an empty GEA set, or GEA lists gaits that the
-        library does not hold.
+        (bad input) An emotion needed has an empty GEA set, GEA lists gaits that the
+        library does not hold, or a forced emotion/gender list is malformed.
     """
     from evakit.gea.association import gea_sets
 
-    emotions = tuple(study.emotions)
-    sets = gea_sets(gea, emotions=emotions)
+    emotions_cfg = tuple(study.emotions)
+    sets = gea_sets(gea, emotions=emotions_cfg)
     known = set(index["gait_id"].astype(str))
     for e, ids in sets.items():
         unknown = [g for g in ids if g not in known]
@@ -97,16 +106,41 @@ def assign_gaits(
                 "library (index.csv); was gea.csv made from another library?",
                 bad_input=True,
             )
-    genders_cfg = tuple(study.identification.genders) or ("unknown",)
-    first = int(rng.integers(len(genders_cfg)))
-    genders = [genders_cfg[(first + k) % len(genders_cfg)] for k in range(n_agents)]
-    if emotional:  # stratified: each emotion n // E times, the rest distinct, shuffled
-        reps, rest = divmod(n_agents, len(emotions))
-        pool = list(emotions) * reps + [str(e) for e in rng.permutation(emotions)[:rest]]
+    for what, forced in (("emotions", emotions), ("genders", genders)):
+        if forced is not None and len(forced) != n_agents:
+            raise SimulationError(
+                f"{what}= lists {len(forced)} value(s) for {n_agents} agent(s)", bad_input=True
+            )
+    if emotions is not None:
+        if not emotional:
+            raise SimulationError(
+                "emotions= needs a condition with emotional_gaits: true", bad_input=True
+            )
+        bad = [str(e) for e in emotions if e not in emotions_cfg]
+        if bad:
+            raise SimulationError(
+                f"emotions=: unknown emotion(s) {', '.join(bad)}; expected one of "
+                f"{', '.join(emotions_cfg)}",
+                bad_input=True,
+            )
+    if genders is not None:
+        agent_genders = [str(g) for g in genders]
+    else:
+        genders_cfg = tuple(study.identification.genders) or ("unknown",)
+        first = int(rng.integers(len(genders_cfg)))
+        agent_genders = [genders_cfg[(first + k) % len(genders_cfg)] for k in range(n_agents)]
+    genders = agent_genders
+    if emotions is not None:
+        agent_emotions = [str(e) for e in emotions]
+    elif emotional:  # stratified: each emotion n // E times, the rest distinct, shuffled
+        reps, rest = divmod(n_agents, len(emotions_cfg))
+        pool = list(emotions_cfg) * reps + [
+            str(e) for e in rng.permutation(emotions_cfg)[:rest]
+        ]
         agent_emotions = [pool[i] for i in rng.permutation(n_agents)]
     else:
         agent_emotions = ["neutral"] * n_agents
-    needed = sorted(set(agent_emotions), key=emotions.index) if emotional else ["neutral"]
+    needed = sorted(set(agent_emotions), key=emotions_cfg.index) if emotional else ["neutral"]
     for e in needed:
         if not sets.get(e):
             raise SimulationError(

@@ -250,6 +250,7 @@ def sample_spawn(
     margin: float = 0.1,
     max_tries: int = 200,
     sees_target: bool = True,
+    within: tuple[tuple[float, float], float] | None = None,
 ) -> np.ndarray:
     """Draw ``n`` start positions in the layout's spawn regions.
 
@@ -257,7 +258,9 @@ def sample_spawn(
     at least ``radius + margin`` clear of every obstacle, ``2 * radius + margin`` from every
     agent placed before and (``sees_target``) has a straight, ``radius``-clear line to a goal or,
     with routes, to a waypoint of the agent's route (agent ``i`` walks route
-    ``i % len(routes)``).
+    ``i % len(routes)``). With ``within = ((x, z), r)`` a draw must also lie within ``r`` metres
+    (horizontal) of ``(x, z)``; the identification agents use it to start within gaze range of
+    the participant. Without it the random stream is unchanged.
 
     Raises
     ------
@@ -277,6 +280,8 @@ def sample_spawn(
             reg = regions[rng.choice(len(regions), p=prob)]
             p = np.array([rng.uniform(reg[0], reg[1]), rng.uniform(reg[2], reg[3])])
             if polys and distance_to_obstacles(p[None], polys)[0] < radius + margin:
+                continue
+            if within is not None and np.hypot(*(p - np.asarray(within[0]))) > within[1]:
                 continue
             if i and np.min(np.linalg.norm(placed[:i] - p, axis=1)) < 2 * radius + margin:
                 continue

@@ -228,6 +228,9 @@ def simulate_trial(
     fps: float | None = None,
     participant: str | None = None,
     n_agents: int | None = None,
+    emotions: list[str] | tuple[str, ...] | None = None,
+    genders: list[str] | tuple[str, ...] | None = None,
+    spawn_within_m: float | None = None,
 ) -> Trial:
     """Simulate one trial: spawn, assign gaits, walk with RVO2, pose, gaze.
 
@@ -250,7 +253,14 @@ def simulate_trial(
     participant : str, optional
         Participant id for per-participant stimuli (changes the default seed; recorded).
     n_agents : int, optional
-        Default: the scenario's ``agents``.
+        Default: the scenario's ``agents`` (or the length of ``emotions``/``genders``).
+    emotions, genders : sequence of str, optional
+        Force each agent's desired emotion (conditions with emotional gaits only) and gender
+        instead of drawing them (see :func:`evakit.sim.gaits.assign_gaits`); the emotion
+        identification agents use this.
+    spawn_within_m : float, optional
+        Start agents within this horizontal distance (m) of the participant (default: anywhere
+        in the spawn regions); recorded in ``meta.spawn_within_m`` when given.
 
     Returns
     -------
@@ -289,7 +299,11 @@ def simulate_trial(
     if not np.isfinite(duration) or duration <= 0:
         raise SimulationError(f"duration must be > 0 s, got {duration}", bad_input=True)
     seed = default_seed(study, scenario_id, participant) if seed is None else int(seed)
-    n = scenario.agents if n_agents is None else int(n_agents)
+    forced = emotions if emotions is not None else genders
+    if n_agents is not None:
+        n = int(n_agents)
+    else:
+        n = scenario.agents if forced is None else len(forced)
 
     rng_spawn, rng_gaits, rng_nav, rng_phase = (
         np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)
@@ -304,6 +318,8 @@ def simulate_trial(
         gea=gea,
         rng=rng_gaits,
         gea_path=gea_path,
+        emotions=emotions,
+        genders=genders,
     )
     distinct = sorted(set(assignment.gait_id), key=assignment.gait_id.index)
     loops = [make_loop(load_gait(Path(library_dir) / f"{g}.npz")) for g in distinct]
@@ -312,7 +328,17 @@ def simulate_trial(
     k = steps_per_frame(fps, nav.time_step)
     dt = 1.0 / (fps * k)
     polygons = navigation_polygons(layout)
-    start = sample_spawn(layout, n, rng_spawn, radius=nav.agent_radius, polygons=polygons)
+    pv = layout.participant
+    within = None
+    if spawn_within_m is not None:
+        if not np.isfinite(spawn_within_m) or spawn_within_m <= 0:
+            raise SimulationError(
+                f"spawn_within_m must be > 0 m, got {spawn_within_m}", bad_input=True
+            )
+        within = ((float(pv.position[0]), float(pv.position[1])), float(spawn_within_m))
+    start = sample_spawn(
+        layout, n, rng_spawn, radius=nav.agent_radius, polygons=polygons, within=within
+    )
     engine = build_engine(
         layout,
         study,
@@ -343,7 +369,6 @@ def simulate_trial(
         joints[f] = world
         flex[f] = np.degrees(engine.gaze.flexion)
         rot[f] = np.degrees(engine.gaze.rotation)
-    pv = layout.participant
     meta = {
         "scenario": scenario_id,
         "condition": condition_id,
@@ -364,6 +389,8 @@ def simulate_trial(
         "steps_per_frame": k,
         "targets_reached": engine.steering.reached.tolist(),
     }
+    if spawn_within_m is not None:
+        meta["spawn_within_m"] = float(spawn_within_m)
     return Trial(
         fps=fps,
         root_xz=root,

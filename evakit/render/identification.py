@@ -1,0 +1,96 @@
+"""Render the emotion identification agents (the paper's Section 5.2) to MP4 stimuli.
+
+One stimulus per planned agent (:func:`evakit.sim.identification.identification_agents`):
+manifest ``<exp>/trials/identification__<agent>.npz`` -> ``<exp>/stimuli/identification__<agent>
+.mp4`` + poster ``.png``, rendered by :func:`evakit.render.trials.render_trial` (same renderer,
+camera and video writer as the trial stimuli) in the identification scenario's layout. Their
+``stimuli.csv`` rows have ``scenario`` = the identification scenario and ``condition`` =
+``identification:<emotion>``; the rows of other stimuli are kept.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from evakit.config.schema import Study
+from evakit.errors import RenderError
+from evakit.render.trials import TrialJob
+
+
+def plan_identification(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
+    """One render job per identification agent, in plan order (id01, id02, ...)."""
+    from evakit.sim.identification import (
+        identification_agents,
+        identification_path,
+        identification_scenario,
+    )
+
+    exp = Path(experiment_dir)
+    scenario = identification_scenario(study)
+    layout = study.layout_path(scenario)
+    return [
+        TrialJob(a.stimulus, scenario, a.condition, "", identification_path(exp, a.agent), layout)
+        for a in identification_agents(study)
+    ]
+
+
+def ensure_identification_manifests(
+    study: Study,
+    jobs: list[TrialJob],
+    experiment_dir: str | Path,
+    *,
+    simulate: bool,
+    duration_s: float | None = None,
+) -> list[Path]:
+    """Check the manifests exist; with ``simulate``, make missing ones; returns those made.
+
+    ``duration_s`` is the simulated length (default: the layout's).
+
+    Raises
+    ------
+    RenderError
+        (bad input) Manifests are missing and ``simulate`` is off, or the gait library /
+        ``gea.csv`` the simulator needs is absent.
+    """
+    from evakit.sim.identification import identification_agents, simulate_identification_agent
+
+    exp = Path(experiment_dir)
+    missing = [j for j in jobs if not j.manifest.is_file()]
+    if not missing:
+        return []
+    names = ", ".join(j.manifest.name for j in missing[:4]) + (" ..." if len(missing) > 4 else "")
+    hint = f"{len(missing)} identification manifest(s) missing in {exp / 'trials'} ({names})"
+    if not simulate:
+        raise RenderError(hint + "; pass --simulate-missing to simulate them.", bad_input=True)
+    library, gea = exp / "gaits", exp / "gea.csv"
+    if not (library / "index.csv").is_file() or not gea.is_file():
+        raise RenderError(
+            hint + f"; --simulate-missing needs the gait library {library} and {gea}.",
+            bad_input=True,
+        )
+    agents = {a.stimulus: a for a in identification_agents(study)}
+    made = []
+    for j in missing:
+        trial = simulate_identification_agent(
+            study, agents[j.stimulus], library_dir=library, gea_path=gea, duration_s=duration_s
+        )
+        trial.save(j.manifest)
+        made.append(j.manifest)
+    return made
+
+
+def merge_stimuli_rows(csv_path: str | Path, new_rows: list[dict]) -> list[dict]:
+    """Rows of an existing ``stimuli.csv`` not re-rendered now, then ``new_rows``."""
+    import csv
+
+    csv_path = Path(csv_path)
+    if not csv_path.is_file():
+        return list(new_rows)
+    try:
+        with open(csv_path, newline="", encoding="utf-8") as f:
+            old = list(csv.DictReader(f))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise RenderError(f"{csv_path}: cannot read the existing stimuli index ({exc})",
+                          bad_input=True) from exc
+    fresh = {r["stimulus"] for r in new_rows}
+    return [r for r in old if r.get("stimulus") not in fresh] + list(new_rows)
