@@ -73,6 +73,12 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     csv_path = out / "stimuli.csv"
     if only and csv_path.is_file():
         rows = _merge_rows(csv_path, rows)
+    elif csv_path.is_file():  # a full render replaces the trial rows, not the identification ones
+        from evakit.sim.identification import STIMULUS_PREFIX
+
+        kept = [r for r in _merge_rows(csv_path, [])
+                if r.get("stimulus", "").startswith(f"{STIMULUS_PREFIX}__")]
+        rows = rows + kept
     write_stimuli_csv(rows, csv_path)
     frames = sum(int(r["frames"]) for r in rows)
     click.echo(f"rendered {len(rows)} stimuli ({frames} frames, {options.width}x"

@@ -85,6 +85,15 @@ def test_renders_eight_agents_and_adds_their_rows(study_dir, experiment, manifes
     genders = [load_trial(experiment / "trials" / f"identification__{a}.npz").gender[0]
                for a in ids]
     assert genders == ["male", "female"] * 4
+    # a later full `render trials` replaces the trial rows but keeps the identification rows
+    manifest_factory(experiment / "trials" / "mini__baseline.npz", condition="baseline")
+    manifest_factory(experiment / "trials" / "mini__eva-g.npz", condition="eva-g")
+    res = CliRunner().invoke(cli, ["render", "trials", cfg, "-e", str(experiment), *ARGS])
+    assert res.exit_code == 0, res.output
+    after = _rows(stimuli / "stimuli.csv")
+    assert [r["stimulus"] for r in after] == ["mini__baseline", "mini__eva-g",
+                                              *(r["stimulus"] for r in ident)]
+    assert after[2:] == ident
 
 
 def test_same_manifest_renders_the_same_bytes(study_dir, experiment):
