@@ -112,12 +112,14 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
         ("simulate trials", [["simulate", "trial", config, "--all", *e, *trial_len]]),
     ]
     if settings.render:
-        stages.append(("render stimuli", [[
-            "render", "trials", config, *e, "--width", str(settings.width), "--height",
-            str(settings.height), "--fps", f"{settings.fps:g}",
-            *([] if settings.duration is None else ["--duration", f"{settings.duration:g}"]),
-            "--jobs", str(settings.jobs),
-            *([] if settings.shadows else ["--no-shadows"])]]))
+        look = ["--width", str(settings.width), "--height", str(settings.height), "--fps",
+                f"{settings.fps:g}",
+                *([] if settings.duration is None else ["--duration", f"{settings.duration:g}"]),
+                "--jobs", str(settings.jobs), *([] if settings.shadows else ["--no-shadows"])]
+        stages.append(("render stimuli", [
+            ["render", "trials", config, *e, *look],
+            ["render", "identification", config, *e, "--simulate-missing", *look],
+        ]))
     stages += [
         ("simulated participants", [["simulate", "responses", config, *e, *n_part]]),
         ("ingest into study database", [

@@ -68,9 +68,12 @@ def test_demo_wrote_every_stage_output(demo_run):
                  "pep/table2_pep_accuracy.csv", "stimuli/stimuli.csv", "responses.csv",
                  "identification_responses.csv", "study.sqlite"):
         assert (exp / name).is_file(), name
-    assert len(list((exp / "trials").glob("*.npz"))) == 12
+    assert len(list((exp / "trials").glob("*.npz"))) == 12 + 8
     stimuli = pd.read_csv(exp / "stimuli" / "stimuli.csv")
-    assert len(stimuli) == 12
+    assert len(stimuli) == 12 + 8  # the trials, then the eight identification agents
+    ident = stimuli[stimuli["condition"].str.startswith("identification:")]
+    assert sorted(ident["condition"].str.split(":").str[1].unique()) == [
+        "angry", "happy", "neutral", "sad"]
     assert (stimuli[["width", "height"]] == [64, 48]).all().all()
 
 
