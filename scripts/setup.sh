@@ -8,18 +8,21 @@ cd "$(dirname "$0")/.."
 say() { printf 'setup: %s\n' "$*" >&2; }
 
 # 1. uv
-if command -v uv >/dev/null 2>&1; then
-  UV=$(command -v uv)
-elif [ -x "$HOME/.local/bin/uv" ]; then
-  UV="$HOME/.local/bin/uv"
-else
-  say "uv not found; installing it from PyPI into the user site (pip install --user uv)"
+find_uv() {
+  command -v uv 2>/dev/null && return 0
+  [ -x "$HOME/.local/bin/uv" ] && { echo "$HOME/.local/bin/uv"; return 0; }
+  # the uv package from PyPI knows where pip put its binary
+  python3 -c 'import uv; print(uv.find_uv_bin())' 2>/dev/null
+}
+if ! UV=$(find_uv); then
+  say "uv not found; installing it from PyPI (python3 -m pip install uv)"
   python3 -m pip install --quiet --user uv 2>/dev/null || python3 -m pip install --quiet uv
-  UV=$(command -v uv || echo "$HOME/.local/bin/uv")
+  UV=$(find_uv) || { say "installed uv but cannot find its binary; install uv yourself"; exit 1; }
 fi
 
 # 2. headless OpenGL libraries (EGL first, OSMesa as the fallback)
-have_lib() { ldconfig -p 2>/dev/null | grep -q "$1"; }
+LDCONFIG=$(command -v ldconfig || echo /sbin/ldconfig)
+have_lib() { "$LDCONFIG" -p 2>/dev/null | grep -q "$1"; }
 missing=()
 have_lib 'libEGL.so.1' || missing+=(libegl1)
 have_lib 'libEGL_mesa.so.0' || missing+=(libegl-mesa0)
