@@ -9,26 +9,49 @@ import click
 from evakit.errors import RenderError
 
 
+def _stimulus_options(unit: str):
+    """The options ``render trials`` and ``render identification`` share (``unit``: what
+    the parallel processes render, for the ``--jobs`` help)."""
+    options = [
+        click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
+                     default=None,
+                     help="Experiment directory [default: experiments/<study name>]."),
+        click.option("--width", type=click.IntRange(16), default=None,
+                     help="Frame width in pixels, even [default: study render.width]."),
+        click.option("--height", type=click.IntRange(16), default=None,
+                     help="Frame height in pixels, even [default: study render.height]."),
+        click.option("--fps", type=click.FloatRange(min=1), default=None,
+                     help="Frames per second [default: study render.fps]."),
+        click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
+                     help="Seconds per stimulus [default: render.duration_s, else the whole "
+                          "trial]."),
+        click.option("-j", "--jobs", type=click.IntRange(1), default=1, show_default=True,
+                     help=f"{unit} rendered in parallel processes."),
+    ]
+
+    def decorate(func):
+        for option in reversed(options):
+            func = option(func)
+        return func
+
+    return decorate
+
+
+def _look_options(func):
+    """``--no-shadows`` and ``--no-progress``."""
+    func = click.option("--no-progress", is_flag=True, help="Hide the progress bar.")(func)
+    return click.option("--no-shadows", is_flag=True,
+                        help="Skip the shadow pass (1.6-2x faster on CPU).")(func)
+
+
 @click.command("trials")
 @click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Experiment directory [default: experiments/<study name>].")
-@click.option("--width", type=click.IntRange(16), default=None,
-              help="Frame width in pixels, even [default: study render.width].")
-@click.option("--height", type=click.IntRange(16), default=None,
-              help="Frame height in pixels, even [default: study render.height].")
-@click.option("--fps", type=click.FloatRange(min=1), default=None,
-              help="Frames per second [default: study render.fps].")
-@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
-              help="Seconds per stimulus [default: render.duration_s, else the whole trial].")
-@click.option("-j", "--jobs", type=click.IntRange(1), default=1, show_default=True,
-              help="Trials rendered in parallel processes.")
+@_stimulus_options("Trials")
 @click.option("--only", multiple=True, metavar="STIMULUS",
               help="Render only these stimuli (e.g. crossing__eva-g); repeatable.")
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing trial manifests first (needs <exp>/gaits and gea.csv).")
-@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
-@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+@_look_options
 def trials_command(config, experiment_dir, width, height, fps, duration, jobs, only,
                    simulate_missing, no_shadows, no_progress):
     """Render every scenario x condition trial to an MP4 stimulus.
@@ -97,22 +120,10 @@ def _merge_rows(csv_path: Path, new_rows: list[dict]) -> list[dict]:
 
 @click.command("identification")
 @click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Experiment directory [default: experiments/<study name>].")
-@click.option("--width", type=click.IntRange(16), default=None,
-              help="Frame width in pixels, even [default: study render.width].")
-@click.option("--height", type=click.IntRange(16), default=None,
-              help="Frame height in pixels, even [default: study render.height].")
-@click.option("--fps", type=click.FloatRange(min=1), default=None,
-              help="Frames per second [default: study render.fps].")
-@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
-              help="Seconds per stimulus [default: render.duration_s, else the whole trial].")
-@click.option("-j", "--jobs", type=click.IntRange(1), default=1, show_default=True,
-              help="Agents rendered in parallel processes.")
+@_stimulus_options("Agents")
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing agent manifests first (needs <exp>/gaits and gea.csv).")
-@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
-@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+@_look_options
 def identification_command(config, experiment_dir, width, height, fps, duration, jobs,
                            simulate_missing, no_shadows, no_progress):
     """Render the emotion identification agents (id01..id08), one stimulus each.
@@ -167,8 +178,7 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
 @click.option("--fps", type=click.FloatRange(min=1), default=30.0, show_default=True)
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Seconds per clip [default: the whole gait].")
-@click.option("--no-shadows", is_flag=True, help="Skip the shadow pass (1.6-2x faster on CPU).")
-@click.option("--no-progress", is_flag=True, help="Hide the progress bar.")
+@_look_options
 def gaits_command(library, out_dir, limit, width, height, fps, duration, no_shadows,
                   no_progress):
     """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
