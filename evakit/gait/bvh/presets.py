@@ -2,7 +2,7 @@
 
 Each preset lists, for every canonical joint, the BVH joint names that may stand for it (the
 first one present in a file wins), plus names that only identify the rig (``signature``) so
-that :func:`evakit.gait.bvh.detect_preset` can tell rigs with shared names apart. A user YAML
+that :func:`evakit.gait.bvh.rigs.detect_preset` can tell rigs with shared names apart. A user YAML
 mapping (see ``docs/mocap.md``) has the same fields.
 
 The canonical shoulder is the gleno-humeral joint (the upper arm's first joint, not the
@@ -101,7 +101,7 @@ PRESETS: dict[str, dict[str, Any]] = {
             "RightToe_End", "LeftHandIndex1", "RightHandIndex1",
         ],
     },
-    # Files written by evakit.gait.bvh.write_bvh: canonical names, metres, Y up, +Z heading.
+    # Files written by evakit.gait.bvh.export.write_bvh: canonical names, metres, Y up, +Z heading.
     "evakit": {
         "units": 1.0,
         "up": "y",
