@@ -41,7 +41,7 @@ def run(quick: bool = False) -> list[dict]:
     """Median times of ingest_file and of the bare load on the same 1800-row file."""
     from evakit.config import load_study
     from evakit.design.schedule import build_schedule, write_schedule
-    from evakit.participants.identification import simulate_identification
+    from evakit.participants.identification_answers import simulate_identification
     from evakit.participants.responses import simulate_responses
     from evakit.store.ingest import ingest_file
     from evakit.store.writers import write_qualtrics

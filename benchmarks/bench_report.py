@@ -34,7 +34,7 @@ def paper_sized_study():
     """(study, responses, identification answers) of a simulated paper-sized study."""
     from evakit.config import load_study
     from evakit.design.schedule import build_schedule
-    from evakit.participants.identification import simulate_identification
+    from evakit.participants.identification_answers import simulate_identification
     from evakit.participants.responses import simulate_responses
 
     study = load_study(CONFIG)

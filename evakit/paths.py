@@ -1,18 +1,18 @@
-"""Default locations of experiment data and reports."""
+"""Default locations of experiment data and reports (moved: :mod:`evakit.contracts.layout`).
+
+Kept so ``from evakit.paths import experiment_dir, report_dir`` keeps working; new code uses
+:class:`evakit.contracts.layout.ExperimentDir` and :func:`evakit.contracts.layout.report_dir`.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-EXPERIMENTS_ROOT = Path("experiments")
-REPORTS_ROOT = Path("reports")
+from evakit.contracts.layout import EXPERIMENTS_ROOT, REPORTS_ROOT, ExperimentDir, report_dir
+
+__all__ = ["EXPERIMENTS_ROOT", "REPORTS_ROOT", "experiment_dir", "report_dir"]
 
 
 def experiment_dir(study_name: str, override: str | Path | None = None) -> Path:
     """``experiments/<study name>/`` unless ``override`` (``-e/--experiment-dir``) is given."""
-    return Path(override) if override is not None else EXPERIMENTS_ROOT / study_name
-
-
-def report_dir(study_name: str, override: str | Path | None = None) -> Path:
-    """``reports/<study name>/`` unless ``override`` (``-o``) is given."""
-    return Path(override) if override is not None else REPORTS_ROOT / study_name
+    return ExperimentDir.for_study(study_name, override).root

@@ -12,8 +12,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
-"""Emotion ids in their canonical order."""
+from evakit.contracts.emotions import EMOTIONS
 
 DesignName = Literal["williams", "latin", "full", "random", "fixed"]
 

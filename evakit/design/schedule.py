@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from evakit.config.schema import Study
+from evakit.contracts.layout import ExperimentDir
 from evakit.design import designs
 from evakit.errors import ScheduleError
 
@@ -207,12 +208,11 @@ def write_schedule(schedule: Schedule, directory: str | Path, study: Study) -> d
     """
     from evakit.design.balance import balance_markdown
 
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+    exp = ExperimentDir(directory).mkdir()
     paths = {
-        "schedule": directory / "schedule.csv",
-        "identification": directory / "identification.csv",
-        "balance": directory / "balance.md",
+        "schedule": exp.schedule,
+        "identification": exp.identification,
+        "balance": exp.balance,
     }
     schedule.trials.to_csv(paths["schedule"], index=False, lineterminator="\n")
     schedule.identification.to_csv(paths["identification"], index=False, lineterminator="\n")

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from evakit.contracts.layout import gait_file, gait_index
 from evakit.errors import GaitError
 from evakit.gait.skeleton import check_positions
 
@@ -128,7 +129,7 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
         if gait.gait_id in seen:
             raise GaitError(f"duplicate gait_id '{gait.gait_id}' in library {directory}")
         seen.add(gait.gait_id)
-        save_gait(gait, directory / f"{gait.gait_id}.npz")
+        save_gait(gait, gait_file(directory, gait.gait_id))
         row = {c: gait.meta.get(c) for c in INDEX_COLUMNS}
         row.update({k: v for k, v in gait.meta.items() if k not in row and _scalar(v)})
         row.update(gait_id=gait.gait_id, fps=gait.fps, frames=gait.frames)
@@ -138,7 +139,7 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
         frame = pd.DataFrame(columns=list(INDEX_COLUMNS))
     extra = [c for c in frame.columns if c not in INDEX_COLUMNS]
     frame = frame[list(INDEX_COLUMNS) + extra]
-    index_path = directory / "index.csv"
+    index_path = gait_index(directory)
     frame.to_csv(index_path, index=False, float_format="%.6g")
     return index_path
 
@@ -154,7 +155,7 @@ def read_index(directory: str | Path):
     import pandas as pd
 
     directory = Path(directory)
-    index_path = directory / "index.csv"
+    index_path = gait_index(directory)
     if not index_path.is_file():
         raise GaitError(
             f"{directory}: not a gait library (no index.csv); make one with "
@@ -176,7 +177,7 @@ def iter_library(directory: str | Path) -> Iterator[Gait]:
     """Yield the gaits of a library in index order."""
     directory = Path(directory)
     for gait_id in read_index(directory)["gait_id"]:
-        yield load_gait(directory / f"{gait_id}.npz")
+        yield load_gait(gait_file(directory, gait_id))
 
 
 def load_library(directory: str | Path) -> list[Gait]:

@@ -18,10 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
-
-EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
-"""Emotion ids, in evakit's canonical order."""
 
 KINDS: tuple[str, ...] = ("prototype", "blend", "weak")
 """How expressive a gait is meant to be: a clear prototype, a blend of two emotions, or weak."""

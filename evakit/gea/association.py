@@ -13,8 +13,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from evakit.contracts.emotions import EMOTIONS
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import GeaError
-from evakit.gea.ratings import EMOTIONS, mean_ratings
+from evakit.gea.ratings import mean_ratings
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -208,9 +210,10 @@ def response_correlation(
 
 
 def write_association(
-    gea: pd.DataFrame, directory: str | Path, *, gea_name: str = "gea.csv"
+    gea: pd.DataFrame, directory: str | Path, *, gea_name: str | None = None
 ) -> dict[str, Path]:
-    """Write ``gea.csv``, the Fig. 4 distribution and the Table 1 correlation (CSV + PNG).
+    """Write ``gea.csv`` (or ``gea_name``), the Fig. 4 distribution and the Table 1
+    correlation (CSV + PNG) into ``directory``.
 
     Returns
     -------
@@ -224,7 +227,7 @@ def write_association(
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = {
-        "gea": directory / gea_name,
+        "gea": directory / gea_name if gea_name else ExperimentDir(directory).gea,
         "distribution_csv": directory / "emotion_distribution.csv",
         "distribution_png": directory / "emotion_distribution.png",
         "correlation_csv": directory / "emotion_correlation.csv",

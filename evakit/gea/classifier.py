@@ -18,9 +18,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GeaError
 from evakit.gait.features import FEATURES, MOVEMENT_FEATURES, POSTURE_FEATURES
-from evakit.gea.ratings import EMOTIONS
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd

@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.emotions import display_name
+
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
@@ -23,7 +25,7 @@ def plot_distribution(distribution: pd.DataFrame, path: str | Path) -> Path:
     plt = _pyplot()
     rows = distribution[distribution["label"] != "not_expressive"]
     fig, ax = plt.subplots(figsize=(5, 3.5), dpi=120)
-    bars = ax.bar([str(x).capitalize() for x in rows["label"]], rows["percent"], color="0.45")
+    bars = ax.bar([display_name(str(x)) for x in rows["label"]], rows["percent"], color="0.45")
     for bar, n in zip(bars, rows["n"], strict=True):
         ax.annotate(
             f"{bar.get_height():.1f}% (n={n})",
@@ -60,8 +62,8 @@ def plot_matrix(
     values = matrix.to_numpy(dtype=float)
     fig, ax = plt.subplots(figsize=(4.8, 4.0), dpi=120)
     image = ax.imshow(values, cmap=cmap, vmin=vmin, vmax=vmax)
-    ax.set_xticks(range(values.shape[1]), [str(c).capitalize() for c in matrix.columns])
-    ax.set_yticks(range(values.shape[0]), [str(c).capitalize() for c in matrix.index])
+    ax.set_xticks(range(values.shape[1]), [display_name(str(c)) for c in matrix.columns])
+    ax.set_yticks(range(values.shape[0]), [display_name(str(c)) for c in matrix.index])
     for i in range(values.shape[0]):
         for j in range(values.shape[1]):
             ax.text(j, i, fmt.format(values[i, j]), ha="center", va="center", fontsize=8)

@@ -6,9 +6,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError, GeaError
 from evakit.gea.classifier import PepModel
-from evakit.gea.ratings import EMOTIONS
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd

@@ -10,13 +10,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GeaError
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
-"""Emotion ids in canonical order (the order of every table and of tie-breaking)."""
 
 RATING_COLUMNS: tuple[str, ...] = ("gait_id", "rater", "emotion", "rating")
 """Columns of a rating table."""

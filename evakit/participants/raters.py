@@ -29,14 +29,13 @@ emotion:
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GeaError
 from evakit.gait.skeleton import (
     HEAD,
@@ -58,7 +57,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from evakit.gait.library import Gait
 
-EMOTIONS: tuple[str, ...] = ("happy", "angry", "sad", "neutral")
 
 CUES: tuple[str, ...] = (
     "speed_mps",
@@ -317,16 +315,14 @@ def simulate_ratings(
     )
 
 
-def write_provenance(
-    path: str | Path, *, seed: int, model: PerceptionModel, extra: dict[str, Any] | None = None
-) -> Path:
-    """Write the ``<path>.provenance.json`` sidecar marking ``path`` as simulated."""
-    side = Path(str(path) + ".provenance.json")
-    payload = {
-        "simulated": True,
-        "generator": "evakit.participants.raters.simulate_ratings",
-        "seed": seed,
-        "model": {**asdict(model), **(extra or {})},
-    }
-    side.write_text(json.dumps(payload, indent=2, sort_keys=True) + "\n")
-    return side
+RATINGS_GENERATOR = "evakit.participants.raters.simulate_ratings"
+"""The ``generator`` of a simulated ratings file's provenance sidecar."""
+
+
+def ratings_provenance(
+    seed: int, model: PerceptionModel, extra: dict[str, Any] | None = None
+) -> dict[str, Any]:
+    """Keyword arguments of :func:`evakit.contracts.provenance.write_provenance` for ratings
+    simulated with ``seed`` and ``model`` (``extra`` goes into the sidecar's ``model``)."""
+    return {"generator": RATINGS_GENERATOR, "seed": seed,
+            "model": {**asdict(model), **(extra or {})}}

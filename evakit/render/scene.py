@@ -16,8 +16,8 @@ from evakit.errors import RenderError
 from evakit.render.backend import current_platform, import_pyrender
 from evakit.render.camera import CameraSpec
 from evakit.render.environment import add_environment, add_lights
-from evakit.render.figure import AgentFigure, figure_style
 from evakit.render.geometry import srgb_to_linear
+from evakit.render.mannequin import AgentFigure, figure_style
 
 AMBIENT = 0.38
 """Ambient light level (linear RGB) added to the sun."""

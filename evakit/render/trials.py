@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from evakit.config.schema import Study
+from evakit.contracts.layout import ExperimentDir, trial_stem
 from evakit.errors import RenderError
 
 STIMULI_COLUMNS: tuple[str, ...] = (
@@ -82,7 +83,7 @@ def options_from_study(
 
 def plan_trials(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
     """Every stimulus the study needs, in config order (scenario, condition, participant)."""
-    exp = Path(experiment_dir)
+    exp = ExperimentDir(experiment_dir)
     participants = (
         study.participants.ids() if study.counterbalancing.per_participant_stimuli else [""]
     )
@@ -90,8 +91,7 @@ def plan_trials(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
     for s in study.scenario_ids:
         for c in study.condition_ids:
             for p in participants:
-                stem = f"{s}__{c}" + (f"__{p}" if p else "")
-                jobs.append(TrialJob(stem, s, c, p, exp / "trials" / f"{stem}.npz",
+                jobs.append(TrialJob(trial_stem(s, c, p), s, c, p, exp.trial(s, c, p),
                                      study.layout_path(s)))
     return jobs
 
@@ -109,19 +109,19 @@ def ensure_manifests(
         Manifests are missing and ``simulate`` is off, or the simulator (or the gait library
         and ``gea.csv`` it needs) is not available.
     """
-    exp = Path(experiment_dir)
+    exp = ExperimentDir(experiment_dir)
     missing = [j for j in jobs if not j.manifest.is_file()]
     if not missing:
         return []
     names = ", ".join(j.manifest.name for j in missing[:6]) + (" ..." if len(missing) > 6 else "")
     hint = (
-        f"{len(missing)} trial manifest(s) missing in {exp / 'trials'} ({names}). "
+        f"{len(missing)} trial manifest(s) missing in {exp.trials} ({names}). "
         f"Run `evakit simulate trial {study.source or 'CONFIG'} --all` first"
     )
     if not simulate:
         raise RenderError(hint + ", or pass --simulate-missing.", bad_input=True)
-    library, gea = exp / "gaits", exp / "gea.csv"
-    if not (library / "index.csv").is_file() or not gea.is_file():
+    library, gea = exp.gaits, exp.gea
+    if not exp.gaits_index.is_file() or not gea.is_file():
         raise RenderError(
             hint + f"; --simulate-missing needs the gait library {library} and {gea}.",
             bad_input=True,

@@ -170,7 +170,7 @@ def _run_statistics(responses, identification, spec: ReportSpec):
     )
     ia = None
     if identification is not None:
-        from evakit.stats.identification import analyze_identification
+        from evakit.stats.identification_accuracy import analyze_identification
 
         ia = analyze_identification(identification, labels=list(spec.emotions))
     return ra, ia
@@ -344,10 +344,10 @@ def analyze_files(
     appearance. Default ``out_dir``: ``reports/<stem of responses_path>/``. A sidecar
     ``<file>.provenance.json`` saying ``"simulated": true`` marks the report as simulated.
     """
+    from evakit.contracts.provenance import read_provenance
     from evakit.report.longformat import (
         file_sha256,
         read_identification_csv,
-        read_provenance,
         read_responses_csv,
     )
 
@@ -371,7 +371,7 @@ def analyze_files(
                 f", seed {prov.seed}" if prov.seed is not None else ""
             )
         sources.append(InputSource(str(p), file_sha256(p), prov.simulated, detail))
-    from evakit.paths import report_dir
+    from evakit.contracts.layout import report_dir
 
     out = report_dir(rpath.stem, out_dir)
     return build_report(
@@ -443,7 +443,7 @@ def report_study(
     :mod:`evakit.store.database` and reports with the config's labels, order and ``analysis``
     settings into ``out_dir`` (default ``reports/<study.name>/``).
     """
-    from evakit.paths import report_dir
+    from evakit.contracts.layout import report_dir
     from evakit.store.database import database_path, read_identification, read_responses
 
     db = database_path(study, experiment_dir)

@@ -10,8 +10,6 @@ column and what was expected.
 from __future__ import annotations
 
 import hashlib
-import json
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -27,28 +25,6 @@ IDENTIFICATION_COLUMNS: tuple[str, ...] = ("participant", "agent", "emotion", "r
 """Columns of a long-format identification answer file."""
 
 
-@dataclass(frozen=True)
-class Provenance:
-    """Where an input file came from, as its ``<file>.provenance.json`` sidecar says.
-
-    Attributes
-    ----------
-    simulated : bool
-        True when a simulator wrote the file (reports then say so on their first line).
-    generator : str
-        The program that wrote it (empty when unknown).
-    seed : int or None
-        The simulator's seed, if recorded.
-    path : Path or None
-        The sidecar read, or None when there is none.
-    """
-
-    simulated: bool = False
-    generator: str = ""
-    seed: int | None = None
-    path: Path | None = None
-
-
 def file_sha256(path: str | Path) -> str:
     """Hex SHA-256 of a file's bytes."""
     digest = hashlib.sha256()
@@ -56,50 +32,6 @@ def file_sha256(path: str | Path) -> str:
         for block in iter(lambda: fh.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def read_provenance(path: str | Path) -> Provenance:
-    """Read the provenance sidecar ``<path>.provenance.json`` of a data file.
-
-    Parameters
-    ----------
-    path : str or Path
-        The data file (not the sidecar).
-
-    Returns
-    -------
-    Provenance
-        ``Provenance()`` (not simulated) when there is no sidecar.
-
-    Raises
-    ------
-    AnalysisError
-        The sidecar exists but is not a JSON object with a boolean ``simulated``.
-    """
-    side = Path(str(path) + ".provenance.json")
-    if not side.is_file():
-        return Provenance()
-    try:
-        data = json.loads(side.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise AnalysisError(
-            f"{side}: not valid JSON ({exc}); expected an object like "
-            '{"simulated": true, "generator": "...", "seed": 1}',
-            bad_input=True,
-        ) from exc
-    if not isinstance(data, dict) or not isinstance(data.get("simulated"), bool):
-        raise AnalysisError(
-            f"{side}: key 'simulated': expected true or false, found "
-            f"{data.get('simulated') if isinstance(data, dict) else type(data).__name__!r}",
-            bad_input=True,
-        )
-    seed = data.get("seed")
-    return Provenance(
-        simulated=data["simulated"],
-        generator=str(data.get("generator") or ""),
-        seed=seed if isinstance(seed, int) else None,
-        path=side,
-    )
 
 
 def _read_csv(path: Path, columns: tuple[str, ...], what: str) -> pd.DataFrame:

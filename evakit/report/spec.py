@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
+from evakit.contracts.emotions import display_name
 from evakit.errors import AnalysisError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -99,7 +100,7 @@ def spec_from_study(study: Study) -> ReportSpec:
     for c in study.conditions:
         names[c.id] = c.display
     for e in study.emotions:
-        names[e] = e.capitalize()
+        names[e] = display_name(e)
     for q in study.questionnaire:
         names[q.id] = q.id
     scales = {(study.item_scale(q).min, study.item_scale(q).max) for q in study.item_ids}
@@ -157,7 +158,7 @@ def spec_from_data(
         conditions=first_appearance(responses["condition"]),
         items=first_appearance(responses["item"]),
         emotions=emotions,
-        names={e: e.capitalize() for e in emotions},
+        names={e: display_name(e) for e in emotions},
         study_name=name,
     )
 

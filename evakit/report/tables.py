@@ -79,7 +79,7 @@ def percent_text(count: int, total: int, decimals: int = 2) -> str:
 def row_percent_texts(counts: pd.DataFrame, labels: list[str]) -> dict[tuple[str, str], str]:
     """Row percentages of a confusion matrix as printed in Table 4 (rows sum to 100.00).
 
-    Uses :func:`evakit.stats.identification.display_percent` with ``rule="sum_to_100"``;
+    Uses :func:`evakit.stats.identification_accuracy.display_percent` with ``rule="sum_to_100"``;
     rows without answers print a dash.
 
     Returns
@@ -87,7 +87,7 @@ def row_percent_texts(counts: pd.DataFrame, labels: list[str]) -> dict[tuple[str
     dict
         ``(desired, response) -> text`` for every pair of ``labels``.
     """
-    from evakit.stats.identification import display_percent
+    from evakit.stats.identification_accuracy import display_percent
 
     full = counts.reindex(index=labels, columns=labels, fill_value=0).fillna(0).astype(int)
     texts = display_percent(full, rule="sum_to_100")

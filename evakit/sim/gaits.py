@@ -61,7 +61,7 @@ def assign_gaits(
     index,
     gea,
     rng: np.random.Generator,
-    gea_path: str | Path = "gea.csv",
+    gea_path: str | Path = "GEA",
     emotions: Sequence[str] | None = None,
     genders: Sequence[str] | None = None,
 ) -> Assignment:

@@ -38,11 +38,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evakit.config.schema import EMOTIONS
+from evakit.contracts.emotions import EMOTIONS
 from evakit.gait.skeleton import HEAD, NECK
 
 HAPPY, ANGRY, SAD, NEUTRAL = (EMOTIONS.index(e) for e in ("happy", "angry", "sad", "neutral"))
-"""Integer codes of the emotions (their index in :data:`evakit.config.schema.EMOTIONS`)."""
+"""Integer codes of the emotions (their index in :data:`evakit.contracts.emotions.EMOTIONS`)."""
 
 
 def emotion_codes(emotions) -> np.ndarray:

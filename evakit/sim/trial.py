@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from evakit.config.schema import Layout, Study
+from evakit.contracts.layout import ExperimentDir, gait_file
 from evakit.errors import SimulationError
 from evakit.gait.library import load_gait, read_index
 from evakit.gait.skeleton import N_JOINTS
@@ -193,11 +194,9 @@ def load_trial(path: str | Path) -> Trial:
 def trial_path(
     experiment_dir: str | Path, scenario_id: str, condition_id: str, participant: str | None = None
 ) -> Path:
-    """``<exp>/trials/<scenario>__<condition>[__<participant>].npz``."""
-    name = f"{scenario_id}__{condition_id}"
-    if participant:
-        name += f"__{participant}"
-    return Path(experiment_dir) / "trials" / f"{name}.npz"
+    """``<exp>/trials/<scenario>__<condition>[__<participant>].npz``
+    (:meth:`evakit.contracts.layout.ExperimentDir.trial`)."""
+    return ExperimentDir(experiment_dir).trial(scenario_id, condition_id, participant)
 
 
 def default_seed(study: Study, scenario_id: str, participant: str | None = None) -> int:
@@ -322,7 +321,7 @@ def simulate_trial(
         genders=genders,
     )
     distinct = sorted(set(assignment.gait_id), key=assignment.gait_id.index)
-    loops = [make_loop(load_gait(Path(library_dir) / f"{g}.npz")) for g in distinct]
+    loops = [make_loop(load_gait(gait_file(library_dir, g))) for g in distinct]
     gait_index = np.array([distinct.index(g) for g in assignment.gait_id])
 
     k = steps_per_frame(fps, nav.time_step)

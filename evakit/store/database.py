@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from evakit.contracts.layout import DATABASE_NAME, ExperimentDir
 from evakit.errors import StoreError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -34,8 +35,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from evakit.config.schema import Study
 
-DATABASE_NAME = "study.sqlite"
-"""File name of the study database inside the experiment directory."""
 
 SCHEDULE_COLUMNS: tuple[str, ...] = (
     "participant", "position", "block", "scenario", "trial", "condition",
@@ -240,9 +239,7 @@ def _reading(path: str | Path) -> Iterator[sqlite3.Connection]:
 
 def database_path(study: Study, experiment_dir: str | Path | None = None) -> Path:
     """Where a study's database lives: ``<experiment dir>/study.sqlite``."""
-    from evakit.paths import experiment_dir as _experiment_dir
-
-    return _experiment_dir(study.name, experiment_dir) / DATABASE_NAME
+    return ExperimentDir.for_study(study.name, experiment_dir).database
 
 
 # --------------------------------------------------------------------------- meta
@@ -358,7 +355,7 @@ def record_schedule_in(
     plan: pd.DataFrame | None,
     *,
     replace: bool = False,
-    path: str | Path = "study.sqlite",
+    path: str | Path = DATABASE_NAME,
 ) -> ScheduleRecord:
     """:func:`record_schedule` on an open connection, inside the caller's transaction."""
     from evakit.errors import ScheduleError

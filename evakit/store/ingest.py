@@ -10,19 +10,16 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import sqlite3
-import sys
-import time
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from evakit.contracts.layout import ExperimentDir
+from evakit.contracts.provenance import read_provenance
 from evakit.errors import IngestError
-from evakit.paths import experiment_dir as _experiment_dir
 from evakit.store.database import (
-    DATABASE_NAME,
     ScheduleRecord,
     check_study,
     get_meta,
@@ -43,10 +40,6 @@ from evakit.store.validate import (
 
 if TYPE_CHECKING:  # pragma: no cover
     from evakit.config.schema import Study
-
-PAUSE_ENV = "EVAKIT_TEST_PAUSE_IN_INGEST"
-"""Test hook: seconds to sleep inside the ingest transaction, after the rows are written and
-before COMMIT (used to test that a killed ingest leaves the database as it was)."""
 
 _TABLES = {
     "responses": ("responses", ("participant", "scenario", "condition", "item"), "response"),
@@ -169,14 +162,15 @@ def ingest_file(
     path = Path(path)
     if kind not in SPECS:
         raise IngestError(f"unknown kind '{kind}'; expected one of {', '.join(SPECS)}")
-    exp = _experiment_dir(study.name, experiment_dir)
-    db = Path(db_path) if db_path is not None else exp / DATABASE_NAME
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
+    db = Path(db_path) if db_path is not None else exp.database
     records = read_records(
         path, kind, fmt=fmt, mapping=mapping, participant_column=participant_column, sheet=sheet
     )
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    provenance = _read_provenance(path)
-    simulated = bool(provenance and provenance.get("simulated"))
+    sidecar = read_provenance(path)
+    provenance = sidecar.data if sidecar.path is not None else None
+    simulated = sidecar.simulated
     gait_ids = _gait_ids(exp) if kind == "ratings" else None
 
     checked: tuple[Context, list] | None = None
@@ -214,8 +208,6 @@ def ingest_file(
             result = _write(conn, records, rows, digest, provenance, replace, path, db)
             result.schedule = recorded
             result.simulated = simulated
-            if not result.noop:
-                _pause_for_tests()
     finally:
         conn.close()
     stale = rejects_path(path)
@@ -227,41 +219,29 @@ def ingest_file(
 # --------------------------------------------------------------------------- helpers
 
 
-def _read_provenance(path: Path) -> dict[str, Any] | None:
-    sidecar = path.with_name(path.name + ".provenance.json")
-    if not sidecar.is_file():
-        return None
-    try:
-        data = json.loads(sidecar.read_text(encoding="utf-8"))
-    except ValueError as exc:
-        raise IngestError(f"{sidecar}: not valid JSON ({exc})") from exc
-    if not isinstance(data, dict):
-        raise IngestError(f"{sidecar}: expected a JSON object with a 'simulated' key")
-    return data
-
-
-def _gait_ids(exp: Path) -> set[str] | None:
-    if not (exp / "gaits" / "index.csv").is_file():
+def _gait_ids(exp: ExperimentDir) -> set[str] | None:
+    """The gait ids of the experiment's gait library (None when it has none)."""
+    if not exp.gaits_index.is_file():
         return None
     from evakit.gait.library import read_index
 
-    return set(read_index(exp / "gaits")["gait_id"].astype(str))
+    return set(read_index(exp.gaits)["gait_id"].astype(str))
 
 
-def _schedule_files(exp: Path, kind: str):
+def _schedule_files(exp: ExperimentDir, kind: str):
     """Trials and identification plan from ``schedule.csv`` / ``identification.csv``."""
     if kind == "ratings":
         return None, None
     import pandas as pd
 
-    sched = exp / "schedule.csv"
+    sched = exp.schedule
     if not sched.is_file():
         raise IngestError(
             f"{exp}: no schedule recorded in the database and no schedule.csv; answers are "
             "checked against the schedule, so run 'evakit schedule CONFIG' first"
         )
     trials = pd.read_csv(sched, dtype={"participant": str})
-    ident = exp / "identification.csv"
+    ident = exp.identification
     plan = pd.read_csv(ident, dtype={"participant": str, "agent": str}) if ident.is_file() else None
     return trials, plan
 
@@ -405,12 +385,3 @@ def _write(
     )
     result.ingest_id = ingest_id
     return result
-
-
-def _pause_for_tests() -> None:
-    seconds = os.environ.get(PAUSE_ENV)
-    if not seconds:
-        return
-    print(f"evakit: {PAUSE_ENV}: pausing {seconds} s inside the ingest transaction",
-          file=sys.stderr, flush=True)
-    time.sleep(float(seconds))

@@ -6,7 +6,6 @@ tests; the writers and readers live side by side so that they stay inverse to ea
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -176,11 +175,3 @@ def _meta_row(n: int, status: str, response_id: str) -> list[str]:
     end = f"2019-03-{day:02d} 10:{n % 60:02d}:40"
     return [start, end, status, f"10.0.{n // 250}.{n % 250 + 1}", "100", "1240", "True", end,
             response_id, "anonymous", "EN"]
-
-
-def write_provenance(path: Path, info: dict) -> Path:
-    """Write the ``<file>.provenance.json`` sidecar marking ``path`` as simulated data."""
-    sidecar = path.with_name(path.name + ".provenance.json")
-    sidecar.write_text(json.dumps({"simulated": True, **info}, indent=2, sort_keys=True) + "\n",
-                       encoding="utf-8")
-    return sidecar

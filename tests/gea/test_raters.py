@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from evakit.contracts.provenance import read_provenance, write_provenance
 from evakit.errors import GeaError
 from evakit.gea.association import label_gaits, response_correlation
 from evakit.gea.ratings import read_ratings
@@ -16,8 +17,8 @@ from evakit.participants.raters import (
     assign_gaits,
     expected_ratings,
     perception_cues,
+    ratings_provenance,
     simulate_ratings,
-    write_provenance,
 )
 
 
@@ -88,8 +89,10 @@ def test_errors_and_provenance(toy_gaits, tmp_path):
         simulate_ratings(toy_gaits[:2])
     with pytest.raises(GeaError, match="must be positive"):
         simulate_ratings(toy_gaits, ratings_per_gait=0)
-    side = write_provenance(tmp_path / "r.csv", seed=9, model=PerceptionModel(), extra={"n": 3})
+    side = write_provenance(tmp_path / "r.csv",
+                            **ratings_provenance(9, PerceptionModel(), extra={"n": 3}))
     payload = json.loads(side.read_text())
+    assert read_provenance(tmp_path / "r.csv").seed == 9
     assert side.name == "r.csv.provenance.json"
     assert payload["simulated"] is True and payload["seed"] == 9
     assert payload["model"]["noise_sd"] == PerceptionModel().noise_sd and payload["model"]["n"] == 3

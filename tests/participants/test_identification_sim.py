@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from evakit.errors import ConfigError
-from evakit.participants.identification import (
+from evakit.participants.identification_answers import (
     TABLE4_COUNTS,
     confusion_matrix,
     simulate_identification,

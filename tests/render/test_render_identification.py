@@ -99,7 +99,10 @@ def test_renders_eight_agents_and_adds_their_rows(study_dir, experiment, manifes
 def test_same_manifest_renders_the_same_bytes(study_dir, experiment):
     """One agent through the library path (plan -> simulate -> render_trial), twice."""
     from evakit.config import load_study
-    from evakit.render.identification import ensure_identification_manifests, plan_identification
+    from evakit.render.identification_stimuli import (
+        ensure_identification_manifests,
+        plan_identification,
+    )
     from evakit.render.trials import options_from_study, render_trial
 
     study = load_study(study_dir / "study.yaml")

@@ -7,7 +7,7 @@ import pytest
 
 from evakit.gait.skeleton import HEAD, L_KNEE, ROOT, SPINE
 from evakit.render.camera import participant_camera, project
-from evakit.render.figure import SKULL, with_skull
+from evakit.render.mannequin import SKULL, with_skull
 from evakit.render.scene import AgentTrack, SceneRenderer, agent_colors_differ
 from evakit.render.walker import place, procedural_walk
 

@@ -145,7 +145,7 @@ def test_table4_reproduces_the_paper_digit_for_digit(paper_tables_or_none):
 
 
 def test_table4_rounding_matches_the_stats_display_rules():
-    from evakit.stats.identification import display_percent
+    from evakit.stats.identification_accuracy import display_percent
 
     t = confusion_table(_counts(), _spec())
     half_up = display_percent(_counts(), rule="half_up")

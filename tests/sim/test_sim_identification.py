@@ -9,7 +9,7 @@ import pytest
 from evakit.errors import SimulationError
 from evakit.gait.library import read_index
 from evakit.sim.gaits import assign_gaits, read_gea_table
-from evakit.sim.identification import (
+from evakit.sim.identification_agents import (
     SPAWN_RANGE_FRACTION,
     identification_path,
     identification_seed,

@@ -13,7 +13,11 @@ import pandas as pd
 import pytest
 
 from evakit.errors import AnalysisError
-from evakit.stats.identification import analyze_identification, cohen_kappa, display_percent
+from evakit.stats.identification_accuracy import (
+    analyze_identification,
+    cohen_kappa,
+    display_percent,
+)
 
 LABELS = ("happy", "angry", "sad", "neutral")
 TABLE4_COUNTS = {

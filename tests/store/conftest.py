@@ -40,7 +40,7 @@ def answers(eva_study, schedule6):
 @pytest.fixture
 def ident_answers(eva_study, schedule6):
     """Simulated identification answers for ``schedule6`` (48 rows)."""
-    from evakit.participants.identification import simulate_identification
+    from evakit.participants.identification_answers import simulate_identification
 
     return simulate_identification(eva_study, schedule6.identification, seed=3)
 

@@ -18,7 +18,7 @@ from click.testing import CliRunner
 from evakit.cli import cli
 from evakit.errors import IngestError
 from evakit.store.database import read_identification, read_ingests, read_ratings, read_responses
-from evakit.store.ingest import PAUSE_ENV, ingest_file
+from evakit.store.ingest import ingest_file
 from evakit.store.writers import to_wide, write_qualtrics
 
 HEADER = ["participant", "scenario", "condition", "item", "response"]
@@ -327,11 +327,11 @@ def test_ratings_ingest_and_gait_library_check(tmp_path, eva_study, rows_csv):
 
 
 def test_simulated_flag_from_provenance(tmp_path, eva_study, exp, answers):
-    from evakit.store.writers import write_provenance
+    from evakit.contracts.provenance import write_provenance
 
     path = tmp_path / "answers.csv"
     answers.to_csv(path, index=False)
-    write_provenance(path, {"generator": "test", "seed": 3})
+    write_provenance(path, generator="test", seed=3)
     result = ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
     assert result.simulated
     log = read_ingests(exp / "study.sqlite")
@@ -361,6 +361,27 @@ def test_cli_exit_codes_and_messages(tmp_path, eva_config_path, exp, answers, ro
     assert all(h.exit_code == 0 and "Example:" in h.output for h in helps)
 
 
+# The fault is injected here, not in the package: the child process wraps the ingest's row
+# writer so that, once every row is written inside the transaction, it says so and sleeps
+# (the parent then kills it before COMMIT).
+_PAUSE_BEFORE_COMMIT = """
+import sys, time
+import evakit.store.ingest as ingest
+from evakit.cli import main
+
+write = ingest._write
+
+def write_then_pause(*args, **kwargs):
+    result = write(*args, **kwargs)
+    print("pausing before COMMIT", file=sys.stderr, flush=True)
+    time.sleep(60)
+    return result
+
+ingest._write = write_then_pause
+main(sys.argv[1:])
+"""
+
+
 def test_killed_ingest_leaves_database_as_before(tmp_path, eva_study, eva_config_path,
                                                  rows_csv, db_dump):
     """kill -9 inside the ingest transaction: the database is as before and still opens."""
@@ -375,15 +396,14 @@ def test_killed_ingest_leaves_database_as_before(tmp_path, eva_study, eva_config
     big = rows_csv(tmp_path / "big.csv", [["gait_id", "rater", "emotion", "rating"]] + [
         [f"g{g:04d}", f"R{r}", e, "4"] for g in range(1000) for r in range(12)
         for e in eva_study.emotions])
-    env = dict(os.environ, **{PAUSE_ENV: "60"})
     proc = subprocess.Popen(
-        [sys.executable, "-m", "evakit.cli", "ingest", "ratings", str(big), "--config",
+        [sys.executable, "-c", _PAUSE_BEFORE_COMMIT, "ingest", "ratings", str(big), "--config",
          str(eva_config_path), "-e", str(exp), "--replace"],
-        stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, env=env, text=True,
+        stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
     )
     try:
         line = proc.stderr.readline()  # printed once every row is written, before COMMIT
-        assert PAUSE_ENV in line, line
+        assert "pausing before COMMIT" in line, line
         # the writer holds the write lock with its rows in the WAL, uncommitted
         probe = sqlite3.connect(db, timeout=0.1)
         with pytest.raises(sqlite3.OperationalError, match="locked"):

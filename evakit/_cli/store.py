@@ -6,8 +6,9 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import experiment_dir_option
 from evakit.errors import IngestError, StoreError
-from evakit.store.cliutil import os_errors_as
 
 _FORMATS = ("long", "wide", "qualtrics", "xlsx")
 
@@ -17,8 +18,7 @@ def _ingest_options(func):
         click.argument("file", type=click.Path(dir_okay=False)),
         click.option("--config", "config", required=True, type=click.Path(dir_okay=False),
                      help="The study config (ids, scales and labels to check against)."),
-        click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
-                     help="Experiment directory (default: experiments/<study name>/)."),
+        experiment_dir_option(),
         click.option("--format", "fmt", type=click.Choice(_FORMATS), default=None,
                      help="Layout of FILE (default: detected from its name and header)."),
         click.option("--mapping", type=click.Path(dir_okay=False), default=None,
@@ -110,10 +110,9 @@ def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participa
 
 @click.command("status")
 @click.argument("config", required=False, type=click.Path(dir_okay=False))
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
-              help="Experiment directory (default: experiments/<study name>/).")
+@experiment_dir_option()
 @os_errors_as(StoreError)
-def status_command(config: str | None, experiment_dir: str | None) -> None:
+def status_command(config: str | None, experiment_dir: Path | None) -> None:
     """What the study database holds: participants, answers per cell, ingests.
 
     Give the study CONFIG, or -e DIR alone; with neither, the one study database under
@@ -124,7 +123,7 @@ def status_command(config: str | None, experiment_dir: str | None) -> None:
       evakit status configs/eva2019.yaml
       evakit status -e experiments/eva2019
     """
-    from evakit.store.database import DATABASE_NAME, database_path
+    from evakit.contracts.layout import DATABASE_NAME, EXPERIMENTS_ROOT, ExperimentDir
     from evakit.store.status import study_status
 
     study = None
@@ -132,11 +131,11 @@ def status_command(config: str | None, experiment_dir: str | None) -> None:
         from evakit.config import load_study
 
         study = load_study(config)
-        path = database_path(study, experiment_dir)
+        path = ExperimentDir.for_study(study.name, experiment_dir).database
     elif experiment_dir is not None:
-        path = Path(experiment_dir) / DATABASE_NAME
+        path = ExperimentDir(experiment_dir).database
     else:
-        found = sorted(Path("experiments").glob(f"*/{DATABASE_NAME}"))
+        found = sorted(EXPERIMENTS_ROOT.glob(f"*/{DATABASE_NAME}"))
         if len(found) != 1:
             raise StoreError(
                 f"found {len(found)} study databases under experiments/"

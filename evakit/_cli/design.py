@@ -2,24 +2,25 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import experiment_dir_option, seed_option
 from evakit.errors import ScheduleError
-from evakit.store.cliutil import os_errors_as
 
 
 @click.command("schedule")
 @click.argument("config", type=click.Path(dir_okay=False))
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
-              help="Experiment directory (default: experiments/<study name>/).")
+@experiment_dir_option()
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Number of participants (default: the config's participants.count).")
-@click.option("--seed", type=click.IntRange(min=0), default=None,
-              help="Seed of the assignment (default: config).")
+@seed_option("Seed of the assignment [default: the config's seed].")
 @click.option("--replace", is_flag=True,
               help="Replace a different schedule already recorded in study.sqlite.")
 @os_errors_as(ScheduleError)
-def schedule_command(config: str, experiment_dir: str | None, participants: int | None,
+def schedule_command(config: str, experiment_dir: Path | None, participants: int | None,
                      seed: int | None, replace: bool) -> None:
     """Write counterbalanced schedules for a study.
 
@@ -32,17 +33,16 @@ def schedule_command(config: str, experiment_dir: str | None, participants: int 
       evakit schedule configs/eva2019.yaml --participants 24 --seed 7
     """
     from evakit.config import load_study
+    from evakit.contracts.layout import ExperimentDir
     from evakit.design.schedule import build_schedule, write_schedule
-    from evakit.paths import experiment_dir as default_dir
-    from evakit.store.database import database_path, record_schedule
+    from evakit.store.database import record_schedule
 
     study = load_study(config)
     schedule = build_schedule(study, participants=participants, seed=seed)
-    out = default_dir(study.name, experiment_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    exp = ExperimentDir.for_study(study.name, experiment_dir).mkdir()
     # The database first: if it refuses (another schedule with answers), no file changes.
-    record = record_schedule(database_path(study, out), study, schedule, replace=replace)
-    paths = write_schedule(schedule, out, study)
+    record = record_schedule(exp.database, study, schedule, replace=replace)
+    paths = write_schedule(schedule, exp.root, study)
     click.echo(f"{len(schedule.participants)} participants, {len(schedule.trials)} trials "
                f"({schedule.scenario_design} scenario order, {schedule.condition_design} "
                f"condition order), seed {schedule.seed}")
@@ -51,4 +51,4 @@ def schedule_command(config: str, experiment_dir: str | None, participants: int 
     for path in paths.values():
         click.echo(f"wrote {path}")
     state = "recorded in" if record.changed else "already recorded in"
-    click.echo(f"schedule {state} {database_path(study, out)}")
+    click.echo(f"schedule {state} {exp.database}")

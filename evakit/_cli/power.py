@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import seed_option
 from evakit.errors import PowerError
-from evakit.store.cliutil import os_errors_as
 
 
 @click.command("power")
@@ -15,8 +16,7 @@ from evakit.store.cliutil import os_errors_as
                    "config's participants.count).")
 @click.option("--reps", type=click.IntRange(min=1), default=10_000, show_default=True,
               help="Simulated studies per participant count.")
-@click.option("--seed", type=click.IntRange(min=0), default=None,
-              help="Seed (default: the config's seed).")
+@seed_option()
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False), default=None,
               help="Output directory (default: reports/<study name>/power/).")
 @click.option("--pilot", type=click.Path(exists=True, dir_okay=False), default=None,
@@ -44,8 +44,8 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
     import time
 
     from evakit.config import load_study
+    from evakit.contracts.layout import report_dir
     from evakit.errors import ConfigError, PowerError
-    from evakit.paths import report_dir
     from evakit.power.power import parse_participants, power_analysis, power_figure
 
     study = load_study(config)

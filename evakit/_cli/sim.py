@@ -7,6 +7,8 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.options import experiment_dir_option, seed_option
+
 
 @click.command("trial")
 @click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
@@ -15,16 +17,8 @@ import click
 @click.option(
     "--all", "all_trials", is_flag=True, help="Every scenario x condition into <exp>/trials/."
 )
-@click.option(
-    "--seed", type=int, default=None, help="Seed (default: from the study seed and scenario)."
-)
-@click.option(
-    "-e",
-    "--experiment-dir",
-    type=click.Path(file_okay=False, path_type=Path),
-    default=None,
-    help="Experiment directory (default experiments/<study name>/).",
-)
+@seed_option("Seed [default: from the study seed and scenario].")
+@experiment_dir_option()
 @click.option(
     "-o",
     "--output",
@@ -90,13 +84,13 @@ def trial_command(
       evakit simulate trial configs/eva2019.yaml --all
     """
     from evakit.config import load_study
-    from evakit.paths import experiment_dir as default_experiment_dir
-    from evakit.sim.trial import simulate_trial, trial_path
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.sim.trial import simulate_trial
 
     study = load_study(config)
-    exp = default_experiment_dir(study.name, experiment_dir)
-    library = exp / "gaits" if library is None else library
-    gea = exp / "gea.csv" if gea is None else gea
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
+    library = exp.gaits if library is None else library
+    gea = exp.gea if gea is None else gea
     if all_trials:
         if scenario or condition or output:
             raise click.UsageError(
@@ -126,7 +120,7 @@ def trial_command(
             fps=fps,
             participant=p,
         )
-        path = output if (output is not None and not all_trials) else trial_path(exp, s, c, p)
+        path = output if (output is not None and not all_trials) else exp.trial(s, c, p)
         trial.save(path)
         emotions = ", ".join(f"{a}={e}" for a, e in zip(trial.agent, trial.emotion, strict=True))
         click.echo(
@@ -158,7 +152,7 @@ def trial_command(
     show_default=True,
     help="Untimed steps first.",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Crowd layout seed.")
+@seed_option("Crowd layout seed.", default=0, show_default=True)
 @click.option("--json", "as_json", is_flag=True, help="Print the results as JSON.")
 def bench_command(
     agents: tuple[int, ...], steps: int, warmup: int, seed: int, as_json: bool

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.options import experiment_dir_option
 from evakit.errors import RenderError
 
 
@@ -13,9 +14,7 @@ def _stimulus_options(unit: str):
     """The options ``render trials`` and ``render identification`` share (``unit``: what
     the parallel processes render, for the ``--jobs`` help)."""
     options = [
-        click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
-                     default=None,
-                     help="Experiment directory [default: experiments/<study name>]."),
+        experiment_dir_option(),
         click.option("--width", type=click.IntRange(16), default=None,
                      help="Frame width in pixels, even [default: study render.width]."),
         click.option("--height", type=click.IntRange(16), default=None,
@@ -67,7 +66,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
       evakit render trials configs/eva2019.yaml --only crossing__eva-g --duration 5
     """
     from evakit.config import load_study
-    from evakit.paths import experiment_dir as default_experiment_dir
+    from evakit.contracts.layout import ExperimentDir
     from evakit.render.trials import (
         ensure_manifests,
         options_from_study,
@@ -77,7 +76,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     )
 
     study = load_study(config)
-    exp = default_experiment_dir(study.name, experiment_dir)
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
     options = options_from_study(study, width=width, height=height, fps=fps,
                                  duration_s=duration, shadows=not no_shadows)
     jobs_list = plan_trials(study, exp)
@@ -91,16 +90,16 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     made = ensure_manifests(study, jobs_list, exp, simulate=simulate_missing)
     if made:
         click.echo(f"simulated {len(made)} missing trial manifest(s)")
-    out = exp / "stimuli"
+    out = exp.stimuli
     rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
-    csv_path = out / "stimuli.csv"
+    csv_path = exp.stimuli_csv
     if only and csv_path.is_file():
         rows = _merge_rows(csv_path, rows)
     elif csv_path.is_file():  # a full render replaces the trial rows, not the identification ones
-        from evakit.sim.identification import STIMULUS_PREFIX
+        from evakit.contracts.layout import identification_stem
 
         kept = [r for r in _merge_rows(csv_path, [])
-                if r.get("stimulus", "").startswith(f"{STIMULUS_PREFIX}__")]
+                if r.get("stimulus", "").startswith(identification_stem(""))]
         rows = rows + kept
     write_stimuli_csv(rows, csv_path)
     frames = sum(int(r["frames"]) for r in rows)
@@ -140,8 +139,8 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
       evakit render identification configs/eva2019.yaml --width 640 --height 360 --jobs 2
     """
     from evakit.config import load_study
-    from evakit.paths import experiment_dir as default_experiment_dir
-    from evakit.render.identification import (
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.render.identification_stimuli import (
         ensure_identification_manifests,
         merge_stimuli_rows,
         plan_identification,
@@ -149,7 +148,7 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
     from evakit.render.trials import options_from_study, render_trials, write_stimuli_csv
 
     study = load_study(config)
-    exp = default_experiment_dir(study.name, experiment_dir)
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
     options = options_from_study(study, width=width, height=height, fps=fps,
                                  duration_s=duration, shadows=not no_shadows)
     jobs_list = plan_identification(study, exp)
@@ -157,9 +156,9 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
                                            duration_s=options.duration_s)
     if made:
         click.echo(f"simulated {len(made)} missing identification manifest(s)")
-    out = exp / "stimuli"
+    out = exp.stimuli
     rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
-    csv_path = out / "stimuli.csv"
+    csv_path = exp.stimuli_csv
     write_stimuli_csv(merge_stimuli_rows(csv_path, rows), csv_path)
     frames = sum(int(r["frames"]) for r in rows)
     click.echo(f"rendered {len(rows)} identification stimuli ({frames} frames, "
@@ -168,9 +167,12 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
 
 
 @click.command("gaits")
-@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("library", required=False,
+                type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("-o", "--out-dir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Output folder [default: <LIBRARY>/../gait_clips].")
+              help="Output folder [default: gait_clips/ in -e DIR, else <LIBRARY>/../gait_clips].")
+@experiment_dir_option("Experiment directory: LIBRARY defaults to its gaits/, the clips go to "
+                       "its gait_clips/.")
 @click.option("--limit", type=click.IntRange(1), default=None,
               help="Render only the first N gaits of the library.")
 @click.option("--width", type=click.IntRange(16), default=360, show_default=True)
@@ -179,8 +181,8 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Seconds per clip [default: the whole gait].")
 @_look_options
-def gaits_command(library, out_dir, limit, width, height, fps, duration, no_shadows,
-                  no_progress):
+def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, duration,
+                  no_shadows, no_progress):
     """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
 
     Writes <OUT>/<gait_id>.mp4 and .png, gait_clips.csv and contact_sheet.png (the
@@ -191,18 +193,24 @@ def gaits_command(library, out_dir, limit, width, height, fps, duration, no_shad
       evakit render gaits experiments/eva2019/gaits --limit 12
       evakit render gaits experiments/eva2019/gaits -o clips --duration 3
     """
+    from evakit.contracts.layout import ExperimentDir
     from evakit.gait.library import load_library
     from evakit.render.gaits import GaitClipOptions, render_gaits
 
     if width % 2 or height % 2:
         raise RenderError(f"--width and --height must be even, got {width}x{height}",
                           bad_input=True)
+    exp = ExperimentDir(experiment_dir) if experiment_dir is not None else None
+    if library is None:
+        if exp is None:
+            raise click.UsageError("give LIBRARY or the experiment directory with -e DIR")
+        library = exp.gaits
     gaits = list(load_library(library))
     if limit:
         gaits = gaits[:limit]
     if not gaits:
         raise RenderError(f"{library}: the gait library is empty", bad_input=True)
-    out = out_dir or library.parent / "gait_clips"
+    out = out_dir or (exp or ExperimentDir(library.parent)).gait_clips
     opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration,
                            shadows=not no_shadows)
     rows = render_gaits(gaits, out, opts, progress=not no_progress)

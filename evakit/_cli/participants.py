@@ -6,25 +6,21 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import experiment_dir_option, seed_option
 from evakit.errors import ConfigError, SimulationError
-from evakit.store.cliutil import os_errors_as
-
-_DEFAULT_NAMES = {"long": "responses.csv", "wide": "responses_wide.csv",
-                  "qualtrics": "qualtrics_export.csv"}
 
 
 @click.command("responses")
 @click.argument("config", type=click.Path(dir_okay=False))
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False), default=None,
-              help="Experiment directory (default: experiments/<study name>/).")
+@experiment_dir_option()
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
               help="Answer file (.csv, or .xlsx for long/wide; default: in the experiment "
                    "directory, responses.csv / responses_wide.csv / qualtrics_export.csv).")
 @click.option("--identification-output", type=click.Path(dir_okay=False), default=None,
               help="Identification answers (long/wide; default: identification_<output name> "
                    "beside the output). The Qualtrics layout holds both in one export.")
-@click.option("--seed", type=click.IntRange(min=0), default=None,
-              help="Seed (default: the config's seed).")
+@seed_option()
 @click.option("--format", "layout", type=click.Choice(["long", "wide", "qualtrics"]),
               default="long", show_default=True, help="Layout of the answer files.")
 @click.option("--participants", type=click.IntRange(min=1), default=None,
@@ -49,19 +45,20 @@ def responses_command(config, experiment_dir, output, identification_output, see
           --config configs/eva2019.yaml
     """
     from evakit.config import load_study
-    from evakit.participants.identification import simulate_identification
+    from evakit.contracts.layout import ExperimentDir, identification_answers_path
+    from evakit.contracts.provenance import write_provenance
+    from evakit.participants.identification_answers import simulate_identification
     from evakit.participants.responses import OrdinalModel, simulate_responses
-    from evakit.paths import experiment_dir as default_dir
-    from evakit.store.writers import to_wide, write_provenance, write_qualtrics, write_table
+    from evakit.store.writers import to_wide, write_qualtrics, write_table
 
     study = load_study(config)
-    exp = default_dir(study.name, experiment_dir)
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
     trials, plan, source = _schedule(study, exp, participants)
     seed = study.seed if seed is None else seed
     model = OrdinalModel.from_study(study)
     answers = simulate_responses(study, trials, seed=seed, model=model)
     ident = simulate_identification(study, plan, seed=seed) if plan is not None else None
-    out = Path(output) if output else exp / _DEFAULT_NAMES[layout]
+    out = Path(output) if output else exp.answers(layout)
     if layout == "qualtrics" and out.suffix.lower() != ".csv":
         raise ConfigError(f"{out}: a Qualtrics export is written as .csv", bad_input=True)
     info = {
@@ -78,17 +75,17 @@ def responses_command(config, experiment_dir, output, identification_output, see
     if layout == "qualtrics":
         csv_path, mapping_path = write_qualtrics(answers, ident, out, study)
         written += [csv_path, mapping_path]
-        write_provenance(csv_path, info)
+        write_provenance(csv_path, **info)
     else:
         frame = answers if layout == "long" else to_wide(answers, "responses")
         written.append(write_table(frame, out))
-        write_provenance(out, info)
+        write_provenance(out, **info)
         if ident is not None:
             ipath = (Path(identification_output) if identification_output
-                     else out.with_name("identification_" + out.name))
+                     else identification_answers_path(out))
             iframe = ident if layout == "long" else to_wide(ident, "identification")
             written.append(write_table(iframe, ipath))
-            write_provenance(ipath, info)
+            write_provenance(ipath, **info)
     n_missing = len(trials) * len(study.item_ids) - len(answers)
     click.echo(
         f"simulated {trials['participant'].nunique()} participants (seed {seed}, schedule: "
@@ -99,16 +96,16 @@ def responses_command(config, experiment_dir, output, identification_output, see
         click.echo(f"wrote {path}")
 
 
-def _schedule(study, exp: Path, participants: int | None):
+def _schedule(study, exp, participants: int | None):
     """Trials and identification plan: the experiment's files, else a fresh build."""
     import pandas as pd
 
-    sched = exp / "schedule.csv"
+    sched = exp.schedule
     if sched.is_file():
         from evakit.design.schedule import read_schedule
 
         trials = read_schedule(sched)
-        ident_path = exp / "identification.csv"
+        ident_path = exp.identification
         plan = (pd.read_csv(ident_path, dtype={"participant": str, "agent": str})
                 if ident_path.is_file() else None)
         source = str(sched)
@@ -133,7 +130,7 @@ def _schedule(study, exp: Path, participants: int | None):
 
 
 def _confusion_info(study) -> dict:
-    from evakit.participants.identification import confusion_matrix
+    from evakit.participants.identification_answers import confusion_matrix
 
     m = confusion_matrix(study)
     return {

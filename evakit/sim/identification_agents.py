@@ -30,10 +30,11 @@ from pathlib import Path
 import numpy as np
 
 from evakit.config.schema import Study
+from evakit.contracts.layout import IDENTIFICATION_PREFIX, ExperimentDir
 from evakit.errors import SimulationError
 from evakit.sim.trial import Trial, simulate_trial
 
-STIMULUS_PREFIX = "identification"
+STIMULUS_PREFIX = IDENTIFICATION_PREFIX
 """Stem prefix of the identification manifests and stimuli."""
 
 SPAWN_RANGE_FRACTION = 0.7
@@ -119,7 +120,7 @@ def identification_seed(study: Study, agent: str, seed: int | None = None) -> in
 
 def identification_path(experiment_dir: str | Path, agent: str) -> Path:
     """``<exp>/trials/identification__<agent>.npz``."""
-    return Path(experiment_dir) / "trials" / f"{STIMULUS_PREFIX}__{agent}.npz"
+    return ExperimentDir(experiment_dir).identification_trial(agent)
 
 
 def simulate_identification_agent(

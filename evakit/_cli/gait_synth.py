@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import experiment_dir_option, seed_option
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
-from evakit.store.cliutil import os_errors_as
 
-DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
+DEFAULT_STUDY = "eva2019"
+"""The study whose experiment directory takes the library when neither --config nor -e is given."""
 
 
 @click.command("synth")
@@ -22,10 +24,7 @@ DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
     default=None,
     help="Number of gaits [default: the config's gaits.library_size, else 342].",
 )
-@click.option(
-    "--seed", type=click.IntRange(min=0), default=None,
-    help="Random seed [default: the config's seed, else 0]."
-)
+@seed_option("Random seed [default: the config's seed, else 0].")
 @click.option(
     "-o",
     "--output",
@@ -41,13 +40,8 @@ DEFAULT_EXPERIMENT = Path("experiments") / "eva2019"
     default=None,
     help="Study config: takes seed, library size and experiment dir.",
 )
-@click.option(
-    "-e",
-    "--experiment-dir",
-    "experiment_dir",
-    type=click.Path(file_okay=False, path_type=Path),
-    default=None,
-    help="Experiment directory [default: experiments/<study name>/, else experiments/eva2019/].",
+@experiment_dir_option(
+    "Experiment directory [default: experiments/<study name>/, else experiments/eva2019/]."
 )
 @click.option(
     "--fps",
@@ -85,6 +79,8 @@ def synth_command(
       evakit gait synth --n 40 --seed 3 -o /tmp/gaits
       evakit gait synth --config configs/eva2019.yaml
     """
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.contracts.provenance import write_provenance
     from evakit.gait.library import save_library
     from evakit.gait.synth import synthesize_library
 
@@ -97,11 +93,9 @@ def synth_command(
         n = study.gaits.library_size if study is not None else 342
     if seed is None:
         seed = study.seed if study is not None else 0
-    if experiment_dir is None:
-        experiment_dir = (
-            Path("experiments") / study.name if study is not None else (DEFAULT_EXPERIMENT)
-        )
-    out = output if output is not None else experiment_dir / "gaits"
+    exp = ExperimentDir.for_study(study.name if study is not None else DEFAULT_STUDY,
+                                  experiment_dir)
+    out = output if output is not None else exp.gaits
     if out.exists() and not out.is_dir():
         raise GaitError(f"{out}: exists and is not a folder", bad_input=True)
 
@@ -109,26 +103,23 @@ def synth_command(
     gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
     elapsed = time.perf_counter() - start
     index = save_library(gaits, out)
-    provenance = {
-        "simulated": True,
-        "generator": "evakit.gait.synth.synthesize_library",
-        "seed": seed,
-        "model": {
+    write_provenance(
+        index,
+        generator="evakit.gait.synth.synthesize_library",
+        seed=seed,
+        model={
             "n": n,
             "fps": fps,
             "n_strides": n_strides,
             "config": str(config) if config is not None else None,
         },
-    }
-    index.with_name(index.name + ".provenance.json").write_text(
-        json.dumps(provenance, indent=2) + "\n", encoding="utf-8"
     )
 
     click.echo(f"synthesised {len(gaits)} gaits in {elapsed:.2f} s (seed {seed}) -> {out}")
     click.echo(
         f"{'emotion':<8} {'gaits':>5} {'proto':>5} {'blend':>5} {'weak':>5} {'speed m/s':>9}"
     )
-    for emotion in ("happy", "angry", "sad", "neutral"):
+    for emotion in EMOTIONS:
         sub = [g.meta for g in gaits if g.meta["intended_emotion"] == emotion]
         if not sub:
             continue

@@ -14,9 +14,10 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.options import experiment_dir_option
 from evakit.errors import EvakitError
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "eva2019.yaml"
+DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "configs" / "eva2019.yaml"
 
 
 @dataclass
@@ -76,15 +77,15 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     -------
     DemoResult
     """
-    from evakit.cli import cli
+    from evakit._cli.root import cli
     from evakit.config import load_study
-    from evakit.paths import experiment_dir, report_dir
+    from evakit.contracts.layout import ExperimentDir, report_dir
 
     study = load_study(settings.config)
-    exp = experiment_dir(study.name, settings.experiment_dir)
+    layout = ExperimentDir.for_study(study.name, settings.experiment_dir).mkdir()
+    exp = layout.root
     out = report_dir(study.name, settings.report_dir)
-    exp.mkdir(parents=True, exist_ok=True)
-    _clear_simulated_database(exp / "study.sqlite")
+    _clear_simulated_database(layout.database)
     config = str(settings.config)
     result = DemoResult(experiment_dir=exp, report_dir=out)
     n_part = [] if settings.participants is None else ["--participants", str(settings.participants)]
@@ -97,17 +98,12 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
         ("validate config", [["validate", config]]),
         ("schedule", [["schedule", config, *e, *n_part]]),
         ("synthesise gait library", [["gait", "synth", "--config", config, *e, *n_gaits]]),
-        ("gait features", [["gait", "features", str(exp / "gaits"), "-o",
-                            str(exp / "features.csv")]]),
-        ("simulated perception study", [["simulate", "ratings", str(exp / "gaits"), "-c", config,
-                                         "-o", str(exp / "ratings.csv")]]),
-        ("gait-emotion association", [["gea", "label", str(exp / "ratings.csv"), "-c", config,
-                                       "-o", str(exp / "gea.csv")]]),
+        ("gait features", [["gait", "features", *e]]),
+        ("simulated perception study", [["simulate", "ratings", "-c", config, *e]]),
+        ("gait-emotion association", [["gea", "label", "-c", config, *e]]),
         ("PEP classifier (10-fold CV + train)", [
-            ["gea", "evaluate", str(exp / "features.csv"), str(exp / "gea.csv"), "-o",
-             str(exp / "pep")],
-            ["gea", "train", str(exp / "features.csv"), str(exp / "gea.csv"), "-o",
-             str(exp / "pep" / "model.joblib")],
+            ["gea", "evaluate", *e],
+            ["gea", "train", *e],
         ]),
         ("simulate trials", [["simulate", "trial", config, "--all", *e, *trial_len]]),
     ]
@@ -123,10 +119,10 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     stages += [
         ("simulated participants", [["simulate", "responses", config, *e, *n_part]]),
         ("ingest into study database", [
-            ["ingest", "responses", str(exp / "responses.csv"), "--config", config, *e],
-            ["ingest", "identification", str(exp / "identification_responses.csv"), "--config",
+            ["ingest", "responses", str(layout.responses), "--config", config, *e],
+            ["ingest", "identification", str(layout.identification_responses), "--config",
              config, *e],
-            ["ingest", "ratings", str(exp / "ratings.csv"), "--config", config, *e],
+            ["ingest", "ratings", str(layout.ratings), "--config", config, *e],
         ]),
         ("report", [["report", config, *e, "-o", str(out)]]),
     ]
@@ -187,10 +183,12 @@ def summarise(exp: Path, out: Path) -> list[str]:
         f"{int(wilcoxon['significant'].astype(bool).sum())} of {len(wilcoxon)}",
         f"Emotion identification accuracy: {overall:.2f} % (paper: 70.83 %)",
     ]
-    pep = _pep_accuracy(exp / "pep")
+    from evakit.contracts.layout import ExperimentDir
+
+    pep = _pep_accuracy(ExperimentDir(exp).pep)
     if pep is not None:
         lines.append(f"PEP classifier 10-fold CV accuracy: {pep:.2f} % (paper: 70.04 %)")
-    gea = pd.read_csv(exp / "gea.csv")
+    gea = pd.read_csv(ExperimentDir(exp).gea)
     expressive = gea["label"].notna().sum()
     lines.append(f"Gait-emotion association: {expressive} of {len(gea)} gaits expressive "
                  f"(paper: 321 of 342)")
@@ -210,8 +208,7 @@ def _pep_accuracy(pep_dir: Path) -> float | None:
 @click.option("-c", "--config", type=click.Path(dir_okay=False, path_type=Path),
               default=DEFAULT_CONFIG, show_default="configs/eva2019.yaml",
               help="Study config.")
-@click.option("-e", "--experiment-dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Experiment directory [default: experiments/<study name>/].")
+@experiment_dir_option()
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Report folder [default: reports/<study name>/].")
 @click.option("--participants", type=click.IntRange(min=2), default=None,

@@ -2,19 +2,24 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 
+from evakit._cli.errors import os_errors_as
+from evakit._cli.options import experiment_dir_option
+from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
-from evakit.store.cliutil import os_errors_as
 
-EMOTIONS = ("happy", "angry", "sad", "neutral")
 GENDERS = ("female", "male", "unknown")
 
 
 @click.command("import")
 @click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
-@click.option("-o", "--output", "output", type=click.Path(file_okay=False), default="gaits",
-              show_default=True, help="Library folder to write (index.csv + one .npz a gait).")
+@click.option("-o", "--output", "output", type=click.Path(file_okay=False), default=None,
+              help="Library folder to write (index.csv + one .npz a gait) [default: "
+                   "<experiment dir>/gaits with -e, else ./gaits].")
+@experiment_dir_option("Experiment directory whose gaits/ to write (when -o is not given).")
 @click.option("--skeleton", default=None, metavar="PRESET|MAPPING.yaml",
               help="Skeleton preset (bandai-namco, cmu, mixamo, evakit) or a mapping YAML "
                    "file; default: detect the preset from the joint names.")
@@ -30,9 +35,9 @@ GENDERS = ("female", "male", "unknown")
 @click.option("--append", is_flag=True,
               help="Add to the library in OUTPUT instead of replacing its index.")
 @os_errors_as(GaitError)
-def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
-                   gender: str | None, emotion: str | None, subject: str | None,
-                   append: bool) -> None:
+def import_command(files: tuple[str, ...], output: str | None, experiment_dir: Path | None,
+                   skeleton: str | None, gender: str | None, emotion: str | None,
+                   subject: str | None, append: bool) -> None:
     """Import BVH files into a gait library.
 
     Each file is read with full forward kinematics, mapped to the 16 canonical joints,
@@ -44,11 +49,13 @@ def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
       evakit gait import ../shared/data/mocap/bandai-namco-1/*.bvh -o experiments/mocap/gaits
       evakit gait import walk.bvh --skeleton my_rig.yaml --gender female --emotion sad
     """
-    from pathlib import Path
-
+    from evakit.contracts.layout import ExperimentDir, gait_index
     from evakit.errors import GaitError
     from evakit.gait.bvh import import_bvh
     from evakit.gait.library import load_library, read_index, save_library
+
+    if output is None:
+        output = str(ExperimentDir(experiment_dir or ".").gaits)
 
     gaits = import_bvh(
         files,
@@ -58,7 +65,7 @@ def import_command(files: tuple[str, ...], output: str, skeleton: str | None,
         subject=subject,
     )
     existing = []
-    if append and (Path(output) / "index.csv").is_file():
+    if append and gait_index(output).is_file():
         read_index(output)
         existing = load_library(output)
     seen = {g.gait_id for g in existing}
@@ -101,8 +108,7 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
     Example:
       evakit gait export experiments/eva2019/gaits --format bvh -o exported/
     """
-    from pathlib import Path
-
+    from evakit.contracts.layout import gait_file
     from evakit.errors import GaitError
     from evakit.gait.bvh import write_bvh, write_export_meta
     from evakit.gait.library import load_gait, read_index
@@ -119,7 +125,7 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
     out = Path(output)
     gaits = []
     for gait_id in ids:
-        gait = load_gait(Path(library) / f"{gait_id}.npz")
+        gait = load_gait(gait_file(library, gait_id))
         write_bvh(gait, out / f"{gait_id}.{fmt}")
         gaits.append(gait)
     out.mkdir(parents=True, exist_ok=True)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import click
 
+from evakit._cli.errors import os_errors_as
 from evakit.errors import ConfigError
-from evakit.store.cliutil import os_errors_as
 
 
 @click.command("validate")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from evakit.gait.skeleton import HEAD, L_FOOT, R_FOOT
-from evakit.render.figure import (
+from evakit.render.mannequin import (
     FOOT_DROP,
     NODE_NAMES,
     SKULL,
@@ -71,7 +71,7 @@ def test_styles_differ_by_gender_not_by_emotion():
 
 def test_meshes_are_built_once_and_reposed(layout):
     from evakit.render.backend import import_pyrender
-    from evakit.render.figure import AgentFigure
+    from evakit.render.mannequin import AgentFigure
 
     pr = import_pyrender()
     j = procedural_walk(3, 30.0)

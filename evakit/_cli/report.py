@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.options import experiment_dir_option, seed_option
+
 
 def _print_summary(summary) -> None:
     if summary.simulated:
@@ -42,7 +44,7 @@ def _print_summary(summary) -> None:
               help="Correction over the condition pairs of a cell.")
 @click.option("--p-method", "p_method", type=click.Choice(["r", "scipy", "spss"]), default="r",
               show_default=True, help="How p-values are computed (r: as R 4.2).")
-@click.option("--seed", type=int, default=0, show_default=True, help="Bootstrap seed.")
+@seed_option("Bootstrap seed.", default=0, show_default=True)
 def analyze_command(responses, identification, output_dir, alpha, correction, p_method, seed):
     """Analyse long-format answers without a study config.
 
@@ -67,9 +69,7 @@ def analyze_command(responses, identification, output_dir, alpha, correction, p_
 
 @click.command("report")
 @click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-e", "--experiment-dir", "experiment_dir", type=click.Path(file_okay=False,
-              path_type=Path), default=None,
-              help="Experiment folder holding study.sqlite [default: experiments/<name>/].")
+@experiment_dir_option("Experiment folder holding study.sqlite [default: experiments/<name>/].")
 @click.option("-o", "--output-dir", "output_dir", type=click.Path(file_okay=False,
               path_type=Path), default=None, help="Report folder [default: reports/<name>/].")
 @click.option("--paper-tables", "paper_tables", type=click.Path(file_okay=False, path_type=Path),

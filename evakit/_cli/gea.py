@@ -7,9 +7,10 @@ from pathlib import Path
 
 import click
 
+from evakit._cli.options import experiment_dir_option, seed_option
+from evakit.contracts.emotions import EMOTIONS
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import GeaError
-
-EMOTIONS = ("happy", "angry", "sad", "neutral")
 
 _REPO = Path(__file__).resolve().parents[2]
 DEFAULT_PAPER_TABLE = _REPO.parent / "shared" / "data" / "paper_tables" / "table2_pep_accuracy.csv"
@@ -37,10 +38,37 @@ def _scale(study, perception) -> tuple[int, int]:
     return (sc.min, sc.max)
 
 
+def _experiment(experiment_dir: Path | None, study=None) -> ExperimentDir | None:
+    """The experiment of ``-e``, else of the config's study, else None."""
+    if experiment_dir is not None:
+        return ExperimentDir(experiment_dir)
+    if study is not None:
+        return ExperimentDir.for_study(study.name)
+    return None
+
+
+def _input(given: Path | None, default: Path | None, what: str) -> Path:
+    """The input file or folder ``given``, else ``default`` (the experiment's, which must
+    exist); without either a usage error (exit 2)."""
+    if given is not None:
+        return given
+    if default is None:
+        raise click.UsageError(f"give {what} or the experiment directory with -e DIR")
+    path = default
+    if not path.exists():
+        raise click.UsageError(f"{what} not given and {path} does not exist")
+    return path
+
+
+def _beside(exp: ExperimentDir | None, source: Path) -> ExperimentDir:
+    """Where outputs go by default: the ``-e`` experiment, else the folder holding ``source``."""
+    return exp if exp is not None else ExperimentDir(source.parent)
+
+
 def _is_simulated(path: Path) -> bool:
     """Whether ``path`` is marked as simulated: its provenance sidecar, or for a study database
     any simulated ratings ingest."""
-    import json
+    from evakit.contracts.provenance import ProvenanceError, read_provenance
 
     if path.suffix in {".sqlite", ".db", ".sqlite3"}:
         from evakit.store.database import read_ingests
@@ -48,10 +76,9 @@ def _is_simulated(path: Path) -> bool:
         log = read_ingests(path)
         rated = log[(log["kind"] == "ratings") & (log["rows_added"] + log["rows_replaced"] > 0)]
         return bool(rated["simulated"].any())
-    side = Path(str(path) + ".provenance.json")
     try:
-        return bool(json.loads(side.read_text()).get("simulated", False))
-    except (OSError, ValueError, AttributeError):
+        return read_provenance(path).simulated
+    except ProvenanceError:
         return False
 
 
@@ -72,15 +99,19 @@ def _read_features(path: Path):
 
 
 @click.command("features")
-@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("library", required=False,
+                type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option(
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Output CSV (default: features.csv beside the library folder).",
+    help="Output CSV (default: features.csv in -e DIR, else beside the library folder).",
 )
-def features_command(library: Path, output: Path | None) -> None:
+@experiment_dir_option("Experiment directory: LIBRARY defaults to its gaits/, the output to "
+                       "its features.csv.")
+def features_command(library: Path | None, output: Path | None,
+                     experiment_dir: Path | None) -> None:
     """Compute the paper's 29 gait features over each gait's walk cycle.
 
     \b
@@ -89,12 +120,15 @@ def features_command(library: Path, output: Path | None) -> None:
     Example:
       evakit gait features experiments/eva2019/gaits
       evakit gait features my_gaits -o my_features.csv
+      evakit gait features -e experiments/pilot
     """
     import time
 
     from evakit.gait.features import compute_features, find_cycles
     from evakit.gait.library import load_library
 
+    exp = _experiment(experiment_dir)
+    library = _input(library, exp and exp.gaits, "LIBRARY")
     gaits = load_library(library)
     if not gaits:
         raise GeaError(f"{library}: the library holds no gaits", bad_input=True)
@@ -102,7 +136,7 @@ def features_command(library: Path, output: Path | None) -> None:
     t0 = time.perf_counter()
     features = compute_features(gaits, cycles=cycles)
     elapsed = time.perf_counter() - t0
-    output = output or library.parent / "features.csv"
+    output = output or _beside(exp, library).features
     output.parent.mkdir(parents=True, exist_ok=True)
     features.to_csv(output, float_format="%.8g")
     click.echo(
@@ -112,14 +146,17 @@ def features_command(library: Path, output: Path | None) -> None:
 
 
 @click.command("label")
-@click.argument("ratings", type=_file_in)
+@click.argument("ratings", required=False, type=_file_in)
 @click.option(
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="gea.csv to write (default: gea.csv beside RATINGS); figures go beside it.",
+    help="gea.csv to write (default: gea.csv in -e DIR, else beside RATINGS); figures go "
+         "beside it.",
 )
+@experiment_dir_option("Experiment directory: RATINGS defaults to its ratings.csv, the output "
+                       "to its gea.csv [default with -c: experiments/<study name>/].")
 @click.option(
     "-c",
     "--config",
@@ -134,7 +171,8 @@ def features_command(library: Path, output: Path | None) -> None:
     help="Override the threshold theta (default: the config's, or 3.5).",
 )
 def label_command(
-    ratings: Path, output: Path | None, config: Path | None, threshold: float | None
+    ratings: Path | None, output: Path | None, experiment_dir: Path | None, config: Path | None,
+    threshold: float | None,
 ) -> None:
     """Label gaits from perception ratings (paper eq. 1 and Section 3.4).
 
@@ -150,10 +188,12 @@ def label_command(
     from evakit.gea.ratings import read_ratings
 
     perception, study = _perception(config)
+    exp = _experiment(experiment_dir) if ratings is not None else _experiment(experiment_dir, study)
+    ratings = _input(ratings, exp and exp.ratings, "RATINGS")
     theta = perception.threshold if threshold is None else threshold
     frame = read_ratings(ratings, scale=_scale(study, perception))
     gea = label_gaits(frame, threshold=theta)
-    output = output or ratings.parent / "gea.csv"
+    output = output or _beside(exp, ratings).gea
     paths = write_association(gea, output.parent, gea_name=output.name)
     n_expr = int(gea["label"].notna().sum())
     counts = gea["label"].value_counts()
@@ -168,18 +208,21 @@ def label_command(
 
 
 @click.command("train")
-@click.argument("features", type=_file_in)
-@click.argument("gea", type=_file_in)
+@click.argument("features", required=False, type=_file_in)
+@click.argument("gea", required=False, type=_file_in)
 @click.option(
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Model file (default: pep/model.joblib beside GEA).",
+    help="Model file (default: pep/model.joblib in -e DIR, else beside GEA).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="SVC random_state.")
+@experiment_dir_option("Experiment directory: FEATURES and GEA default to its features.csv "
+                       "and gea.csv, the model to its pep/model.joblib.")
+@seed_option("SVC random_state.", default=0, show_default=True)
 @click.option("--grid", is_flag=True, help="Choose C and gamma by a cross-validated grid search.")
-def train_command(features: Path, gea: Path, output: Path | None, seed: int, grid: bool) -> None:
+def train_command(features: Path | None, gea: Path | None, output: Path | None,
+                  experiment_dir: Path | None, seed: int, grid: bool) -> None:
     """Train the PEP classifier (RBF SVM on features scaled to [-1, 1]).
 
     \b
@@ -190,24 +233,29 @@ def train_command(features: Path, gea: Path, output: Path | None, seed: int, gri
     from evakit.gea.association import read_gea
     from evakit.gea.classifier import save_model, train_model
 
+    exp = _experiment(experiment_dir)
+    features = _input(features, exp and exp.features, "FEATURES")
+    gea = _input(gea, exp and exp.gea, "GEA")
     model = train_model(_read_features(features), read_gea(gea), seed=seed, grid=grid)
-    output = output or gea.parent / "pep" / "model.joblib"
+    output = output or _beside(exp, gea).pep_model
     save_model(model, output)
     counts = ", ".join(f"{k} {v}" for k, v in model.info["counts"].items())
     click.echo(f"trained on {model.info['n_train']} gaits ({counts}) -> {output}")
 
 
 @click.command("evaluate")
-@click.argument("features", type=_file_in)
-@click.argument("gea", type=_file_in)
+@click.argument("features", required=False, type=_file_in)
+@click.argument("gea", required=False, type=_file_in)
 @click.option(
     "-o",
     "--output-dir",
     type=click.Path(file_okay=False, path_type=Path),
     default=None,
-    help="Folder for the tables and figures (default: pep/ beside GEA).",
+    help="Folder for the tables and figures (default: pep/ in -e DIR, else beside GEA).",
 )
-@click.option("--seed", type=int, default=0, show_default=True, help="Fold shuffling and SVC.")
+@experiment_dir_option("Experiment directory: FEATURES and GEA default to its features.csv "
+                       "and gea.csv, the output to its pep/.")
+@seed_option("Fold shuffling and SVC.", default=0, show_default=True)
 @click.option("--folds", type=click.IntRange(min=2), default=10, show_default=True)
 @click.option("--grid", is_flag=True, help="Nested grid search over C and gamma.")
 @click.option(
@@ -218,9 +266,10 @@ def train_command(features: Path, gea: Path, output: Path | None, seed: int, gri
     help="The paper's published Table 2 (rows left out when absent).",
 )
 def evaluate_command(
-    features: Path,
-    gea: Path,
+    features: Path | None,
+    gea: Path | None,
     output_dir: Path | None,
+    experiment_dir: Path | None,
     seed: int,
     folds: int,
     grid: bool,
@@ -239,11 +288,14 @@ def evaluate_command(
     from evakit.gea.association import read_gea
     from evakit.gea.classifier import evaluate_model, write_evaluation
 
+    exp = _experiment(experiment_dir)
+    features = _input(features, exp and exp.features, "FEATURES")
+    gea = _input(gea, exp and exp.gea, "GEA")
     evaluation = evaluate_model(
         _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid,
         progress=sys.stderr.isatty(),
     )
-    output_dir = output_dir or gea.parent / "pep"
+    output_dir = output_dir or _beside(exp, gea).pep
     paths = write_evaluation(evaluation, output_dir, paper_table=paper_table)
     acc = evaluation.accuracy.set_index("method")["accuracy"] * 100
     click.echo(
@@ -286,15 +338,18 @@ def predict_command(model_path: Path, gaits: tuple[Path, ...], strides: bool) ->
 
 
 @click.command("ratings")
-@click.argument("library", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.argument("library", required=False,
+                type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option(
     "-o",
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
-    help="Ratings CSV (default: ratings.csv beside the library folder).",
+    help="Ratings CSV (default: ratings.csv in -e DIR, else beside the library folder).",
 )
-@click.option("--seed", type=int, default=None, help="Seed (default: the config's seed, or 0).")
+@experiment_dir_option("Experiment directory: LIBRARY defaults to its gaits/, the output to "
+                       "its ratings.csv [default with -c: experiments/<study name>/].")
+@seed_option("Seed [default: the config's seed, or 0].")
 @click.option(
     "-c",
     "--config",
@@ -303,7 +358,8 @@ def predict_command(model_path: Path, gaits: tuple[Path, ...], strides: bool) ->
     help="Study config: ratings_per_gait and rating scale (perception section), seed.",
 )
 def ratings_command(
-    library: Path, output: Path | None, seed: int | None, config: Path | None
+    library: Path | None, output: Path | None, experiment_dir: Path | None, seed: int | None,
+    config: Path | None,
 ) -> None:
     """Simulate perception-study raters for a gait library (marked as simulated).
 
@@ -313,11 +369,15 @@ def ratings_command(
     Example:
       evakit simulate ratings experiments/eva2019/gaits
       evakit simulate ratings my_gaits -o my_ratings.csv --seed 7 -c configs/eva2019.yaml
+      evakit simulate ratings -c configs/eva2019.yaml -e experiments/pilot
     """
+    from evakit.contracts.provenance import write_provenance
     from evakit.gait.library import load_library
-    from evakit.participants.raters import PerceptionModel, simulate_ratings, write_provenance
+    from evakit.participants.raters import PerceptionModel, ratings_provenance, simulate_ratings
 
     perception, study = _perception(config)
+    exp = _experiment(experiment_dir) if library is not None else _experiment(experiment_dir, study)
+    library = _input(library, exp and exp.gaits, "LIBRARY")
     if seed is None:
         seed = study.seed if study is not None else 0
     gaits = load_library(library)
@@ -329,19 +389,17 @@ def ratings_command(
         scale=_scale(study, perception),
         model=model,
     )
-    output = output or library.parent / "ratings.csv"
+    output = output or _beside(exp, library).ratings
     output.parent.mkdir(parents=True, exist_ok=True)
     frame.to_csv(output, index=False)
     write_provenance(
         output,
-        seed=seed,
-        model=model,
-        extra={
+        **ratings_provenance(seed, model, extra={
             "library": str(library),
             "n_gaits": len(gaits),
             "ratings_per_gait": perception.ratings_per_gait,
             "gaits_per_rater": 10,
-        },
+        }),
     )
     click.echo(
         f"SIMULATED: {frame['rater'].nunique()} raters, {len(frame)} ratings of "

@@ -1,6 +1,6 @@
 """Render the emotion identification agents (the paper's Section 5.2) to MP4 stimuli.
 
-One stimulus per planned agent (:func:`evakit.sim.identification.identification_agents`):
+One stimulus per planned agent (:func:`evakit.sim.identification_agents.identification_agents`):
 manifest ``<exp>/trials/identification__<agent>.npz`` -> ``<exp>/stimuli/identification__<agent>
 .mp4`` + poster ``.png``, rendered by :func:`evakit.render.trials.render_trial` (same renderer,
 camera and video writer as the trial stimuli) in the identification scenario's layout. Their
@@ -13,13 +13,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from evakit.config.schema import Study
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import RenderError
 from evakit.render.trials import TrialJob
 
 
 def plan_identification(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
     """One render job per identification agent, in plan order (id01, id02, ...)."""
-    from evakit.sim.identification import (
+    from evakit.sim.identification_agents import (
         identification_agents,
         identification_path,
         identification_scenario,
@@ -52,18 +53,21 @@ def ensure_identification_manifests(
         (bad input) Manifests are missing and ``simulate`` is off, or the gait library /
         ``gea.csv`` the simulator needs is absent.
     """
-    from evakit.sim.identification import identification_agents, simulate_identification_agent
+    from evakit.sim.identification_agents import (
+        identification_agents,
+        simulate_identification_agent,
+    )
 
-    exp = Path(experiment_dir)
+    exp = ExperimentDir(experiment_dir)
     missing = [j for j in jobs if not j.manifest.is_file()]
     if not missing:
         return []
     names = ", ".join(j.manifest.name for j in missing[:4]) + (" ..." if len(missing) > 4 else "")
-    hint = f"{len(missing)} identification manifest(s) missing in {exp / 'trials'} ({names})"
+    hint = f"{len(missing)} identification manifest(s) missing in {exp.trials} ({names})"
     if not simulate:
         raise RenderError(hint + "; pass --simulate-missing to simulate them.", bad_input=True)
-    library, gea = exp / "gaits", exp / "gea.csv"
-    if not (library / "index.csv").is_file() or not gea.is_file():
+    library, gea = exp.gaits, exp.gea
+    if not exp.gaits_index.is_file() or not gea.is_file():
         raise RenderError(
             hint + f"; --simulate-missing needs the gait library {library} and {gea}.",
             bad_input=True,

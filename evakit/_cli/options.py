@@ -1,0 +1,82 @@
+"""Options many commands share, declared once (every command's ``--seed`` and ``-e`` are these).
+
+- :func:`seed_option`: ``--seed``, a non-negative integer below 2**32 (what numpy's legacy
+  seeding and scikit-learn's ``random_state`` accept, and ``SeedSequence`` of course), so a bad
+  seed is a clean usage error (exit 2) on every command.
+- :func:`experiment_dir_option`: ``-e/--experiment-dir`` (a folder, ``Path``).
+- :func:`output_file_option`, :func:`output_dir_option`: ``-o`` for a file or a folder.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+SEED_MAX = 2**32 - 1
+"""Largest seed: numpy's ``RandomState`` and scikit-learn's ``random_state`` take < 2**32."""
+
+
+
+class SeedType(click.IntRange):
+    """A seed: an integer ``0 <= seed < 2**32`` (a bad one is a usage error, exit 2)."""
+
+    name = "seed"
+
+    def __init__(self) -> None:
+        super().__init__(min=0)
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> int:
+        seed = super().convert(value, param, ctx)
+        if seed > SEED_MAX:
+            self.fail(f"{seed} is too large for a seed (at most 2**32 - 1 = {SEED_MAX})",
+                      param, ctx)
+        return seed
+
+
+SEED = SeedType()
+"""The click type of every ``--seed``."""
+
+Decorator = Callable[[Callable[..., Any]], Callable[..., Any]]
+
+
+def seed_option(help: str = "Seed [default: the config's seed].",
+                default: int | None = None, show_default: bool = False) -> Decorator:
+    """``--seed``: a non-negative integer below 2**32 (exit 2 otherwise)."""
+    return click.option("--seed", type=SEED, default=default, show_default=show_default,
+                        help=help)
+
+
+def experiment_dir_option(
+    help: str = "Experiment directory [default: experiments/<study name>/].",
+) -> Decorator:
+    """``-e/--experiment-dir``: the experiment directory (``Path`` or None)."""
+    return click.option("-e", "--experiment-dir", "experiment_dir",
+                        type=click.Path(file_okay=False, path_type=Path), default=None,
+                        help=help)
+
+
+def output_file_option(help: str, *names: str, required: bool = False) -> Decorator:
+    """``-o/--output`` (or ``names``): a file to write (``Path`` or None)."""
+    return click.option(*(names or ("-o", "--output")), type=click.Path(dir_okay=False,
+                        path_type=Path), default=None, required=required, help=help)
+
+
+def output_dir_option(help: str, *names: str, required: bool = False) -> Decorator:
+    """``-o/--output-dir`` (or ``names``): a folder to write into (``Path`` or None)."""
+    return click.option(*(names or ("-o", "--output-dir")), type=click.Path(file_okay=False,
+                        path_type=Path), default=None, required=required, help=help)
+
+
+def apply(*decorators: Decorator) -> Decorator:
+    """One decorator from several, applied so they read top-down like stacked decorators."""
+
+    def decorate(func: Callable[..., Any]) -> Callable[..., Any]:
+        for decorator in reversed(decorators):
+            func = decorator(func)
+        return func
+
+    return decorate

@@ -1,0 +1,14 @@
+"""Shared contracts of evakit: the one definition of each thing several stages agree on.
+
+Each module owns one contract and imports nothing of evakit but :mod:`evakit.errors` (a test
+checks it), so any layer may use it:
+
+- :mod:`evakit.contracts.emotions`: the emotion ids, their order and display names.
+- :mod:`evakit.contracts.layout`: :class:`~evakit.contracts.layout.ExperimentDir`, the named
+  paths of an experiment directory, the gait library's files and the default report folder.
+- :mod:`evakit.contracts.provenance`: the ``<file>.provenance.json`` sidecar (one writer, one
+  reader).
+
+Import the modules directly (``from evakit.contracts.layout import ExperimentDir``); this
+package re-exports nothing, so new contract modules can be added beside these.
+"""

@@ -1,0 +1,82 @@
+"""The options every command shares: one ``--seed`` type, ``-e`` wherever an experiment is read
+or written, and the library packages free of click."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from evakit._cli.options import SEED, SEED_MAX
+from evakit.cli import cli
+
+# Commands that neither read nor write an experiment directory (so they take no -e).
+NO_EXPERIMENT = {
+    ("validate",), ("analyze",), ("power",), ("gea", "predict"), ("gait", "export"),
+    ("bench", "sim"), ("bench", "render"),
+}
+
+
+def _commands(group: click.Group = cli, prefix: tuple[str, ...] = ()):
+    ctx = click.Context(group)
+    for name in group.list_commands(ctx):
+        command = group.get_command(ctx, name)
+        path = (*prefix, name)
+        if isinstance(command, click.Group):
+            yield from _commands(command, path)
+        else:
+            yield path, command
+
+
+COMMANDS = dict(_commands())
+WITH_SEED = sorted(p for p, c in COMMANDS.items() if any(o.name == "seed" for o in c.params))
+
+
+def test_every_seed_option_is_the_one_seed_type():
+    assert len(WITH_SEED) >= 10  # schedule, gait synth, simulate x3, gea x2, analyze, ...
+    for path in WITH_SEED:
+        (seed,) = [o for o in COMMANDS[path].params if o.name == "seed"]
+        assert seed.type is SEED, path
+
+
+@pytest.mark.parametrize("path", WITH_SEED, ids=" ".join)
+@pytest.mark.parametrize("bad", ["-1", str(SEED_MAX + 1), "x"])
+def test_bad_seed_is_a_usage_error_everywhere(path, bad):
+    # `simulate ratings --seed -1` used to end in numpy's ValueError traceback
+    result = CliRunner().invoke(cli, [*path, "--seed", bad])
+    assert result.exit_code == 2, result.output
+    assert "Invalid value for '--seed'" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_seed_range_is_what_numpy_and_sklearn_accept():
+    assert SEED.convert("0", None, None) == 0
+    assert SEED.convert(str(SEED_MAX), None, None) == SEED_MAX
+    np.random.RandomState(SEED_MAX)  # the legacy generator (and sklearn) take up to 2**32 - 1
+    with pytest.raises(ValueError):
+        np.random.RandomState(SEED_MAX + 1)
+
+
+def test_every_command_on_an_experiment_takes_e():
+    for path, command in COMMANDS.items():
+        names = {opt for o in command.params for opt in getattr(o, "opts", [])}
+        has_e = {"-e", "--experiment-dir"} <= names
+        assert has_e == (path not in NO_EXPERIMENT), path
+
+
+def test_simulate_ratings_and_gea_label_work_from_e_alone(tmp_path):
+    exp = tmp_path / "exp"
+    runner = CliRunner()
+    assert runner.invoke(cli, ["gait", "synth", "--n", "12", "--seed", "1", "-e", str(exp)]
+                         ).exit_code == 0
+    result = runner.invoke(cli, ["simulate", "ratings", "-e", str(exp), "--seed", "2"])
+    assert result.exit_code == 0, result.output
+    assert (exp / "ratings.csv").is_file() and (exp / "ratings.csv.provenance.json").is_file()
+    result = runner.invoke(cli, ["gea", "label", "-e", str(exp)])
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("SIMULATED ratings: 12 gaits")
+    assert (exp / "gea.csv").is_file()
+    # neither an argument nor -e: a usage error naming what is missing
+    result = runner.invoke(cli, ["gea", "label"])
+    assert result.exit_code == 2 and "give RATINGS or the experiment directory" in result.output
