@@ -23,7 +23,7 @@ SEED_MAX = 2**32 - 1
 class SeedType(click.IntRange):
     """A seed: an integer ``0 <= seed < 2**32`` (a bad one is a usage error, exit 2)."""
 
-    name = "seed"
+    name = "integer"
 
     def __init__(self) -> None:
         super().__init__(min=0)
