@@ -19,6 +19,7 @@ lint: setup
 
 test: setup lint
 	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest --doctest-modules evakit/stats
 
 bench: setup
 	$(BIN)/python benchmarks/run_all.py

@@ -1,10 +1,13 @@
 """The questionnaire analysis of the paper's Section 5.3, from long-format responses.
 
-For every scenario x item cell: a Friedman test with condition as the within factor (after
-listwise deletion of participants missing a condition in that cell), a Wilcoxon signed-rank
-test for every pair of conditions (on the participants who answered both), corrected over the
-pairs of the cell, and descriptives per condition. The tables have the column layouts of the
-design brief (``friedman.csv``, ``wilcoxon.csv``, ``descriptives.csv``).
+For every scenario x item cell (:func:`evakit.stats._cells.run_cell`): a Friedman test with
+condition as the within factor (the participants with an answer in every condition: listwise
+deletion), a Wilcoxon signed-rank test for every pair of conditions (``missing="pairwise"``:
+the participants who answered both; ``"listwise"``: the Friedman test's participants),
+corrected over the pairs tested in the cell, and descriptives per condition. The tables have
+the column layouts of the design brief (``friedman.csv``, ``wilcoxon.csv``,
+``descriptives.csv``) with a ``note`` column appended to the first two: why a test was not
+computed (fewer than 2 complete participants, no non-zero difference), empty otherwise.
 """
 
 from __future__ import annotations
@@ -15,21 +18,21 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from evakit.errors import AnalysisError
+from evakit.stats._cells import DEFAULT_MISSING, check_test_options, participants_note, run_cell
 from evakit.stats.descriptives import describe
-from evakit.stats.friedman import friedman
-from evakit.stats.multiple import CORRECTIONS, adjust
-from evakit.stats.wilcoxon import WILCOXON_METHODS, wilcoxon_signed_rank
 
 REQUIRED_COLUMNS = ("participant", "scenario", "condition", "item", "response")
-FRIEDMAN_COLUMNS = ("scenario", "item", "n", "chi2", "df", "p", "kendall_w", "significant")
+FRIEDMAN_COLUMNS = ("scenario", "item", "n", "chi2", "df", "p", "kendall_w", "significant",
+                    "note")
 WILCOXON_COLUMNS = (
     "scenario", "item", "a", "b", "n", "statistic", "z", "p", "p_bonferroni", "effect_size_r",
-    "rank_biserial", "omnibus_significant", "significant",
+    "rank_biserial", "omnibus_significant", "significant", "note",
 )
 DESCRIPTIVES_COLUMNS = (
     "scenario", "item", "condition", "n", "mean", "sd", "median", "q1", "q3", "ci_low", "ci_high",
 )
-METHODS_COLUMNS = ("scenario", "item", "test", "a", "b", "method")
+METHODS_COLUMNS = ("scenario", "item", "test", "a", "b", "method", "participants")
+FAMILIES_COLUMNS = ("scenario", "item", "pairs", "m")
 
 
 @dataclass(frozen=True)
@@ -40,21 +43,25 @@ class ResponseAnalysis:
     ----------
     friedman, wilcoxon, descriptives : pandas.DataFrame
         One row per test / per cell and condition, in the design brief's column layouts
-        (``FRIEDMAN_COLUMNS``, ``WILCOXON_COLUMNS``, ``DESCRIPTIVES_COLUMNS``), cells in the
-        order of ``scenarios`` x ``items``, pairs in ``itertools.combinations(conditions, 2)``
-        order.
+        (``FRIEDMAN_COLUMNS``, ``WILCOXON_COLUMNS``, ``DESCRIPTIVES_COLUMNS``; the first two
+        end with ``note``), cells in the order of ``scenarios`` x ``items``, pairs in
+        ``itertools.combinations(conditions, 2)`` order.
     methods : pandas.DataFrame
         How each p-value was computed: ``scenario, item, test ("friedman"/"wilcoxon"), a, b,
-        method`` (a, b empty for Friedman), one row per row of ``friedman`` then ``wilcoxon``.
+        method, participants`` (a, b empty for Friedman; ``participants`` = the participants
+        the test used), one row per row of ``friedman`` then ``wilcoxon``.
     p_adjusted : pandas.Series
         The p-values adjusted by ``correction`` (aligned with ``wilcoxon``'s index); equal to
         ``wilcoxon.p_bonferroni`` for Bonferroni, Holm's for Holm, the raw p for none.
+    families : pandas.DataFrame
+        The correction's families: ``scenario, item, pairs, m`` (``pairs`` condition pairs in
+        the cell, ``m`` of them tested, the ``m`` of the correction).
     scenarios, conditions, items : tuple of str
         The orders used.
-    alpha, correction, p_method, posthoc_requires_omnibus, bootstrap_resamples, seed
+    alpha, correction, p_method, missing, posthoc_requires_omnibus, bootstrap_resamples, seed
         The options.
     notes : tuple of str
-        One line per cell where participants were left out of the Friedman test.
+        One line per cell where the tests used different participants (or left some out).
     """
 
     friedman: object
@@ -72,18 +79,14 @@ class ResponseAnalysis:
     bootstrap_resamples: int
     seed: int
     notes: tuple[str, ...] = field(default=())
+    missing: str = DEFAULT_MISSING
+    families: object = None
 
     @property
     def pairs_per_cell(self) -> int:
-        """``m``: the number of condition pairs in a cell."""
+        """The number of condition pairs in a cell, ``k (k - 1) / 2`` (tested or not)."""
         k = len(self.conditions)
         return k * (k - 1) // 2
-
-    @property
-    def posthoc_threshold(self) -> float:
-        """Per-comparison threshold: ``alpha / m`` for Bonferroni, ``alpha`` otherwise."""
-        m = self.pairs_per_cell
-        return self.alpha / m if self.correction == "bonferroni" and m else self.alpha
 
 
 def analyze_responses(
@@ -95,6 +98,7 @@ def analyze_responses(
     alpha: float = 0.05,
     correction: str = "bonferroni",
     p_method: str = "r",
+    missing: str = DEFAULT_MISSING,
     posthoc_requires_omnibus: bool = True,
     bootstrap_resamples: int = 2000,
     seed: int = 0,
@@ -109,14 +113,19 @@ def analyze_responses(
     conditions, scenarios, items : sequence of str, optional
         Orders (default: order of first appearance in ``responses``). Values in the data
         that are not listed are an error; listed values absent from the data are kept (their
-        tests are NaN with ``n = 0``).
+        tests are not computed, ``n = 0``, with a ``note``).
     alpha : float, default 0.05
         Significance level of the Friedman test and family-wise level of the post hocs.
     correction : {"bonferroni", "holm", "none"}, default "bonferroni"
-        Correction over the ``m`` pairs of a cell. ``p_bonferroni`` is always the Bonferroni
-        p ``min(1, m p)``; ``significant`` follows ``correction``.
+        Correction over the pairs tested in a cell (``m`` = the finite p-values, as R's
+        ``p.adjust``). ``p_bonferroni`` is always the Bonferroni p ``min(1, m p)``;
+        ``significant`` follows ``correction``.
     p_method : {"r", "scipy", "spss"}, default "r"
-        Wilcoxon p-values (see :func:`evakit.stats.wilcoxon.wilcoxon_signed_rank`).
+        Wilcoxon p-values (see :func:`evakit.stats.wilcoxon_signed_rank`).
+    missing : {"pairwise", "listwise"}, default "pairwise"
+        Participants of the post hoc pairs and descriptives. ``"pairwise"``: a pair uses
+        everyone with both answers, descriptives every answer. ``"listwise"``: only the
+        participants with an answer in every condition of the cell (the Friedman test's).
     posthoc_requires_omnibus : bool, default True
         A pair is significant only where its cell's Friedman test is.
     bootstrap_resamples : int, default 2000
@@ -147,7 +156,7 @@ def analyze_responses(
     """
     import pandas as pd
 
-    _check_options(alpha, correction, p_method, bootstrap_resamples)
+    _check_options(alpha, correction, p_method, missing, bootstrap_resamples)
     df = _validated(responses)
     sc = _order("scenarios", scenarios, df["scenario"])
     co = _order("conditions", conditions, df["condition"])
@@ -157,58 +166,34 @@ def analyze_responses(
             f"analyze_responses needs at least 2 conditions; got {len(co)} ({', '.join(co)}).",
             bad_input=True,
         )
-    pairs = list(itertools.combinations(co, 2))
-    fr_rows, wx_rows, de_rows, me_rows, p_adj = [], [], [], [], []
+    pairs = list(itertools.combinations(range(len(co)), 2))
+    pair_labels = [f"{co[i]}-{co[j]}" for i, j in pairs]
+    fr_rows, wx_rows, de_rows, me_rows, fa_rows, p_adj = [], [], [], [], [], []
     cube = _cube(df, sc, it, co)  # [participants, scenarios, items, conditions], NaN = missing
     row_i = 0
     notes: list[str] = []
     for si, s in enumerate(sc):
         for qi, q in enumerate(it):
             wide = cube[:, si, qi, :]
-            complete = wide[~np.isnan(wide).any(axis=1)]
-            fr = friedman(complete) if complete.shape[0] else None
-            if fr is None:
-                fr_vals = dict(n=0, chi2=np.nan, df=len(co) - 1, p=np.nan, kendall_w=np.nan)
-                fr_method = "no complete participant"
-            else:
-                fr_vals = dict(n=fr.n, chi2=fr.statistic, df=fr.df, p=fr.p, kendall_w=fr.kendall_w)
-                fr_method = fr.method
-            omnibus = bool(np.isfinite(fr_vals["p"]) and fr_vals["p"] < alpha)
-            fr_rows.append(dict(scenario=s, item=q, **fr_vals, significant=omnibus))
-            answered = int((~np.isnan(wide)).any(axis=1).sum())
-            if answered > complete.shape[0]:
-                notes.append(
-                    f"{s} {q}: {answered - complete.shape[0]} of {answered} participants lack "
-                    f"an answer in some condition and are left out of the Friedman test "
-                    f"(listwise deletion); the Wilcoxon pairs use everyone with both answers."
-                )
-            me_rows.append(dict(scenario=s, item=q, test="friedman", a="", b="", method=fr_method))
-
-            cell = []
-            for a, b in pairs:
-                res = wilcoxon_signed_rank(wide[:, co.index(a)], wide[:, co.index(b)], p_method)
-                cell.append((a, b, res))
-            ps = np.array([r.p for _, _, r in cell])
-            m = len(pairs)
-            p_bonf = np.minimum(1.0, m * ps)
-            adj = adjust(ps, correction)
-            for (a, b, res), pb, pa in zip(cell, p_bonf, adj, strict=True):
-                sig_pair = bool(np.isfinite(pa) and pa < alpha)
-                if posthoc_requires_omnibus:
-                    sig_pair = sig_pair and omnibus
-                wx_rows.append(dict(
-                    scenario=s, item=q, a=a, b=b, n=res.n, statistic=res.statistic, z=res.z,
-                    p=res.p, p_bonferroni=float(pb), effect_size_r=res.effect_size_r,
-                    rank_biserial=res.rank_biserial, omnibus_significant=omnibus,
-                    significant=sig_pair,
-                ))
+            cell = run_cell(wide, pairs, alpha=alpha, correction=correction, p_method=p_method,
+                            missing=missing, posthoc_requires_omnibus=posthoc_requires_omnibus)
+            fr_rows.append(dict(scenario=s, item=q, **cell.friedman))
+            line = participants_note(f"{s} {q}", cell, pair_labels, missing)
+            if line:
+                notes.append(line)
+            me_rows.append(dict(scenario=s, item=q, test="friedman", a="", b="",
+                                method=cell.friedman_method, participants=cell.friedman["n"]))
+            fa_rows.append(dict(scenario=s, item=q, pairs=len(pairs), m=cell.m))
+            for (i, j), row, how, used, pa in zip(pairs, cell.pairs, cell.pair_methods,
+                                                  cell.pair_participants, cell.p_adjusted,
+                                                  strict=True):
+                wx_rows.append(dict(scenario=s, item=q, a=co[i], b=co[j], **row))
                 p_adj.append(float(pa))
-                me_rows.append(dict(scenario=s, item=q, test="wilcoxon", a=a, b=b,
-                                    method=res.method))
+                me_rows.append(dict(scenario=s, item=q, test="wilcoxon", a=co[i], b=co[j],
+                                    method=how, participants=used))
             for ci, c in enumerate(co):
                 rng = np.random.default_rng([seed, row_i])
-                d = describe(wide[:, ci], rng=rng,
-                             resamples=bootstrap_resamples)
+                d = describe(wide[cell.kept, ci], rng=rng, resamples=bootstrap_resamples)
                 de_rows.append(dict(scenario=s, item=q, condition=c, n=d.n, mean=d.mean, sd=d.sd,
                                     median=d.median, q1=d.q1, q3=d.q3, ci_low=d.ci_low,
                                     ci_high=d.ci_high))
@@ -216,14 +201,16 @@ def analyze_responses(
     friedman_df = pd.DataFrame(fr_rows, columns=list(FRIEDMAN_COLUMNS))
     wilcoxon_df = pd.DataFrame(wx_rows, columns=list(WILCOXON_COLUMNS))
     descr_df = pd.DataFrame(de_rows, columns=list(DESCRIPTIVES_COLUMNS))
-    for frame, cols in ((friedman_df, ("n", "df")), (wilcoxon_df, ("n",)), (descr_df, ("n",))):
+    methods_df = pd.DataFrame(me_rows, columns=list(METHODS_COLUMNS))
+    for frame, cols in ((friedman_df, ("n", "df")), (wilcoxon_df, ("n",)), (descr_df, ("n",)),
+                        (methods_df, ("participants",))):
         for col in cols:
             frame[col] = frame[col].astype("int64")
     return ResponseAnalysis(
         friedman=friedman_df,
         wilcoxon=wilcoxon_df,
         descriptives=descr_df,
-        methods=pd.DataFrame(me_rows, columns=list(METHODS_COLUMNS)),
+        methods=methods_df,
         p_adjusted=pd.Series(p_adj, index=wilcoxon_df.index, name=f"p_{correction}"),
         scenarios=sc,
         conditions=co,
@@ -235,6 +222,8 @@ def analyze_responses(
         bootstrap_resamples=int(bootstrap_resamples),
         seed=int(seed),
         notes=tuple(notes),
+        missing=missing,
+        families=pd.DataFrame(fa_rows, columns=list(FAMILIES_COLUMNS)),
     )
 
 
@@ -253,22 +242,15 @@ def _cube(df, scenarios, items, conditions) -> np.ndarray:
     return cube
 
 
-def _check_options(alpha, correction, p_method, resamples) -> None:
-    def bad(name, expected, got):
+def _check_options(alpha, correction, p_method, missing, resamples) -> None:
+    check_test_options("analyze_responses", alpha=alpha, correction=correction,
+                       p_method=p_method, missing=missing)
+    if not isinstance(resamples, int) or isinstance(resamples, bool) or resamples < 1:
         raise AnalysisError(
-            f"The '{name}' parameter of analyze_responses must be {expected}. "
-            f"Got {got!r} instead.",
+            "The 'bootstrap_resamples' parameter of analyze_responses must be a positive int. "
+            f"Got {resamples!r} instead.",
             bad_input=True,
         )
-
-    if not (isinstance(alpha, int | float) and 0 < alpha < 1):
-        bad("alpha", "a float in (0, 1)", alpha)
-    if correction not in CORRECTIONS:
-        bad("correction", f"one of {CORRECTIONS}", correction)
-    if p_method not in WILCOXON_METHODS:
-        bad("p_method", f"one of {WILCOXON_METHODS}", p_method)
-    if not isinstance(resamples, int) or isinstance(resamples, bool) or resamples < 1:
-        bad("bootstrap_resamples", "a positive int", resamples)
 
 
 def _validated(responses):

@@ -1,7 +1,7 @@
 """Friedman and Wilcoxon tests over a replicate axis (for power analysis by simulation).
 
-The same numbers as :func:`evakit.stats.friedman.friedman` and
-:func:`evakit.stats.wilcoxon.wilcoxon_signed_rank` (methods ``"r"`` and ``"spss"``) on every
+The same numbers as :func:`evakit.stats.friedman_matrix` and
+:func:`evakit.stats.wilcoxon_signed_rank` (methods ``"r"`` and ``"spss"``) on every
 replicate, computed for all replicates at once: ranks with ties by sorting along the last
 axis, R's exact p by look-up in a table of ``psignrank`` per ``n`` (built once), the normal
 approximation with array arithmetic. Missing values (NaN) are allowed: a block with a NaN is
@@ -16,8 +16,9 @@ from functools import lru_cache
 import numpy as np
 
 from evakit.errors import AnalysisError
+from evakit.stats._friedman import MIN_BLOCKS
+from evakit.stats._wilcoxon import EXACT_MAX_N
 from evakit.stats.signrank import signrank_cdf_counts
-from evakit.stats.wilcoxon import EXACT_MAX_N
 
 VECTOR_METHODS = ("r", "spss")
 PAIRWISE_MAX_K = 8
@@ -140,7 +141,8 @@ def friedman_batch(x: np.ndarray) -> FriedmanBatch:
     Returns
     -------
     FriedmanBatch
-        NaN statistic and p where no block is left or every block is constant.
+        NaN statistic and p where fewer than 2 blocks are left (R's ``friedman.test`` stops;
+        :data:`evakit.stats._friedman.MIN_BLOCKS`) or every block is constant.
     """
     from scipy.special import chdtrc
 
@@ -159,7 +161,7 @@ def friedman_batch(x: np.ndarray) -> FriedmanBatch:
         ties = np.where(valid[..., None], runs**2 - 1.0, 0.0).sum(axis=(-2, -1))
     num = 12.0 * np.sum((rank_sums - n[:, None] * (k + 1) / 2.0) ** 2, axis=-1)
     den = n * k * (k + 1) - ties / (k - 1)
-    ok = den > 0
+    ok = (den > 0) & (n >= MIN_BLOCKS)
     stat = np.full(n.shape, np.nan)
     stat[ok] = num[ok] / den[ok]
     p = np.full(n.shape, np.nan)
@@ -203,7 +205,8 @@ def wilcoxon_batch(x: np.ndarray, y: np.ndarray, method: str = "r") -> WilcoxonB
     Returns
     -------
     WilcoxonBatch
-        ``statistic`` = V; ``z`` as in :class:`evakit.stats.wilcoxon.WilcoxonResult`.
+        ``statistic`` = V (NaN, like ``z`` and ``p``, where no non-zero difference is left);
+        ``z`` as in :class:`evakit.stats.WilcoxonResult`.
     """
     if method not in VECTOR_METHODS:
         raise AnalysisError(
@@ -249,4 +252,5 @@ def wilcoxon_batch(x: np.ndarray, y: np.ndarray, method: str = "r") -> WilcoxonB
             upper = ve > ne * (ne + 1) / 4
             q = np.floor(np.where(upper, top - ve, ve) + 1e-7).astype(np.int64)
             p[exact] = exact_p_table()[ne, np.clip(q, 0, exact_p_table().shape[1] - 1)]
+    v = np.where(n > 0, v, np.nan)  # no non-zero difference: no test (as the scalar function)
     return WilcoxonBatch(v, z, p, n.astype(np.int64), exact)

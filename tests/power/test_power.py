@@ -23,9 +23,9 @@ from evakit.power.power import (
     parse_participants,
     power_analysis,
 )
-from evakit.stats.friedman import friedman
+from evakit.stats import friedman_matrix as friedman
+from evakit.stats import wilcoxon_signed_rank
 from evakit.stats.multiple import holm
-from evakit.stats.wilcoxon import wilcoxon_signed_rank
 
 
 def test_parse_participants():

@@ -147,3 +147,109 @@ for (n in c(1, 7, 10, 25, 49)) for (q in unique(round(c(0, 3, n * (n + 1) / 8, n
 }
 write_fixture(misc, "misc_results.csv")
 cat("R", R.version$major, ".", R.version$minor, ": wrote fixtures to", out_dir, "\n")
+
+# ------------------------------------------------------------------ edge cases (issue 18)
+# Cells R refuses or treats specially, each a participants x conditions matrix, analysed the
+# two ways evakit offers: missing = "pairwise" (wilcox.test on the two columns; R drops the
+# incomplete pairs) and missing = "listwise" (m[complete.cases(m), ] first). The correction
+# family of a cell is its pairs; p.adjust drops the NA p-values (m = tests performed).
+set.seed(20261215)
+conds <- c("baseline", "eva-o", "eva-g")
+ecells <- list()
+same <- c(2, 5, 3, 3, 5, 5, 2, 3, 5, 5, 5, 2)              # the issue's n = 12 example
+ecells[["nan_pair"]] <- cbind(same, same, c(2, 4, 4, 4, 5, 6, 3, 4, 5, 6, 6, 3))
+m <- sapply(1:3, function(j) likert(12, 0.5 * (j - 1)))    # one complete participant
+for (i in 2:12) m[i, 1 + (i %% 3)] <- NA
+ecells[["one_block"]] <- m
+m <- sapply(1:3, function(j) likert(10, 0.5 * (j - 1))); m[, 3] <- NA  # nobody has eva-g
+ecells[["no_block"]] <- m
+v <- likert(10); ecells[["constant"]] <- cbind(v, v, v)    # every participant constant
+m <- sapply(1:3, function(j) likert(30, 0.6 * (j - 1)))    # listwise and pairwise differ
+m[c(1, 4, 9, 15, 22), 1] <- NA; m[c(2, 9, 17), 2] <- NA; m[c(5, 11, 23, 28), 3] <- NA
+ecells[["missing_mix"]] <- m
+m <- sapply(1:3, function(j) round(rnorm(60, 0.3 * (j - 1)), 6))  # n >= 50, no ties
+m[c(3, 40), 2] <- NA
+ecells[["large_n"]] <- m
+
+elong <- do.call(rbind, lapply(names(ecells), function(nm) {
+  m <- ecells[[nm]]
+  data.frame(participant = sprintf("P%02d", rep(seq_len(nrow(m)), 3)), scenario = "edge",
+             condition = rep(conds, each = nrow(m)), item = nm, response = as.vector(m))
+}))
+write_fixture(elong, "edge_responses.csv")
+
+catch <- function(expr) {
+  warns <- character()
+  val <- withCallingHandlers(
+    tryCatch(expr, error = function(e) structure(conditionMessage(e), class = "r_error")),
+    warning = function(w) { warns <<- c(warns, conditionMessage(w)); invokeRestart("muffleWarning") })
+  list(value = val, warnings = paste(unique(warns), collapse = "; "))
+}
+ef <- list(); ew <- list()
+for (nm in names(ecells)) {
+  m <- ecells[[nm]]
+  t <- catch(friedman.test(m))
+  err <- if (inherits(t$value, "r_error")) unclass(t$value) else ""
+  ef[[nm]] <- data.frame(item = nm, n = sum(complete.cases(m)),
+                         chi2 = if (nzchar(err)) NA else unname(t$value$statistic),
+                         p = if (nzchar(err)) NA else t$value$p.value, r_error = err)
+  for (missing in c("pairwise", "listwise")) {
+    mm <- if (missing == "listwise") m[complete.cases(m), , drop = FALSE] else m
+    rows <- list()
+    for (pr in list(c(1, 2), c(1, 3), c(2, 3))) {
+      x <- mm[, pr[1]]; y <- mm[, pr[2]]
+      t <- catch(wilcox.test(x, y, paired = TRUE))
+      err <- if (inherits(t$value, "r_error")) unclass(t$value) else ""
+      d <- x - y; d <- d[!is.na(d)]
+      rows[[length(rows) + 1]] <- data.frame(
+        item = nm, missing = missing, a = conds[pr[1]], b = conds[pr[2]], pairs = length(d),
+        n = sum(d != 0), V = if (nzchar(err)) NA else unname(t$value$statistic),
+        p = if (nzchar(err)) NA else t$value$p.value, r_error = err, r_warning = t$warnings)
+    }
+    rows <- do.call(rbind, rows)
+    rows$p_bonferroni <- p.adjust(rows$p, "bonferroni")
+    rows$p_holm <- p.adjust(rows$p, "holm")
+    rows$m <- sum(!is.na(rows$p))
+    ew[[length(ew) + 1]] <- rows
+  }
+}
+ef <- do.call(rbind, ef); ew <- do.call(rbind, ew)
+ef$r_error <- gsub(",", ";", ef$r_error); ew$r_error <- gsub(",", ";", ew$r_error)
+write_fixture(ef, "edge_friedman.csv")
+write_fixture(ew, "edge_wilcoxon.csv")
+
+# ------------------------------------------------------------------ identification task
+# Chance and the confusion axes come from the emotion list, not from the answers: in
+# "never_neutral" no one answers neutral, in "never_shown_sad" sad is never shown.
+emos <- c("happy", "angry", "sad", "neutral")
+iset <- list()
+desired <- rep(emos, each = 12)
+resp <- desired; resp[c(2, 5, 14, 20, 21, 40)] <- c("angry", "sad", "happy", "sad", "happy", "sad")
+resp[resp == "neutral"] <- sample(c("happy", "angry", "sad"), sum(resp == "neutral"), TRUE)
+iset[["never_neutral"]] <- data.frame(emotion = desired, response = resp)
+desired <- rep(c("happy", "angry", "neutral"), each = 10)
+resp <- desired; resp[c(3, 12, 13, 25)] <- c("sad", "neutral", "happy", "sad")
+iset[["never_shown_sad"]] <- data.frame(emotion = desired, response = resp)
+iin <- do.call(rbind, lapply(names(iset), function(nm) {
+  d <- iset[[nm]]
+  data.frame(dataset = nm, participant = sprintf("P%02d", seq_len(nrow(d))),
+             agent = seq_len(nrow(d)), emotion = d$emotion, response = d$response)
+}))
+write_fixture(iin, "identification_inputs.csv")
+ires <- list()
+for (nm in names(iset)) {
+  d <- iset[[nm]]
+  tab <- table(factor(d$emotion, levels = emos), factor(d$response, levels = emos))
+  total <- sum(tab); correct <- sum(diag(tab))
+  po <- correct / total; pe <- sum(rowSums(tab) * colSums(tab)) / total^2
+  chance <- 1 / length(emos)
+  ires[[nm]] <- data.frame(
+    dataset = nm, check = c("n", "correct", "chance", "kappa", "binom_greater", "binom_two.sided",
+                            paste0("count_", rep(emos, each = 4), "_", rep(emos, 4))),
+    value = c(total, correct, chance, (po - pe) / (1 - pe),
+              binom.test(correct, total, chance, alternative = "greater")$p.value,
+              binom.test(correct, total, chance, alternative = "two.sided")$p.value,
+              as.vector(t(tab))))
+}
+write_fixture(do.call(rbind, ires), "identification_results.csv")
+cat("R", R.version$major, ".", R.version$minor, ": wrote edge and identification fixtures\n")

@@ -13,11 +13,14 @@ from report_data import table4_identification
 from evakit.report.build import InputSource, build_report
 from evakit.report.spec import ReportSpec, spec_from_data
 
-# Column layouts of the design brief (DESIGN.md, "Report tables").
+# Column layouts of the design brief (DESIGN.md, "Report tables"), with the 'note' column
+# (why a test was not computed) appended to friedman.csv and wilcoxon.csv (issue 18).
 LAYOUTS = {
-    "friedman.csv": ["scenario", "item", "n", "chi2", "df", "p", "kendall_w", "significant"],
+    "friedman.csv": ["scenario", "item", "n", "chi2", "df", "p", "kendall_w", "significant",
+                     "note"],
     "wilcoxon.csv": ["scenario", "item", "a", "b", "n", "statistic", "z", "p", "p_bonferroni",
-                     "effect_size_r", "rank_biserial", "omnibus_significant", "significant"],
+                     "effect_size_r", "rank_biserial", "omnibus_significant", "significant",
+                     "note"],
     "descriptives.csv": ["scenario", "item", "condition", "n", "mean", "sd", "median", "q1", "q3",
                          "ci_low", "ci_high"],
     "identification_accuracy.csv": ["emotion", "n", "correct", "accuracy"],

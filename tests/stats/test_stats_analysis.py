@@ -35,8 +35,11 @@ def test_layouts_are_the_design_briefs(result):
     assert tuple(result.friedman.columns) == FRIEDMAN_COLUMNS
     assert tuple(result.wilcoxon.columns) == WILCOXON_COLUMNS
     assert tuple(result.descriptives.columns) == DESCRIPTIVES_COLUMNS
+    # the design brief's columns, then the appended 'note' (why a test was not computed)
     assert FRIEDMAN_COLUMNS == ("scenario", "item", "n", "chi2", "df", "p", "kendall_w",
-                                "significant")
+                                "significant", "note")
+    assert WILCOXON_COLUMNS[-1] == "note" and len(WILCOXON_COLUMNS) == 14
+    assert (result.friedman["note"] == "").all() and (result.wilcoxon["note"] == "").all()
     assert len(result.friedman) == 4 and len(result.wilcoxon) == 12
     assert len(result.descriptives) == 12
     assert len(result.methods) == 16
@@ -79,7 +82,7 @@ def test_significance_is_gated_by_the_omnibus_test(result, study_responses):
     ungated = analyze_responses(study_responses, conditions=CONDS, bootstrap_resamples=100,
                                 posthoc_requires_omnibus=False)
     assert (ungated.wilcoxon["significant"] == (w["p_bonferroni"] < 0.05)).all()
-    assert result.posthoc_threshold == pytest.approx(0.05 / 3)
+    assert result.pairs_per_cell == 3 and (result.families["m"] == 3).all()
 
 
 def test_effect_sizes(result):
@@ -123,7 +126,9 @@ def test_listwise_deletion_within_a_cell():
     })
     res = analyze_responses(df, conditions=CONDS, bootstrap_resamples=100)
     assert res.friedman.loc[0, "n"] == 5
-    assert res.notes == (res.notes[0],) and "1 of 6 participants" in res.notes[0]
+    assert res.notes == (res.notes[0],)
+    assert "6 participants answered; the Friedman test used 5" in res.notes[0]
+    assert "baseline-eva-o 5, baseline-eva-g 5, eva-o-eva-g 6" in res.notes[0]
     w = res.wilcoxon.set_index(["a", "b"])
     # baseline-eva-o pairs: participant 4 lacks baseline; participant 2 has a zero difference
     assert w.loc[("baseline", "eva-o"), "n"] == 4

@@ -12,9 +12,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from evakit.stats.friedman import friedman
+from evakit.stats import friedman_matrix as friedman
+from evakit.stats import wilcoxon_signed_rank
 from evakit.stats.multiple import holm
-from evakit.stats.wilcoxon import wilcoxon_signed_rank
 
 REF = Path(__file__).resolve().parents[1] / "reference"
 RTOL = 1e-9

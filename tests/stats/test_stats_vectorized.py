@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from evakit.errors import AnalysisError
-from evakit.stats.friedman import friedman
+from evakit.stats import friedman_matrix as friedman
+from evakit.stats import wilcoxon_signed_rank
 from evakit.stats.vectorized import exact_p_table, friedman_batch, wilcoxon_batch
-from evakit.stats.wilcoxon import wilcoxon_signed_rank
 
 
 def _random_cells(rng, reps, n, k):
@@ -53,7 +53,8 @@ def test_wilcoxon_batch_equals_scalar(n, method):
     for r in range(x.shape[0]):
         res = wilcoxon_signed_rank(x[r], y[r], method)
         assert batch.n[r] == res.n
-        assert batch.statistic[r] == res.statistic
+        # no non-zero difference: no statistic in either (NaN)
+        np.testing.assert_equal(batch.statistic[r], res.statistic)
         assert batch.exact[r] == res.exact
         n_exact += res.exact
         if np.isnan(res.p):

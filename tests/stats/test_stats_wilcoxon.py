@@ -11,9 +11,9 @@ import pytest
 from scipy import stats
 
 from evakit.errors import AnalysisError
-from evakit.stats.friedman import friedman
+from evakit.stats import friedman_matrix as friedman
+from evakit.stats import wilcoxon_signed_rank
 from evakit.stats.signrank import psignrank, signrank_counts
-from evakit.stats.wilcoxon import wilcoxon_signed_rank
 
 REF = Path(__file__).resolve().parents[1] / "reference"
 

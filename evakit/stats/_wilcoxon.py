@@ -53,7 +53,14 @@ class WilcoxonResult:
     exact : bool
         True when ``p`` comes from the exact null distribution.
     method : str
-        How ``p`` was computed, in words.
+        How ``p`` was computed, in words: the distribution, the corrections, the zero
+        differences dropped and, for method ``"r"``, why the exact distribution could not be
+        used (with R's warning).
+    ties : bool
+        True when some ``|d|`` are tied.
+    note : str
+        Why there is no test, when there is none (no pair, or no non-zero difference);
+        empty otherwise.
     """
 
     statistic: float
@@ -65,6 +72,13 @@ class WilcoxonResult:
     rank_biserial: float
     exact: bool
     method: str
+    ties: bool = False
+    note: str = ""
+
+    @property
+    def pairs(self) -> int:
+        """Participants with both answers (``n`` plus the zero differences)."""
+        return self.n + self.n_zero
 
 
 def wilcoxon_signed_rank(x, y, method: str = "r") -> WilcoxonResult:
@@ -80,8 +94,9 @@ def wilcoxon_signed_rank(x, y, method: str = "r") -> WilcoxonResult:
     Returns
     -------
     WilcoxonResult
-        With no non-zero difference, ``statistic`` is 0 and ``z``, ``p`` and the effect
-        sizes are NaN (R returns ``NA`` for ``p``).
+        With no complete pair (R's ``wilcox.test`` stops: "not enough (non-missing) 'x'
+        observations") or no non-zero difference (R returns ``V = 0`` and ``p = NaN``) there is
+        no test: ``statistic``, ``z``, ``p`` and the effect sizes are NaN and ``note`` says why.
 
     Examples
     --------
@@ -110,34 +125,70 @@ def wilcoxon_signed_rank(x, y, method: str = "r") -> WilcoxonResult:
     d = d[nonzero]
     n = int(d.size)
     if n == 0:
-        return WilcoxonResult(0.0, math.nan, math.nan, 0, n_zero, math.nan, math.nan, False,
-                              "no non-zero differences")
+        note = (NO_PAIR_NOTE if n_zero == 0 else
+                f"not tested: all {n_zero} differences are zero (R's wilcox.test gives p = NaN)")
+        return WilcoxonResult(math.nan, math.nan, math.nan, 0, n_zero, math.nan, math.nan,
+                              False, "not computed", False, note)
     r = average_ranks(np.abs(d))
     v = float(r[d > 0].sum())
     ties = tie_term(r)
     has_ties = ties > 0
     total = n * (n + 1) / 2.0
     rank_biserial = (v - (total - v)) / total
+    dropped = f"; {n_zero} zero difference(s) dropped" if n_zero else ""
+    tie_text = "tie-corrected variance" if has_ties else "no ties"
     if method == "r":
         z = normal_z(v, n, ties, continuity=True)
         if n <= EXACT_MAX_N and not has_ties and n_zero == 0:
             p = exact_two_sided_p(v, n)
-            exact, how = True, "exact (R psignrank)"
+            exact, how = True, f"exact (R psignrank; n = {n} < 50, no ties, no zeros)"
         else:
             p = _two_sided_normal_p(z)
             exact = False
-            how = "normal approximation, tie and continuity corrected (R)"
-            if n_zero:
-                how += f", {n_zero} zero difference(s) dropped"
+            how = (f"normal approximation with continuity correction, {tie_text} "
+                   f"(R wilcox.test){dropped}; {why_not_exact(n, has_ties, n_zero)}")
     elif method == "spss":
         z = normal_z(v, n, ties, continuity=False)
         p = _two_sided_normal_p(z)
-        exact, how = False, "normal approximation, tie corrected, no continuity correction (SPSS)"
+        exact, how = False, (f"normal approximation, no continuity correction, {tie_text} "
+                             f"(SPSS asymptotic){dropped}")
     else:
         z = normal_z(v, n, ties, continuity=False)
         p, exact, how = _scipy_p(xa[ok], ya[ok])
+        how += dropped
     er = z / math.sqrt(n) if math.isfinite(z) else math.nan
-    return WilcoxonResult(v, z, p, n, n_zero, er, rank_biserial, exact, how)
+    return WilcoxonResult(v, z, p, n, n_zero, er, rank_biserial, exact, how, bool(has_ties))
+
+
+NO_PAIR_NOTE = (
+    "not tested: no participant answered both conditions (R's wilcox.test stops: not enough "
+    "(non-missing) 'x' observations)"
+)
+
+
+def why_not_exact(n: int, ties: bool, n_zero: int) -> str:
+    """Why R's ``wilcox.test`` did not use the exact distribution, with the warning R gives.
+
+    R uses the exact distribution only when ``n < 50`` with no ties and no zeros; for
+    ``n >= 50`` it takes the normal approximation without a warning, for ties or zeros with
+    ``n < 50`` it warns.
+
+    >>> print(why_not_exact(12, True, 2))  # doctest: +NORMALIZE_WHITESPACE
+    exact not possible: ties among |d| and zero differences (R warns: cannot compute exact
+    p-value with ties; cannot compute exact p-value with zeroes)
+    >>> why_not_exact(60, True, 0)
+    'exact not used: n = 60 >= 50 (R default)'
+    """
+    if n > EXACT_MAX_N:
+        return f"exact not used: n = {n} >= 50 (R default)"
+    reasons, warns = [], []
+    if ties:
+        reasons.append("ties among |d|")
+        warns.append("cannot compute exact p-value with ties")
+    if n_zero:
+        reasons.append("zero differences")
+        warns.append("cannot compute exact p-value with zeroes")
+    return f"exact not possible: {' and '.join(reasons)} (R warns: {'; '.join(warns)})"
 
 
 def normal_z(v: float, n: int, ties: float, *, continuity: bool) -> float:
@@ -178,12 +229,15 @@ def _scipy_p(x: np.ndarray, y: np.ndarray) -> tuple[float, bool, str]:
     m = d.size
     nz = d[d != 0]
     clean = np.unique(np.abs(nz)).size == nz.size and nz.size == m
+    ties = np.unique(np.abs(nz)).size != nz.size
+    tie_text = ", tie-corrected variance" if ties else ""
     if m > 50:
-        exact, how = False, "normal, no continuity correction"
+        exact, how = False, f"normal, no continuity correction{tie_text}; m = {m} > 50 pairs"
     elif clean:
         exact, how = True, "exact"
     elif m <= 13:
-        exact, how = True, "permutation distribution of the tied ranks"
+        exact, how = True, "permutation distribution of the tied ranks (ties or zeros, m <= 13)"
     else:
-        exact, how = False, "normal, no continuity correction"
+        exact, how = False, (f"normal, no continuity correction{tie_text}; exact not possible: "
+                             "ties or zeros with m > 13 pairs")
     return float(res.pvalue), exact, f"scipy.stats.wilcoxon defaults ({how})"

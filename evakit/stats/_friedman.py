@@ -10,6 +10,14 @@ from evakit.errors import AnalysisError
 from evakit.stats.ranks import average_ranks
 
 FRIEDMAN_METHODS = ("r", "scipy", "spss")
+MIN_BLOCKS = 2
+"""Fewest complete blocks (participants) a Friedman test is computed on. R 4.2's
+``friedman.test`` stops with one complete block (``dim(X) must have a positive length``) and
+returns NaN with none."""
+CONSTANT_BLOCKS_NOTE = (
+    "not tested: every participant gave the same answer in every condition, the statistic "
+    "is 0/0 (R's friedman.test returns NaN)"
+)
 
 
 @dataclass(frozen=True)
@@ -32,6 +40,8 @@ class FriedmanResult:
         Number of treatments (conditions).
     method : str
         Description of how ``p`` was computed.
+    note : str
+        Why there is no statistic, when there is none (empty otherwise).
     """
 
     statistic: float
@@ -41,9 +51,10 @@ class FriedmanResult:
     n: int
     k: int
     method: str
+    note: str = ""
 
 
-def friedman(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
+def friedman_matrix(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
     """Friedman test of ``k`` related samples, one row a block (participant).
 
     ``chi2 = 12 sum_j (R_j - n (k + 1) / 2)^2 / (n k (k + 1) - sum(t^3 - t) / (k - 1))``
@@ -57,17 +68,19 @@ def friedman(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
     matrix : array_like, shape (n, k)
         Complete data: no NaN (delete incomplete blocks first).
     method : {"r", "scipy", "spss"}, default "r"
-        Accepted for symmetry with :func:`evakit.stats.wilcoxon.wilcoxon_signed_rank`.
+        Accepted for symmetry with :func:`evakit.stats.wilcoxon_signed_rank`.
 
     Returns
     -------
     FriedmanResult
-        ``statistic`` and ``p`` are NaN when every row is constant (R returns NaN too) or
-        when there is no row.
+        With fewer than :data:`MIN_BLOCKS` rows there is no test (R's ``friedman.test``
+        stops with one row, ``dim(X) must have a positive length``, and gives NaN with none):
+        ``statistic``, ``p`` and ``kendall_w`` are NaN and ``note`` says why. When every row
+        is constant the statistic is 0/0: NaN, as R returns, with a ``note``.
 
     Examples
     --------
-    >>> r = friedman([[1, 2, 3], [1, 3, 2], [2, 3, 3], [1, 2, 2]])
+    >>> r = friedman_matrix([[1, 2, 3], [1, 3, 2], [2, 3, 3], [1, 2, 2]])
     >>> round(r.statistic, 4), r.df
     (6.8571, 2)
     """
@@ -86,14 +99,28 @@ def friedman(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
     if np.isnan(x).any():
         raise AnalysisError("friedman got missing values; delete incomplete blocks first.")
     n, k = x.shape
-    if n == 0:
-        return FriedmanResult(np.nan, k - 1, np.nan, np.nan, 0, k, _describe())
+    if n < MIN_BLOCKS:
+        return FriedmanResult(np.nan, k - 1, np.nan, np.nan, n, k, "not computed",
+                              too_few_blocks_note(n))
     stat = friedman_statistic(x[None, :, :])[0]
     from scipy.special import chdtrc  # = scipy.stats.chi2.sf, without importing scipy.stats
 
-    p = float(chdtrc(k - 1, stat)) if np.isfinite(stat) else np.nan
-    w = stat / (n * (k - 1)) if np.isfinite(stat) else np.nan
-    return FriedmanResult(float(stat), k - 1, p, float(w), n, k, _describe())
+    if not np.isfinite(stat):
+        return FriedmanResult(np.nan, k - 1, np.nan, np.nan, n, k, "not computed",
+                              CONSTANT_BLOCKS_NOTE)
+    p = float(chdtrc(k - 1, stat))
+    w = stat / (n * (k - 1))
+    ties = bool(_row_tie_terms(x).sum() > 0)
+    return FriedmanResult(float(stat), k - 1, p, float(w), n, k, describe_method(k, ties))
+
+
+def too_few_blocks_note(n: int) -> str:
+    """The ``note`` of a Friedman test with fewer than :data:`MIN_BLOCKS` complete blocks."""
+    r = "stops" if n == 1 else "returns NaN"
+    return (
+        f"not tested: {n} complete participant(s), the Friedman test needs at least "
+        f"{MIN_BLOCKS} (R's friedman.test {r})"
+    )
 
 
 def friedman_statistic(x: np.ndarray) -> np.ndarray:
@@ -135,5 +162,10 @@ def _row_tie_terms(x: np.ndarray) -> np.ndarray:
     return total
 
 
-def _describe() -> str:
-    return "chi-squared approximation, tie-corrected (R friedman.test)"
+def describe_method(k: int, ties: bool) -> str:
+    """How a Friedman p-value is computed, in words."""
+    return (
+        f"chi-squared approximation, df = {k - 1}"
+        + (", tie-corrected (ties within participants)" if ties else ", no ties")
+        + " (R friedman.test)"
+    )
