@@ -190,6 +190,12 @@ class Analysis(Model):
     correction: Literal["bonferroni", "holm", "none"] = "bonferroni"
     posthoc_requires_omnibus: bool = True
     p_method: Literal["r", "scipy", "spss"] = "r"
+    missing: Literal["pairwise", "listwise"] = "pairwise"
+    """Participants of the post hoc pairs and descriptives of a cell when answers are missing:
+    ``pairwise`` (each pair: everyone with both answers) or ``listwise`` (only those with an
+    answer in every condition, the Friedman test's participants)."""
+    binomial_alternative: Literal["greater", "two-sided"] = "greater"
+    """Alternative of the binomial test of identification accuracy against chance."""
     bootstrap_resamples: int = Field(2000, ge=100)
     replicates: str | None = None
     """Published study this one replicates (``eva2019``: show the paper's tables beside)."""

@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.report.methods import method_notes, not_computed_lines
 from evakit.report.tables import (
     PaperTable,
     confusion_table,
@@ -23,10 +24,8 @@ from evakit.report.tables import (
     format_p,
     friedman_table,
     overall_accuracy_text,
-    pair_order,
     percent_text,
     wilcoxon_table,
-    wilcoxon_threshold_text,
 )
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -84,10 +83,15 @@ def _summary_lines(res: _Results) -> list[str]:
         f"{int(r['response'].notna().sum())} answers ({int(r['response'].isna().sum())} missing).",
         f"Friedman tests significant at p < {spec.alpha:g}: {_count_sig(res.friedman)} of "
         f"{len(res.friedman)} scenario x item cells.",
-        f"Post hoc Wilcoxon pairs significant ({_correction_name(spec)}"
+        f"Post hoc Wilcoxon pairs significant ({_correction_name(spec)} over the pairs "
+        f"tested in a cell"
         + (", only where the Friedman test is" if spec.posthoc_requires_omnibus else "")
-        + f"): {_count_sig(res.wilcoxon)} of {len(res.wilcoxon)}.",
+        + f"): {_count_sig(res.wilcoxon)} of {len(res.wilcoxon)}"
+        + (f" ({_untested(res.wilcoxon)} not tested, see Methods)" if _untested(res.wilcoxon)
+           else "") + ".",
     ]
+    if _untested(res.friedman):
+        lines[1] = lines[1][:-1] + f" ({_untested(res.friedman)} not tested, see Methods)."
     if res.counts is not None:
         total = int(res.counts.to_numpy().sum())
         correct = sum(int(res.counts.loc[e, e]) for e in spec.emotions)
@@ -103,12 +107,19 @@ def _summary_lines(res: _Results) -> list[str]:
         bp = getattr(ia, "binomial_p", None)
         chance = getattr(ia, "chance", None)
         if bp is not None:
-            chance_txt = f" {100 * float(chance):.0f} %" if chance is not None else ""
-            extras.append(f"binomial test against chance{chance_txt}: p {_p_phrase(bp)}")
+            chance_txt = f" {100 * float(chance):.4g} %" if chance is not None else ""
+            alt = getattr(ia, "alternative", "greater")
+            side = "two-sided" if alt == "two-sided" else f"one-sided, {alt}"
+            extras.append(f"exact binomial test against chance{chance_txt} ({side}): "
+                          f"p {_p_phrase(bp)}")
         if extras:
             line += "; " + "; ".join(extras)
         lines.append(line + ".")
     return lines
+
+
+def _untested(df) -> int:
+    return int((df["note"].astype(str) != "").sum()) if "note" in df.columns and len(df) else 0
 
 
 def _correction_name(spec: ReportSpec) -> str:
@@ -148,7 +159,7 @@ def _friedman_details(res: _Results) -> PaperTable:
                format_number(r["kendall_w"], 3)]
         mk = ["", "", "", "", "", "sig" if bool(r["significant"]) else "", ""]
         if has_method:
-            row.append(str(r["method"]))
+            row.append(str(r.get("note") or r["method"]))
             mk.append("")
         cells.append(tuple(row))
         marks.append(tuple(mk))
@@ -184,17 +195,19 @@ def _wilcoxon_details(res: _Results) -> PaperTable:
         ]
         mk = [""] * 10 + ["sig" if sig else ("na" if gated else "")]
         if has_method:
-            row.append(str(r["method"]))
+            row.append(str(r.get("note") or r["method"]))
             mk.append("")
         cells.append(tuple(row))
         marks.append(tuple(mk))
     return PaperTable(
         key="wilcoxon-details", title="Wilcoxon signed-rank tests, all numbers",
         caption=(
-            "V: sum of the positive ranks of a - b; r = z / sqrt(n); rank-biserial: matched-pairs "
-            "rank-biserial correlation; the adjusted p is min(1, m p) for Bonferroni, the "
-            "step-down adjusted p for Holm (wilcoxon.csv always holds the Bonferroni p). "
-            "Computed for every pair, also where the Friedman test is not significant."
+            "V: sum of the positive ranks of a - b; n: non-zero differences; r = z / sqrt(n); "
+            "rank-biserial: matched-pairs rank-biserial correlation; the adjusted p is "
+            "min(1, m p) for Bonferroni, the step-down adjusted p for Holm, m = the pairs tested "
+            "in the cell (wilcoxon.csv always holds the Bonferroni p). Computed for every pair, "
+            "also where the Friedman test is not significant; a pair not tested has no numbers "
+            "and its reason in the last column."
         ),
         row_header="#", groups=(), columns=tuple(cols),
         rows=tuple(str(i + 1) for i in range(len(cells))), cells=tuple(cells),
@@ -231,13 +244,15 @@ def _accuracy_table(res: _Results) -> PaperTable:
     )
 
 
-def _settings_lines(spec: ReportSpec) -> list[str]:
-    m = len(pair_order(spec.conditions))
+def _settings_lines(res: _Results) -> list[str]:
+    spec = res.spec
     return [
-        f"alpha = {spec.alpha:g}; post hoc: {wilcoxon_threshold_text(spec, m)}; post hoc "
+        f"alpha = {spec.alpha:g}; post hoc: {_correction_name(spec)} over the pairs tested in "
+        "each cell (below); post hoc "
         + ("reported only where the Friedman test is significant" if spec.posthoc_requires_omnibus
            else "reported for every cell"),
-        f"p-value method: {spec.p_method}; bootstrap: {spec.bootstrap_resamples} resamples, "
+        f"p-value method: {spec.p_method}; missing answers: {spec.missing}; binomial test: "
+        f"{spec.binomial_alternative}; bootstrap: {spec.bootstrap_resamples} resamples, "
         f"seed {spec.seed}",
     ]
 
@@ -249,14 +264,15 @@ def write_documents(res: _Results, out: Path) -> list[Path]:
     """Write ``report.md``, ``report.html`` and ``report.json`` into ``out``; return the paths."""
     spec = res.spec
     t3 = friedman_table(res.friedman, spec)
-    t5 = wilcoxon_table(res.wilcoxon, spec)
+    t5 = wilcoxon_table(res.wilcoxon, spec, res.families)
     td = descriptives_table(res.descriptives, spec)
     t4 = confusion_table(res.counts, spec) if res.counts is not None else None
     ta = _accuracy_table(res) if res.counts is not None else None
     fd, wd = _friedman_details(res), _wilcoxon_details(res)
     methods = p_method_text(spec)
+    notes = method_notes(res)
     summary = _summary_lines(res)
-    settings = _settings_lines(spec)
+    settings = _settings_lines(res)
     sim_sources = [s for s in res.sources if s.simulated]
     sim_line = ""
     if res.simulated:
@@ -267,10 +283,10 @@ def write_documents(res: _Results, out: Path) -> list[Path]:
     fig_conf = res.figures[1] if len(res.figures) > 1 else None
     paths = [
         _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings,
-                        sim_line, fig_resp, fig_conf),
+                        sim_line, fig_resp, fig_conf, notes),
         _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings, sim_line,
-                    fig_resp, fig_conf),
-        _write_json(res, out, methods, sim_line),
+                    fig_resp, fig_conf, notes),
+        _write_json(res, out, methods, sim_line, notes),
     ]
     return paths
 
@@ -280,7 +296,7 @@ def _item_legend(spec: ReportSpec) -> list[str]:
 
 
 def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings, sim_line,
-                    fig_resp, fig_conf) -> Path:
+                    fig_resp, fig_conf, notes) -> Path:
     spec = res.spec
     md: list[str] = []
     if sim_line:
@@ -316,7 +332,7 @@ def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, sett
     md += ["## Details", "", fd.markdown(), "", wd.markdown(), ""]
     md += ["## Methods", ""]
     md += [f"- Settings: {s}" for s in settings]
-    md += [f"- {k} p-values: {v}" for k, v in methods.items()]
+    md += [f"- {line}" for line in notes]
     md += [
         "- Effect sizes: Kendall's W for the Friedman test; r = z / sqrt(n) and the "
         "matched-pairs rank-biserial correlation for the Wilcoxon test.",
@@ -397,7 +413,7 @@ def _img(fig) -> str:
 
 
 def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings, sim_line,
-                fig_resp, fig_conf) -> Path:
+                fig_resp, fig_conf, notes) -> Path:
     e = html.escape
     spec = res.spec
     h: list[str] = []
@@ -440,7 +456,7 @@ def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings
              "</details>")
     h.append("<h2>Methods</h2><ul>")
     h += [f"<li>Settings: {e(s)}</li>" for s in settings]
-    h += [f"<li>{e(k)} p-values: {e(v)}</li>" for k, v in methods.items()]
+    h += [f"<li>{e(line)}</li>" for line in notes]
     h.append("<li>Effect sizes: Kendall's W (Friedman); r = z / &radic;n and the matched-pairs "
              "rank-biserial correlation (Wilcoxon).</li><li>CSV files keep full precision; "
              "tables round p to 3 decimals (&lt;.001 below 0.001) and percentages half up from "
@@ -458,7 +474,7 @@ def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings
     return path
 
 
-def _write_json(res, out, methods, sim_line) -> Path:
+def _write_json(res, out, methods, sim_line, notes) -> Path:
     spec = res.spec
     data = {
         "title": spec.title,
@@ -473,9 +489,18 @@ def _write_json(res, out, methods, sim_line) -> Path:
             "alpha": spec.alpha, "correction": spec.correction, "p_method": spec.p_method,
             "posthoc_requires_omnibus": spec.posthoc_requires_omnibus,
             "bootstrap_resamples": spec.bootstrap_resamples, "seed": spec.seed,
-            "replicates": spec.replicates,
+            "replicates": spec.replicates, "missing": spec.missing,
+            "binomial_alternative": spec.binomial_alternative,
         },
         "p_value_methods": methods,
+        "method_notes": notes,
+        "correction_families": [
+            {"scenario": str(r["scenario"]), "item": str(r["item"]), "pairs": int(r["pairs"]),
+             "m": int(r["m"])} for r in res.families.to_dict("records")
+        ],
+        "participants_per_test": list(res.participant_notes),
+        "not_computed": not_computed_lines(res),
+        "identification": _identification_json(res),
         "order": {"scenarios": list(spec.scenarios), "conditions": list(spec.conditions),
                   "items": list(spec.items), "emotions": list(spec.emotions)},
         "paper_compared": res.comparison is not None,
@@ -484,3 +509,19 @@ def _write_json(res, out, methods, sim_line) -> Path:
     path = out / "report.json"
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     return path
+
+
+def _identification_json(res) -> dict | None:
+    ia = res.identification
+    if ia is None or res.counts is None:
+        return None
+    total = int(res.counts.to_numpy().sum())
+    correct = sum(int(res.counts.loc[x, x]) for x in res.spec.emotions)
+    p = float(ia.binomial_p)
+    return {
+        "emotions": list(res.spec.emotions), "emotions_source": res.spec.emotions_source,
+        "answers": total, "correct": correct, "chance": float(ia.chance),
+        "binomial_test": {"alternative": ia.alternative, "p": p if math.isfinite(p) else None,
+                          "exact": True},
+        "kappa": float(ia.kappa) if math.isfinite(float(ia.kappa)) else None,
+    }

@@ -97,6 +97,10 @@ class _Results:
     methods: pd.DataFrame
     p_adjusted: object
     """The p-values adjusted by ``spec.correction``, aligned with ``wilcoxon``'s rows."""
+    families: pd.DataFrame
+    """The correction's families: ``scenario, item, pairs, m`` (m = pairs tested)."""
+    participant_notes: tuple[str, ...]
+    """One line per cell whose tests used different participants."""
     identification: object | None
     counts: pd.DataFrame | None
     sources: tuple[InputSource, ...]
@@ -164,6 +168,7 @@ def _run_statistics(responses, identification, spec: ReportSpec):
         alpha=spec.alpha,
         correction=spec.correction,
         p_method=spec.p_method,
+        missing=spec.missing,
         posthoc_requires_omnibus=spec.posthoc_requires_omnibus,
         bootstrap_resamples=spec.bootstrap_resamples,
         seed=spec.seed,
@@ -172,7 +177,8 @@ def _run_statistics(responses, identification, spec: ReportSpec):
     if identification is not None:
         from evakit.stats.identification_accuracy import analyze_identification
 
-        ia = analyze_identification(identification, labels=list(spec.emotions))
+        ia = analyze_identification(identification, labels=list(spec.emotions),
+                                    alternative=spec.binomial_alternative)
     return ra, ia
 
 
@@ -248,6 +254,8 @@ def build_report(
         p_adjusted=adjusted["_p_adjusted"].to_numpy(),
         descriptives=_order(ra.descriptives, spec),
         methods=ra.methods.reset_index(drop=True),
+        families=_order(ra.families, spec),
+        participant_notes=tuple(ra.notes),
         identification=ia,
         counts=None,
         sources=tuple(sources),
@@ -337,11 +345,16 @@ def analyze_files(
     correction: str | None = None,
     p_method: str | None = None,
     seed: int | None = None,
+    missing: str | None = None,
+    binomial_alternative: str | None = None,
+    emotions=None,
 ) -> ReportSummary:
     """Report on long-format CSV files, without a study config (``evakit analyze``).
 
-    Scenarios, conditions, items and emotions are taken from the data in order of first
-    appearance. Default ``out_dir``: ``reports/<stem of responses_path>/``. A sidecar
+    Scenarios, conditions and items are taken from the data in order of first appearance; the
+    emotions of the identification task (the confusion matrix's axes, chance ``1 / k``) are
+    ``emotions`` (default: evakit's happy, angry, sad, neutral), never the labels the answers
+    happen to hold. Default ``out_dir``: ``reports/<stem of responses_path>/``. A sidecar
     ``<file>.provenance.json`` saying ``"simulated": true`` marks the report as simulated.
     """
     from evakit.contracts.provenance import read_provenance
@@ -359,8 +372,9 @@ def analyze_files(
         ipath = Path(identification_path)
         ident = read_identification_csv(ipath)
         paths.append(ipath)
-    spec = spec_from_data(responses, ident, name=rpath.stem).with_settings(
-        alpha=alpha, correction=correction, p_method=p_method, seed=seed
+    spec = spec_from_data(responses, ident, name=rpath.stem, emotions=emotions).with_settings(
+        alpha=alpha, correction=correction, p_method=p_method, seed=seed, missing=missing,
+        binomial_alternative=binomial_alternative,
     )
     sources = []
     for p in paths:
@@ -436,12 +450,15 @@ def report_study(
     experiment_dir: str | Path | None = None,
     out_dir: str | Path | None = None,
     paper_tables_dir: str | Path | None = None,
+    missing: str | None = None,
+    binomial_alternative: str | None = None,
 ) -> ReportSummary:
     """Report on a study from its database (``evakit report``).
 
     Reads ``<experiment_dir>/study.sqlite`` (default ``experiments/<study.name>/``) through
     :mod:`evakit.store.database` and reports with the config's labels, order and ``analysis``
-    settings into ``out_dir`` (default ``reports/<study.name>/``).
+    settings into ``out_dir`` (default ``reports/<study.name>/``); ``missing`` and
+    ``binomial_alternative``, when given, override the config's ``analysis`` values.
     """
     from evakit.contracts.layout import report_dir
     from evakit.store.database import database_path, read_identification, read_responses
@@ -470,7 +487,8 @@ def report_study(
         ident = ident[~ident["response"].isin(["", "nan", "None"])].reset_index(drop=True)
     else:
         ident = None
-    spec = spec_from_study(study)
+    spec = spec_from_study(study).with_settings(missing=missing,
+                                                binomial_alternative=binomial_alternative)
     ingests = database_sources(db)
     simulated = any(s.simulated for s in ingests)
     sources = [

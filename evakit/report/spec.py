@@ -20,6 +20,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 CORRECTIONS = ("bonferroni", "holm", "none")
 P_METHODS = ("r", "scipy", "spss")
+MISSING = ("pairwise", "listwise")
+BINOMIAL_ALTERNATIVES = ("greater", "two-sided")
 
 
 @dataclass(frozen=True)
@@ -38,8 +40,11 @@ class ReportSpec:
         Question text of each item (shown under the tables when known).
     scale : tuple of (float, float) or None
         Answer scale (min, max) for the figures' y axes; None: from the data.
-    alpha, correction, p_method, posthoc_requires_omnibus, bootstrap_resamples, seed
+    alpha, correction, p_method, missing, posthoc_requires_omnibus, bootstrap_resamples, seed
         Statistical settings passed to :func:`evakit.stats.analysis.analyze_responses`.
+    binomial_alternative : {"greater", "two-sided"}
+        Alternative of the binomial test of identification accuracy against chance
+        ``1 / len(emotions)``.
     replicates : str or None
         ``"eva2019"``: put the paper's published values beside this study's.
     study_name : str
@@ -62,6 +67,10 @@ class ReportSpec:
     seed: int = 0
     replicates: str | None = None
     study_name: str = "study"
+    missing: str = "pairwise"
+    binomial_alternative: str = "greater"
+    emotions_source: str = "evakit's emotion list"
+    """Where ``emotions`` came from, for the report's method notes."""
 
     def __post_init__(self) -> None:
         if not 0 < self.alpha < 1:
@@ -80,6 +89,20 @@ class ReportSpec:
             raise AnalysisError(
                 f"The 'p_method' parameter of the report must be one of {', '.join(P_METHODS)}. "
                 f"Got {self.p_method!r} instead.",
+                bad_input=True,
+            )
+        for name, allowed in (("missing", MISSING),
+                              ("binomial_alternative", BINOMIAL_ALTERNATIVES)):
+            if getattr(self, name) not in allowed:
+                raise AnalysisError(
+                    f"The '{name}' parameter of the report must be one of "
+                    f"{', '.join(allowed)}. Got {getattr(self, name)!r} instead.",
+                    bad_input=True,
+                )
+        if len(set(self.emotions)) != len(self.emotions):
+            raise AnalysisError(
+                f"The 'emotions' parameter of the report must list each emotion once. Got "
+                f"{', '.join(self.emotions)} instead.",
                 bad_input=True,
             )
 
@@ -112,12 +135,15 @@ def spec_from_study(study: Study) -> ReportSpec:
         conditions=study.condition_ids,
         items=study.item_ids,
         emotions=tuple(study.emotions),
+        emotions_source="the config",
         names=names,
         item_text={q.id: (f"{q.name}: " if q.name else "") + q.text for q in study.questionnaire},
         scale=(float(scale[0]), float(scale[1])) if scale else None,
         alpha=a.alpha,
         correction=a.correction,
         p_method=a.p_method,
+        missing=a.missing,
+        binomial_alternative=a.binomial_alternative,
         posthoc_requires_omnibus=a.posthoc_requires_omnibus,
         bootstrap_resamples=a.bootstrap_resamples,
         seed=study.seed,
@@ -131,21 +157,20 @@ def spec_from_data(
     identification: pd.DataFrame | None = None,
     *,
     name: str = "study",
+    emotions=None,
 ) -> ReportSpec:
     """A report spec from the data alone: ids in order of first appearance.
 
     The answer scale (for the figures' y axes) is taken as the range of the answers given.
 
-    Emotions are the desired emotions in order of first appearance followed by any answer that
-    is not among them (so the confusion matrix is square over every label seen).
+    The emotions (the confusion matrix's axes and the chance level ``1 / k`` of the
+    identification task) never come from the answers: they are ``emotions`` when given, else
+    evakit's emotion list (happy, angry, sad, neutral). An answer with another label is an
+    error (:func:`check_against_spec`).
     """
     from evakit.report.longformat import first_appearance
 
-    emotions: tuple[str, ...] = ()
-    if identification is not None:
-        desired = first_appearance(identification["emotion"])
-        extra = tuple(r for r in first_appearance(identification["response"]) if r not in desired)
-        emotions = desired + extra
+    labels = _emotion_list(emotions)
     import math
 
     values = responses["response"].astype(float)
@@ -157,10 +182,34 @@ def spec_from_data(
         scenarios=first_appearance(responses["scenario"]),
         conditions=first_appearance(responses["condition"]),
         items=first_appearance(responses["item"]),
-        emotions=emotions,
-        names={e: display_name(e) for e in emotions},
+        emotions=labels if identification is not None else (),
+        emotions_source="evakit's emotion list" if emotions is None else "--emotions",
+        names={e: display_name(e) for e in labels},
         study_name=name,
     )
+
+
+def default_emotions() -> tuple[str, ...]:
+    """evakit's emotion ids (:data:`evakit.contracts.emotions.EMOTIONS`), the default of
+    ``evakit analyze``."""
+    from evakit.contracts.emotions import EMOTIONS
+
+    return tuple(EMOTIONS)
+
+
+def _emotion_list(emotions) -> tuple[str, ...]:
+    if emotions is None:
+        return default_emotions()
+    if isinstance(emotions, str):
+        emotions = emotions.split(",")
+    labels = tuple(str(e).strip().lower() for e in emotions)
+    if len(labels) < 2 or any(not e for e in labels) or len(set(labels)) != len(labels):
+        raise AnalysisError(
+            "The 'emotions' parameter must list at least 2 distinct, non-empty emotion ids. "
+            f"Got {', '.join(labels) or '(none)'} instead.",
+            bad_input=True,
+        )
+    return labels
 
 
 def check_against_spec(
@@ -179,13 +228,35 @@ def check_against_spec(
         (responses, "item", spec.items),
     ]
     if identification is not None:
-        checks += [(identification, "emotion", spec.emotions),
-                   (identification, "response", spec.emotions)]
+        _check_emotions(identification, spec, source)
     for df, col, allowed in checks:
         unknown = [v for v in dict.fromkeys(df[col].astype(str)) if v not in allowed]
         if unknown:
             raise AnalysisError(
                 f"{source}: column '{col}': unknown value(s) {', '.join(map(repr, unknown))}; "
                 f"expected one of {', '.join(allowed)}",
+                bad_input=True,
+            )
+
+
+def _check_emotions(identification: pd.DataFrame, spec: ReportSpec, source: str) -> None:
+    """Every desired emotion and answer is one of the spec's emotions; else the first row not.
+
+    The row is named by its position in the answers as read and by its participant and agent
+    (one answer per participant and agent), since rows without an answer are dropped first.
+    """
+    allowed = set(spec.emotions)
+    for col in ("emotion", "response"):
+        values = identification[col].astype(str)
+        bad = ~values.isin(allowed)
+        if bad.any():
+            i = int(bad.to_numpy().nonzero()[0][0])
+            row = identification.iloc[i]
+            who = ", ".join(f"{k} {row[k]!s}" for k in ("participant", "agent")
+                            if k in identification.columns)
+            raise AnalysisError(
+                f"{source}: identification answer {i + 1} ({who}), column '{col}': "
+                f"{values.iloc[i]!r} is not one of the emotions {', '.join(spec.emotions)} "
+                f"(the config's emotions, or --emotions for evakit analyze)",
                 bad_input=True,
             )

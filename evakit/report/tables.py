@@ -358,24 +358,50 @@ def friedman_table(friedman: pd.DataFrame, spec: ReportSpec) -> PaperTable:
 # --------------------------------------------------------------------------- Table 5
 
 
-def wilcoxon_threshold_text(spec: ReportSpec, m: int) -> str:
-    """How a pair is judged significant, in words, for a cell with ``m`` pairs."""
+def wilcoxon_threshold_text(spec: ReportSpec, families) -> str:
+    """How a pair is judged significant, in words.
+
+    ``families`` is the number of pairs tested in every cell (an int), or the analysis's
+    families table (``scenario, item, pairs, m``): the ``m`` of the correction is the number
+    of pairs *tested* in a cell (as R's ``p.adjust`` drops NA), so it can differ between cells;
+    the cells with a smaller ``m`` are named.
+    """
+    if isinstance(families, int):
+        counts = {families: []}
+    else:
+        counts: dict[int, list[str]] = {}
+        for r in families.to_dict("records"):
+            counts.setdefault(int(r["m"]), []).append(
+                f"{spec.name(str(r['scenario']))} {spec.name(str(r['item']))}")
+    ms = sorted(counts, reverse=True)
     if spec.correction == "bonferroni":
-        return (
-            f"Bonferroni over the {m} pairs of a cell: p < {spec.alpha:g}/{m} = "
-            f"{spec.alpha / m:.3f}"
-        )
+        def one(m):
+            return (f"p < {spec.alpha:g}/{m} = {spec.alpha / m:.3f} (m = {m})" if m
+                    else "no pair tested (m = 0)")
+
+        head = f"Bonferroni over the pairs tested in a cell: {one(ms[0])}" if ms else "Bonferroni"
+        rest = [f"{one(m)} in {', '.join(counts[m])}" for m in ms[1:]]
+        return head + "".join(f"; {r}" for r in rest)
     if spec.correction == "holm":
-        return f"Holm step-down over the {m} pairs of a cell at alpha = {spec.alpha:g}"
+        text = f"Holm step-down over the pairs tested in a cell at alpha = {spec.alpha:g}"
+        if len(ms) > 1:
+            text += " (m = " + "; ".join(
+                f"{m}" + (f" in {', '.join(counts[m])}" if i else "") for i, m in enumerate(ms)
+            ) + ")"
+        else:
+            text += f" (m = {ms[0]})" if ms else ""
+        return text
     return f"no correction: p < {spec.alpha:g}"
 
 
-def wilcoxon_table(wilcoxon: pd.DataFrame, spec: ReportSpec) -> PaperTable:
+def wilcoxon_table(wilcoxon: pd.DataFrame, spec: ReportSpec, families=None) -> PaperTable:
     """The paper's Table 5: items as rows, for each scenario one column per condition pair.
 
     Cells hold the uncorrected p (as the paper prints it); ``NA`` where the Friedman test of the
     cell is not significant and ``spec.posthoc_requires_omnibus`` is set (the numbers are still
-    in ``wilcoxon.csv``); bold where the pair is significant after the correction.
+    in ``wilcoxon.csv``); a dash where the pair was not tested (``note``); bold where the pair is
+    ``significant`` after the correction. ``families`` (the analysis's ``scenario, item,
+    pairs, m``) makes the caption give the ``m`` of each cell; default: every pair tested.
     """
     lookup = _pair_lookup(wilcoxon)
     pairs = ordered_pairs(spec, wilcoxon)
@@ -397,10 +423,13 @@ def wilcoxon_table(wilcoxon: pd.DataFrame, spec: ReportSpec) -> PaperTable:
         rows.append(tuple(cells))
         marks.append(tuple(mk))
     m = len(pairs)
+    untested = "note" in wilcoxon.columns and bool((wilcoxon["note"].astype(str) != "").any())
     caption = (
         "Wilcoxon signed-rank tests, uncorrected p; significant "
-        f"({wilcoxon_threshold_text(spec, m)}) in bold; NA where the Friedman test of the cell "
-        "is not significant."
+        f"({wilcoxon_threshold_text(spec, m if families is None else families)}) in bold; NA "
+        "where the Friedman test of the cell is not significant"
+        + ("; – where the pair was not tested (reason in wilcoxon.csv's note)." if untested
+           else ".")
     )
     labels = tuple(pair_label(spec, a, b) for a, b in pairs)
     return PaperTable(

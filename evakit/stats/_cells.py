@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from evakit.errors import AnalysisError
-from evakit.stats._friedman import friedman_matrix
+from evakit.stats._friedman import FriedmanResult, friedman_matrix
 from evakit.stats._wilcoxon import WILCOXON_METHODS, wilcoxon_signed_rank
 from evakit.stats.multiple import CORRECTIONS, adjust, bonferroni
 
@@ -41,10 +41,12 @@ class CellTests:
     friedman : dict
         ``n, chi2, df, p, kendall_w, significant, note`` (``friedman.csv`` without the cell ids).
     friedman_method : str
+    friedman_result : FriedmanResult
     pairs : list of dict
         Per pair ``a, b, n, statistic, z, p, p_bonferroni, effect_size_r, rank_biserial,
         omnibus_significant, significant, note`` (``wilcoxon.csv`` without the cell ids).
     pair_methods : list of str
+    pair_results : list of evakit.stats.WilcoxonResult
     pair_participants : list of int
         Participants each pair used (both answers present, zero differences included).
     p_adjusted : ndarray
@@ -60,8 +62,10 @@ class CellTests:
 
     friedman: dict
     friedman_method: str
+    friedman_result: FriedmanResult
     pairs: list
     pair_methods: list
+    pair_results: list
     pair_participants: list
     p_adjusted: np.ndarray
     m: int
@@ -126,8 +130,10 @@ def run_cell(
     return CellTests(
         friedman=friedman_row,
         friedman_method=fr.method,
+        friedman_result=fr,
         pairs=rows,
         pair_methods=[r.method for r in results],
+        pair_results=results,
         pair_participants=[r.pairs for r in results],
         p_adjusted=p_adj,
         m=int(np.count_nonzero(np.isfinite(ps))),

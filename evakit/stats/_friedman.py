@@ -42,6 +42,8 @@ class FriedmanResult:
         Description of how ``p`` was computed.
     note : str
         Why there is no statistic, when there is none (empty otherwise).
+    ties : bool
+        True when some participant gave tied answers (the tie correction applies).
     """
 
     statistic: float
@@ -52,6 +54,7 @@ class FriedmanResult:
     k: int
     method: str
     note: str = ""
+    ties: bool = False
 
 
 def friedman_matrix(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
@@ -111,7 +114,8 @@ def friedman_matrix(matrix: np.ndarray, method: str = "r") -> FriedmanResult:
     p = float(chdtrc(k - 1, stat))
     w = stat / (n * (k - 1))
     ties = bool(_row_tie_terms(x).sum() > 0)
-    return FriedmanResult(float(stat), k - 1, p, float(w), n, k, describe_method(k, ties))
+    return FriedmanResult(float(stat), k - 1, p, float(w), n, k, describe_method(k, ties), "",
+                          ties)
 
 
 def too_few_blocks_note(n: int) -> str:

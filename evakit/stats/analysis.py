@@ -31,7 +31,8 @@ WILCOXON_COLUMNS = (
 DESCRIPTIVES_COLUMNS = (
     "scenario", "item", "condition", "n", "mean", "sd", "median", "q1", "q3", "ci_low", "ci_high",
 )
-METHODS_COLUMNS = ("scenario", "item", "test", "a", "b", "method", "participants")
+METHODS_COLUMNS = ("scenario", "item", "test", "a", "b", "method", "participants", "computed",
+                   "exact", "ties", "zeros")
 FAMILIES_COLUMNS = ("scenario", "item", "pairs", "m")
 
 
@@ -48,8 +49,12 @@ class ResponseAnalysis:
         ``itertools.combinations(conditions, 2)`` order.
     methods : pandas.DataFrame
         How each p-value was computed: ``scenario, item, test ("friedman"/"wilcoxon"), a, b,
-        method, participants`` (a, b empty for Friedman; ``participants`` = the participants
-        the test used), one row per row of ``friedman`` then ``wilcoxon``.
+        method, participants, computed, exact, ties, zeros`` (a, b empty for Friedman;
+        ``participants`` = the participants the test used; ``computed`` False where the test
+        was not computed (see the ``note`` columns); ``exact`` True for an exact p; ``ties``
+        True with tied answers (within participants for Friedman, among ``|d|`` for
+        Wilcoxon); ``zeros`` = zero differences dropped), one row per row of ``friedman``
+        then ``wilcoxon``.
     p_adjusted : pandas.Series
         The p-values adjusted by ``correction`` (aligned with ``wilcoxon``'s index); equal to
         ``wilcoxon.p_bonferroni`` for Bonferroni, Holm's for Holm, the raw p for none.
@@ -181,16 +186,19 @@ def analyze_responses(
             line = participants_note(f"{s} {q}", cell, pair_labels, missing)
             if line:
                 notes.append(line)
+            fr = cell.friedman_result
             me_rows.append(dict(scenario=s, item=q, test="friedman", a="", b="",
-                                method=cell.friedman_method, participants=cell.friedman["n"]))
+                                method=cell.friedman_method, participants=fr.n,
+                                computed=not fr.note, exact=False, ties=fr.ties, zeros=0))
             fa_rows.append(dict(scenario=s, item=q, pairs=len(pairs), m=cell.m))
-            for (i, j), row, how, used, pa in zip(pairs, cell.pairs, cell.pair_methods,
-                                                  cell.pair_participants, cell.p_adjusted,
-                                                  strict=True):
+            for (i, j), row, wr, pa in zip(pairs, cell.pairs, cell.pair_results, cell.p_adjusted,
+                                           strict=True):
                 wx_rows.append(dict(scenario=s, item=q, a=co[i], b=co[j], **row))
                 p_adj.append(float(pa))
                 me_rows.append(dict(scenario=s, item=q, test="wilcoxon", a=co[i], b=co[j],
-                                    method=how, participants=used))
+                                    method=wr.method, participants=wr.pairs,
+                                    computed=not wr.note, exact=wr.exact, ties=wr.ties,
+                                    zeros=wr.n_zero))
             for ci, c in enumerate(co):
                 rng = np.random.default_rng([seed, row_i])
                 d = describe(wide[cell.kept, ci], rng=rng, resamples=bootstrap_resamples)
@@ -203,7 +211,7 @@ def analyze_responses(
     descr_df = pd.DataFrame(de_rows, columns=list(DESCRIPTIVES_COLUMNS))
     methods_df = pd.DataFrame(me_rows, columns=list(METHODS_COLUMNS))
     for frame, cols in ((friedman_df, ("n", "df")), (wilcoxon_df, ("n",)), (descr_df, ("n",)),
-                        (methods_df, ("participants",))):
+                        (methods_df, ("participants", "zeros"))):
         for col in cols:
             frame[col] = frame[col].astype("int64")
     return ResponseAnalysis(

@@ -196,13 +196,35 @@ def test_unknown_ids_against_the_spec(tmp_path):
         build_report(_small(), spec=spec, out_dir=tmp_path, source_name="x.csv")
 
 
-def test_identification_labels_from_the_data(tmp_path):
+def test_emotions_come_from_the_list_never_from_the_answers(tmp_path):
+    from evakit.errors import AnalysisError
+
     ident = table4_identification()
     spec = spec_from_data(_small(), ident)
     assert spec.emotions == ("happy", "angry", "sad", "neutral")
+    # nobody answers neutral and neutral is never shown: chance stays 1/4, the axes stay 4
+    few = ident[(ident["emotion"] != "neutral") & (ident["response"] != "neutral")]
+    few = few.sort_values("response", kind="stable").reset_index(drop=True)
+    assert spec_from_data(_small(), few).emotions == ("happy", "angry", "sad", "neutral")
+    spec = spec_from_data(_small(), few).with_settings(bootstrap_resamples=100)
+    build_report(_small(), few, spec=spec, out_dir=tmp_path)
+    counts = pd.read_csv(tmp_path / "confusion_counts.csv", index_col=0)
+    assert list(counts.index) == ["happy", "angry", "sad", "neutral"] == list(counts.columns)
+    notes = json.loads((tmp_path / "report.json").read_text())["identification"]
+    assert notes["chance"] == 0.25 and notes["binomial_test"]["alternative"] == "greater"
+    # a label outside the list is an error naming the answer
     extra = pd.concat([ident, pd.DataFrame([["P99", "id01", "happy", "surprised"]],
-                                           columns=ident.columns)])
-    assert spec_from_data(_small(), extra).emotions[-1] == "surprised"
+                                           columns=ident.columns)], ignore_index=True)
+    with pytest.raises(AnalysisError, match=r"x\.csv: identification answer 193 \(participant "
+                       r"P99, agent id01\), column 'response': 'surprised' is not one of the "
+                       r"emotions happy, angry, sad, neutral"):
+        build_report(_small(), extra, spec=spec_from_data(_small(), extra), out_dir=tmp_path,
+                     source_name="x.csv")
+    # --emotions: another list, in its order
+    spec = spec_from_data(_small(), ident, emotions="sad,happy,angry,neutral,surprised")
+    assert spec.emotions[0] == "sad" and len(spec.emotions) == 5
+    with pytest.raises(AnalysisError, match=r"'emotions' parameter must list at least 2"):
+        spec_from_data(_small(), ident, emotions="happy,happy")
 
 
 def test_html_tags_are_balanced(paper_report):
