@@ -93,6 +93,8 @@ analysis:                   # Section 5.3
   correction: bonferroni    # 0.05 / 3 = 0.017
   posthoc_requires_omnibus: true
   p_method: r
+  missing: pairwise         # post hoc pairs on everyone with both answers (listwise: complete only)
+  binomial_alternative: greater   # identification accuracy > chance 1/4 (or two-sided)
   bootstrap_resamples: 2000
   replicates: eva2019
 

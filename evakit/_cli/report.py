@@ -8,6 +8,29 @@ import click
 
 from evakit._cli.options import experiment_dir_option, seed_option
 
+MISSING_HELP = (
+    "Missing answers in the post hoc pairs and descriptives: pairwise (each pair on everyone "
+    "with both answers; R: wilcox.test(m[, a], m[, b], paired = TRUE)) or listwise (only the "
+    "participants with every answer of the cell, as the Friedman test; R: "
+    "m[complete.cases(m), ] first)."
+)
+BINOMIAL_HELP = (
+    "Alternative of the binomial test of identification accuracy against chance 1/k: greater "
+    "(one-sided) or two-sided."
+)
+
+
+def _emotion_list(ctx, param, value):
+    """``--emotions happy,angry,...`` -> a tuple of distinct lower-case ids (exit 2 if not)."""
+    if value is None:
+        return None
+    labels = tuple(v.strip().lower() for v in value.split(","))
+    if len(labels) < 2 or any(not v for v in labels) or len(set(labels)) != len(labels):
+        raise click.BadParameter(
+            f"expected at least 2 distinct emotion ids separated by commas, got {value!r}.",
+            ctx=ctx, param=param)
+    return labels
+
 
 def _print_summary(summary) -> None:
     if summary.simulated:
@@ -44,25 +67,37 @@ def _print_summary(summary) -> None:
               help="Correction over the condition pairs of a cell.")
 @click.option("--p-method", "p_method", type=click.Choice(["r", "scipy", "spss"]), default="r",
               show_default=True, help="How p-values are computed (r: as R 4.2).")
+@click.option("--missing", type=click.Choice(["pairwise", "listwise"]), default="pairwise",
+              show_default=True, help=MISSING_HELP)
+@click.option("--binomial-alternative", "binomial_alternative",
+              type=click.Choice(["greater", "two-sided"]), default="greater", show_default=True,
+              help=BINOMIAL_HELP)
+@click.option("--emotions", callback=_emotion_list, default=None, metavar="LIST",
+              help="Emotion ids of the identification task, comma-separated, in display order: "
+              "the confusion matrix's axes and chance 1/k [default: happy,angry,sad,neutral]. "
+              "An answer with another label is an error.")
 @seed_option("Bootstrap seed.", default=0, show_default=True)
-def analyze_command(responses, identification, output_dir, alpha, correction, p_method, seed):
+def analyze_command(responses, identification, output_dir, alpha, correction, p_method, missing,
+                    binomial_alternative, emotions, seed):
     """Analyse long-format answers without a study config.
 
     RESPONSES is a CSV with columns participant, scenario, condition, item, response (one row
     per answer; an empty response is a missing answer). Scenarios, conditions and items are
-    taken from the data in order of first appearance. Writes the CSV tables, figures (PNG and
-    SVG), report.md and a self-contained report.html.
+    taken from the data in order of first appearance; the emotions from --emotions (never from
+    the answers). Writes the CSV tables, figures (PNG and SVG), report.md and a self-contained
+    report.html.
 
     \b
     Example:
       evakit analyze responses.csv --identification identification.csv -o reports/mine
-      evakit analyze responses.csv --correction holm --p-method spss
+      evakit analyze responses.csv --correction holm --p-method spss --missing listwise
     """
     from evakit.report.build import analyze_files
 
     summary = analyze_files(
         responses, identification, out_dir=output_dir, alpha=alpha, correction=correction,
-        p_method=p_method, seed=seed,
+        p_method=p_method, seed=seed, missing=missing,
+        binomial_alternative=binomial_alternative, emotions=emotions,
     )
     _print_summary(summary)
 
@@ -76,7 +111,14 @@ def analyze_command(responses, identification, output_dir, alpha, correction, p_
               default=None,
               help="Folder of the paper's tables, for a config with analysis.replicates "
               "[default: ../shared/data/paper_tables].")
-def report_command(config, experiment_dir, output_dir, paper_tables):
+@click.option("--missing", type=click.Choice(["pairwise", "listwise"]), default=None,
+              help=MISSING_HELP + " [default: the config's analysis.missing, pairwise if unset]")
+@click.option("--binomial-alternative", "binomial_alternative",
+              type=click.Choice(["greater", "two-sided"]), default=None,
+              help=BINOMIAL_HELP + " [default: the config's analysis.binomial_alternative, "
+              "greater if unset]")
+def report_command(config, experiment_dir, output_dir, paper_tables, missing,
+                   binomial_alternative):
     """Report a study from its database, with the config's labels and settings.
 
     Reads the answers ingested into <experiment dir>/study.sqlite and writes the CSV tables,
@@ -87,12 +129,14 @@ def report_command(config, experiment_dir, output_dir, paper_tables):
     Example:
       evakit report configs/eva2019.yaml
       evakit report configs/eva2019.yaml -e experiments/pilot -o reports/pilot
+      evakit report configs/eva2019.yaml --missing listwise --binomial-alternative two-sided
     """
     from evakit.config import load_study
     from evakit.report.build import report_study
 
     study = load_study(config)
     summary = report_study(
-        study, experiment_dir=experiment_dir, out_dir=output_dir, paper_tables_dir=paper_tables
+        study, experiment_dir=experiment_dir, out_dir=output_dir, paper_tables_dir=paper_tables,
+        missing=missing, binomial_alternative=binomial_alternative,
     )
     _print_summary(summary)

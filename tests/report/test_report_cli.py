@@ -166,6 +166,9 @@ def test_analyze_bad_sidecar(tmp_path):
         (["--p-method", "sas"], "'sas' is not one of 'r', 'scipy', 'spss'"),
         (["--alpha", "1.5"], "1.5 is not in the range 0<x<1"),
         (["--seed", "x"], "'x' is not a valid integer"),
+        (["--missing", "drop"], "'drop' is not one of 'pairwise', 'listwise'"),
+        (["--binomial-alternative", "less"], "'less' is not one of 'greater', 'two-sided'"),
+        (["--emotions", "happy,happy"], "expected at least 2 distinct emotion ids"),
     ],
 )
 def test_analyze_bad_options(tmp_path, args, fragment):
@@ -247,6 +250,55 @@ def test_report_from_the_study_database(tmp_path, eva_study):
     assert list(counts.index) == list(eva_study.emotions)
     fr = pd.read_csv(out / "friedman.csv")
     assert fr["n"].eq(6).all()
+
+
+def test_analyze_missing_emotions_and_binomial_options(tmp_path):
+    """--missing, --binomial-alternative and --emotions reach the report (issue 18)."""
+    resp = _write_small(tmp_path / "r.csv")
+    ident = tmp_path / "i.csv"
+    # no one answers or is shown neutral: chance stays 1/4 with the default emotions
+    ident.write_text("participant,agent,emotion,response\n" + "".join(
+        f"p{i},id{i},{e},{e if i % 3 else 'happy'}\n"
+        for i, e in enumerate(["happy", "angry", "sad"] * 8)))
+    out = tmp_path / "o"
+    result = CliRunner().invoke(cli, ["analyze", str(resp), "--identification", str(ident),
+                                      "-o", str(out), "--missing", "listwise",
+                                      "--binomial-alternative", "two-sided"])
+    assert result.exit_code == 0, result.output
+    js = json.loads((out / "report.json").read_text())
+    assert js["settings"]["missing"] == "listwise"
+    assert js["identification"]["chance"] == 0.25
+    assert js["identification"]["binomial_test"]["alternative"] == "two-sided"
+    counts = pd.read_csv(out / "confusion_counts.csv", index_col=0)
+    assert list(counts.columns) == ["happy", "angry", "sad", "neutral"]
+    result = CliRunner().invoke(cli, ["analyze", str(resp), "--identification", str(ident),
+                                      "-o", str(out), "--emotions", "sad,happy,angry"])
+    assert result.exit_code == 0, result.output
+    js = json.loads((out / "report.json").read_text())
+    assert js["identification"]["chance"] == pytest.approx(1 / 3)
+    assert list(pd.read_csv(out / "confusion_counts.csv", index_col=0).index) == [
+        "sad", "happy", "angry"]
+    result = CliRunner().invoke(cli, ["analyze", str(resp), "--identification", str(ident),
+                                      "-o", str(out), "--emotions", "happy,angry"])
+    assert result.exit_code == 2
+    assert "identification answer 3 (participant p2, agent id2), column 'emotion': 'sad' is " \
+        "not one of the emotions happy, angry" in result.output
+
+
+def test_report_missing_and_binomial_override_the_config(tmp_path, eva_study):
+    exp, _ = _ingested_study(tmp_path, eva_study)
+    out = tmp_path / "rep"
+    result = CliRunner().invoke(cli, ["report", str(CONFIG), "-e", str(exp), "-o", str(out),
+                                      "--paper-tables", str(tmp_path / "none"),
+                                      "--missing", "listwise",
+                                      "--binomial-alternative", "two-sided"])
+    assert result.exit_code == 0, result.output
+    js = json.loads((out / "report.json").read_text())
+    assert js["settings"]["missing"] == "listwise"
+    assert js["settings"]["binomial_alternative"] == "two-sided"
+    md = (out / "report.md").read_text()
+    assert "Missing answers: listwise" in md
+    assert "k = 4 emotions from the config" in md
 
 
 def test_report_default_output_is_reports_study_name(tmp_path, eva_study, monkeypatch):

@@ -18,7 +18,7 @@ import pytest
 
 from evakit.stats import posthoc
 from evakit.stats.analysis import analyze_responses
-from evakit.stats.identification import analyze_identification
+from evakit.stats.identification_accuracy import analyze_identification
 
 REF = Path(__file__).resolve().parents[1] / "reference"
 RTOL = 1e-9
