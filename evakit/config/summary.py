@@ -68,6 +68,7 @@ def validate_study(path: str | Path) -> str:
     an = study.analysis
     gate = "only after a significant omnibus test" if an.posthoc_requires_omnibus else "always"
     lines.append(f"  analysis: alpha {an.alpha:g}, {an.correction}, p-values as {an.p_method}, "
-                 f"post hoc {gate}")
+                 f"post hoc {gate}, missing answers {an.missing}, binomial test "
+                 f"{an.binomial_alternative}")
     lines.append(f"  seed: {study.seed}")
     return "\n".join(lines)

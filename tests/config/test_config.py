@@ -56,6 +56,8 @@ def test_eva_config_matches_the_paper(eva_study):
     assert eva_study.scales[eva_study.perception.scale].points == 5
     assert eva_study.identification.agents_per_emotion == 2
     assert eva_study.analysis.alpha == 0.05 and eva_study.analysis.correction == "bonferroni"
+    assert eva_study.analysis.missing == "pairwise"
+    assert eva_study.analysis.binomial_alternative == "greater"
     assert eva_study.gaze.happy_flexion_deg == -5 and eva_study.gaze.sad_flexion_deg == 10
     assert eva_study.counterbalancing.scenarios == "williams"
 
@@ -81,6 +83,10 @@ def test_validate_cli_summary(tmp_path):
          [":3: scenarios[0].agents: Input should be a valid integer", "found 'many'"]),
         (lambda t: t + "analysis: {alpha: 2}\n",
          [":9: analysis.alpha: Input should be less than 1; found 2"]),
+        (lambda t: t + "analysis: {missing: drop}\n",
+         [":9: analysis.missing: Input should be 'pairwise' or 'listwise'; found 'drop'"]),
+        (lambda t: t + "analysis: {binomial_alternative: less}\n",
+         [":9: analysis.binomial_alternative: Input should be 'greater' or 'two-sided'"]),
         (lambda t: t + "questionaire: []\n", ["did you mean 'questionnaire'?"]),
         # cross-checks name the line and key path of the offending value, not "(top level)"
         (lambda t: t.replace("- {id: b}", "- {id: a}"),
