@@ -21,8 +21,8 @@ GENDERS = ("female", "male", "unknown")
                    "<experiment dir>/gaits with -e, else ./gaits].")
 @experiment_dir_option("Experiment directory whose gaits/ to write (when -o is not given).")
 @click.option("--skeleton", default=None, metavar="PRESET|MAPPING.yaml",
-              help="Skeleton preset (bandai-namco, cmu, mixamo, evakit) or a mapping YAML "
-                   "file; default: detect the preset from the joint names.")
+              help="Skeleton preset (bandai-namco, cmu, cmu-3dsmax, mixamo, evakit) or a "
+                   "mapping YAML file; default: detect the preset from the joint names.")
 @click.option("--gender", type=click.Choice(GENDERS, case_sensitive=False), default=None,
               help="Gender of the walker(s) (default: from gaits.csv beside the files, as "
                    "'evakit gait export' writes it, else unknown).")
@@ -34,36 +34,60 @@ GENDERS = ("female", "male", "unknown")
               help="Subject id of every file (default: from gaits.csv, else the file stem).")
 @click.option("--append", is_flag=True,
               help="Add to the library in OUTPUT instead of replacing its index.")
+@click.option("--allow-irregular", is_flag=True,
+              help="Import clips whose strides are irregular or that are no walk (too slow, "
+                   "implausible cycle), flagged in index.csv's walk_flags column.")
+@click.option("--strict", is_flag=True,
+              help="Refuse the whole batch (exit 2, nothing written) when any file is "
+                   "refused.")
 @os_errors_as(GaitError)
 def import_command(files: tuple[str, ...], output: str | None, experiment_dir: Path | None,
                    skeleton: str | None, gender: str | None, emotion: str | None,
-                   subject: str | None, append: bool) -> None:
+                   subject: str | None, append: bool, allow_irregular: bool,
+                   strict: bool) -> None:
     """Import BVH files into a gait library.
 
     Each file is read with full forward kinematics, mapped to the 16 canonical joints,
-    converted to metres, Y up, facing +Z, and its walk cycle is measured (speed, cycle time,
-    stride length go into index.csv). See docs/mocap.md for presets and mapping files.
+    converted to metres, Y up, facing +Z, trimmed of T-pose and rest frames at either end,
+    checked for being a regular walk, and measured (walking speed along the ground track,
+    per-stride speeds, cycle time, stride length go into index.csv). See docs/mocap.md.
 
     \b
+    A batch imports what it can and lists each refused file with the reason
+    on stderr. Exit codes: 0 = every file, or some, imported (refusals
+    listed); 2 = no file could be imported, or with --strict any file was
+    refused (nothing written then); 1 = the library could not be written.
     Example:
       evakit gait import ../shared/data/mocap/bandai-namco-1/*.bvh -o experiments/mocap/gaits
       evakit gait import walk.bvh --skeleton my_rig.yaml --gender female --emotion sad
+      evakit gait import ../shared/data/mocap/more-rigs/*.bvh -o rigs --allow-irregular
     """
     from evakit.contracts.layout import ExperimentDir, gait_index
     from evakit.errors import GaitError
-    from evakit.gait.bvh import import_bvh
+    from evakit.gait.bvh import import_bvh_files
     from evakit.gait.library import load_library, read_index, save_library
 
     if output is None:
         output = str(ExperimentDir(experiment_dir or ".").gaits)
 
-    gaits = import_bvh(
+    result = import_bvh_files(
         files,
         skeleton=skeleton,
         gender=gender.lower() if gender else None,
         emotion=emotion.lower() if emotion else None,
         subject=subject,
+        allow_irregular=allow_irregular,
     )
+    gaits = result.gaits
+    for refusal in result.refused:
+        click.echo(f"refused {refusal.reason}", err=True)
+    if result.refused and (strict or not gaits):
+        why = "--strict" if strict and gaits else "no file could be imported"
+        raise GaitError(
+            f"{len(result.refused)} of {len(files)} file(s) refused ({why}); nothing written "
+            f"to {output}",
+            bad_input=True,
+        )
     existing = []
     if append and gait_index(output).is_file():
         read_index(output)
@@ -80,12 +104,19 @@ def import_command(files: tuple[str, ...], output: str | None, experiment_dir: P
     index = save_library(existing + gaits, output)
     for g in gaits:
         m = g.meta
+        preset = f"{m['skeleton']} ({'detected' if m.get('skeleton_detected') else 'given'})"
         click.echo(
-            f"{g.gait_id}: {g.frames} frames at {g.fps:g} fps, {m['skeleton']}, "
-            f"emotion {m['intended_emotion'] or '-'}, speed {m['speed_mps']:.2f} m/s, "
-            f"cycle {m['cycle_s']:.2f} s, stride {m['stride_m']:.2f} m"
+            f"{g.gait_id}: {g.frames} frames at {g.fps:g} fps, skeleton {preset}, "
+            f"emotion {m['intended_emotion'] or '-'}, speed {m['speed_mps']:.2f} m/s "
+            f"(strides {m['stride_speed_mean_mps']:.2f} +- {m['stride_speed_sd_mps']:.2f}, "
+            f"n={m['n_strides']}), cycle {m['cycle_s']:.2f} s, stride {m['stride_m']:.2f} m"
         )
-    click.echo(f"wrote {len(existing) + len(gaits)} gait(s) to {index}")
+        if m.get("trimmed"):
+            click.echo(f"  {m['trimmed']}")
+        if m.get("walk_flags"):
+            click.echo(f"  flagged (--allow-irregular): {m['walk_flags']}")
+    refused = f", refused {len(result.refused)}" if result.refused else ""
+    click.echo(f"wrote {len(existing) + len(gaits)} gait(s) to {index}{refused}")
 
 
 @click.command("export")

@@ -110,16 +110,26 @@ def _read_features(path: Path):
 )
 @experiment_dir_option("Experiment directory: LIBRARY defaults to its gaits/, the output to "
                        "its features.csv.")
+@click.option(
+    "--paper-features",
+    is_flag=True,
+    help="Compute the features exactly as the paper states (metres, forward differences at "
+    "the clip's own rate, the rig's joints) instead of the rig- and frame-rate-invariant "
+    "variant; for replication.",
+)
 def features_command(library: Path | None, output: Path | None,
-                     experiment_dir: Path | None) -> None:
+                     experiment_dir: Path | None, paper_features: bool) -> None:
     """Compute the paper's 29 gait features over each gait's walk cycle.
 
     \b
     Posture (13) and movement (16) features, one row per gait; definitions
-    and units in docs/features.md.
+    and units in docs/features.md. By default lengths are in leg lengths
+    and derivatives come from the clip filtered at 6 Hz and resampled to
+    60 Hz, so rigs, units and frame rates agree; --paper-features gives
+    the paper's definitions.
     Example:
       evakit gait features experiments/eva2019/gaits
-      evakit gait features my_gaits -o my_features.csv
+      evakit gait features my_gaits -o my_features.csv --paper-features
       evakit gait features -e experiments/pilot
     """
     import time
@@ -134,7 +144,7 @@ def features_command(library: Path | None, output: Path | None,
         raise GeaError(f"{library}: the library holds no gaits", bad_input=True)
     cycles = find_cycles(gaits)
     t0 = time.perf_counter()
-    features = compute_features(gaits, cycles=cycles)
+    features = compute_features(gaits, cycles=cycles, paper=paper_features)
     elapsed = time.perf_counter() - t0
     output = output or _beside(exp, library).features
     output.parent.mkdir(parents=True, exist_ok=True)
@@ -311,14 +321,24 @@ def evaluate_command(
 @click.option("--model", "model_path", type=_file_in, required=True, help="model.joblib")
 @click.argument("gaits", nargs=-1, required=True, type=_path_in)
 @click.option("--strides", is_flag=True, help="Also predict every complete stride of each gait.")
-def predict_command(model_path: Path, gaits: tuple[Path, ...], strides: bool) -> None:
+@click.option("--skeleton", default=None, metavar="PRESET|MAPPING.yaml",
+              help="Skeleton of .bvh files, as for 'evakit gait import' (bandai-namco, cmu, "
+                   "cmu-3dsmax, mixamo, evakit or a mapping YAML file); default: detect.")
+def predict_command(
+    model_path: Path, gaits: tuple[Path, ...], strides: bool, skeleton: str | None
+) -> None:
     """Predict the perceived emotion of gaits (library folders, .npz or .bvh files).
 
     \b
-    Prints CSV: gait, predicted, p_happy, p_angry, p_sad, p_neutral.
+    Prints CSV: gait, predicted, p_happy, p_angry, p_sad, p_neutral,
+    domain, n_outside, worst_feature, worst_excess_sd, verdict.
+    'predicted' is the most probable emotion; 'domain' is 'out' when a
+    feature lies more than 1 training SD beyond the training range (a
+    warning on stderr then names it): such a prediction is extrapolation.
     Example:
       evakit gea predict --model experiments/eva2019/pep/model.joblib walk.bvh
       evakit gea predict --model model.joblib experiments/eva2019/gaits --strides
+      evakit gea predict --model model.joblib 131_01.bvh --skeleton cmu-3dsmax
     """
     import pandas as pd
 
@@ -326,11 +346,19 @@ def predict_command(model_path: Path, gaits: tuple[Path, ...], strides: bool) ->
     from evakit.gea.predict import load_gaits, predict_gaits, predict_strides
 
     model = load_model(model_path)
-    loaded = load_gaits(gaits)
+    loaded = load_gaits(gaits, skeleton=skeleton)
     if not loaded:
         raise GeaError("no gaits to predict", bad_input=True)
     table = predict_gaits(model, loaded)
     click.echo(table.to_csv(index=False, float_format="%.3f"), nl=False)
+    for row in table.itertuples(index=False):
+        if row.domain == "out":
+            click.echo(
+                f"warning: {row.gait} is out of the model's domain: {row.n_outside} feature(s) "
+                f"outside the training range, {row.worst_feature} by {row.worst_excess_sd:.1f} "
+                "training SDs; its prediction is an extrapolation",
+                err=True,
+            )
     if strides:
         per = pd.concat([predict_strides(model, g) for g in loaded], ignore_index=True)
         click.echo("")

@@ -3,12 +3,19 @@
 Posture (13): eight geometric quantities and five angles measured in every frame of the walk
 cycle and averaged (eq. 3), plus the stride length of eq. 2. Movement (16): the magnitude of the
 first, second and third time derivative of the head, both hands and both feet, averaged over the
-cycle (eq. 4), plus the cycle time. Every feature of every gait is computed in one pass with numpy
-over all gaits' cycle frames laid end to end (no Python loop over gaits or frames).
+cycle (eq. 4), plus the cycle time.
 
-Units: metres, seconds, degrees. Derivatives are forward differences scaled by the gait's
-``fps``. The definitions (and the choice made for the paper's "five angles", of which it
-describes four) are in ``docs/features.md``.
+Two variants (``docs/features.md`` sets each change beside the paper's definition):
+
+- **rig-invariant** (default, :data:`FEATURES`): the clip is low-pass filtered (zero-phase
+  Butterworth, :data:`CUTOFF_HZ`) and resampled to :data:`RESAMPLE_HZ` before anything is
+  measured, derivatives are central differences at that rate, distances, areas and the volume
+  are divided by the walker's leg length (and its square and cube), and the shoulder angles use
+  shoulder landmarks a fixed :data:`SHOULDER_WIDTH_LEG` leg lengths apart, so that the same
+  walk gives the same features whatever the rig, frame rate and units;
+- **paper** (``paper=True``, :data:`PAPER_FEATURES`): exactly as the paper states, in metres,
+  forward differences at the clip's own rate, the rig's shoulder joints. All gaits are computed
+  in one numpy pass over their cycle frames laid end to end.
 """
 
 from __future__ import annotations
@@ -23,10 +30,12 @@ from evakit.gait.skeleton import (
     HEAD,
     L_FOOT,
     L_HAND,
+    L_HIP,
     L_SHOULDER,
     NECK,
     R_FOOT,
     R_HAND,
+    R_HIP,
     R_SHOULDER,
     ROOT,
 )
@@ -36,7 +45,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from evakit.gait.library import Gait
 
-POSTURE_FRAME_FEATURES: tuple[str, ...] = (
+PAPER_POSTURE_FRAME_FEATURES: tuple[str, ...] = (
     "volume_m3",
     "area_hands_neck_m2",
     "area_feet_root_m2",
@@ -50,10 +59,27 @@ POSTURE_FRAME_FEATURES: tuple[str, ...] = (
     "angle_neck_vertical_back_deg",
     "angle_neck_head_back_deg",
 )
-"""The per-frame posture features, averaged over the cycle (eq. 3)."""
+"""The per-frame posture features as the paper defines them (metres), averaged (eq. 3)."""
 
-POSTURE_FEATURES: tuple[str, ...] = (*POSTURE_FRAME_FEATURES, "stride_length_m")
-"""The 13 posture features: per-frame averages plus the stride length (eq. 2)."""
+PAPER_POSTURE_FEATURES: tuple[str, ...] = (*PAPER_POSTURE_FRAME_FEATURES, "stride_length_m")
+"""The paper's 13 posture features: per-frame averages plus the stride length (eq. 2)."""
+
+_LEG_UNITS = {"_m3": "_leg3", "_m2": "_leg2", "_m": "_leg"}
+
+
+def _leg_name(name: str) -> str:
+    for old, new in _LEG_UNITS.items():
+        if name.endswith(old):
+            return name[: -len(old)] + new
+    return name
+
+
+POSTURE_FRAME_FEATURES: tuple[str, ...] = tuple(_leg_name(n) for n in PAPER_POSTURE_FRAME_FEATURES)
+"""The rig-invariant per-frame posture features: lengths in leg lengths (``_leg``), areas in
+squared (``_leg2``) and the volume in cubed leg lengths (``_leg3``); angles in degrees."""
+
+POSTURE_FEATURES: tuple[str, ...] = (*POSTURE_FRAME_FEATURES, "stride_length_leg")
+"""The 13 rig-invariant posture features."""
 
 MOVEMENT_JOINTS: tuple[tuple[str, int], ...] = (
     ("l_hand", L_HAND),
@@ -79,7 +105,40 @@ MOVEMENT_FEATURES: tuple[str, ...] = (*MOVEMENT_FRAME_FEATURES, "cycle_time_s")
 """The 16 movement features: per-frame averages plus the cycle time (eq. 4)."""
 
 FEATURES: tuple[str, ...] = (*POSTURE_FEATURES, *MOVEMENT_FEATURES)
-"""All 29 feature names, posture first, in the column order of ``features.csv``."""
+"""All 29 rig-invariant feature names, posture first, in the column order of ``features.csv``."""
+
+PAPER_MOVEMENT_FEATURES: tuple[str, ...] = MOVEMENT_FEATURES
+"""The paper's 16 movement features (same names and units as the rig-invariant ones)."""
+
+PAPER_FEATURES: tuple[str, ...] = (*PAPER_POSTURE_FEATURES, *PAPER_MOVEMENT_FEATURES)
+"""All 29 feature names of the paper's definitions (``compute_features(..., paper=True)``)."""
+
+RESAMPLE_HZ = 60.0
+"""Rate (Hz) every clip is resampled to (cubic spline) for the rig-invariant features."""
+
+CUTOFF_HZ = 6.0
+"""Cut-off (Hz) of the zero-phase low-pass filter (4th-order Butterworth, applied forwards and
+backwards with ``scipy.signal.sosfiltfilt``) run on the clip before resampling; 6 Hz is the
+cut-off Winter recommends for walking kinematics."""
+
+SHOULDER_WIDTH_LEG = 0.45
+"""Distance between the shoulder landmarks of the rig-invariant angles, in leg lengths: the
+gleno-humeral spacing of the CMU and Mixamo rigs and of evakit's synthetic skeleton
+(0.42-0.47; Bandai-Namco's upper-arm joints are 0.26 apart)."""
+
+
+_Names = tuple[str, ...]
+
+
+def feature_sets(columns: Sequence[str]) -> tuple[_Names, _Names, _Names]:
+    """(all, posture, movement) feature names of the variant whose columns ``columns`` holds.
+
+    The rig-invariant set when all its posture columns are present, else the paper's.
+    """
+    present = set(columns)
+    if set(POSTURE_FEATURES) <= present:
+        return FEATURES, POSTURE_FEATURES, MOVEMENT_FEATURES
+    return PAPER_FEATURES, PAPER_POSTURE_FEATURES, PAPER_MOVEMENT_FEATURES
 
 _UP = np.array([0.0, 1.0, 0.0])
 
@@ -89,6 +148,7 @@ def compute_features(
     *,
     cycles: Sequence[Any] | None = None,
     ids: Sequence[str] | None = None,
+    paper: bool = False,
 ) -> pd.DataFrame:
     """Compute the 29 gait features of every gait over one walk cycle.
 
@@ -104,11 +164,15 @@ def compute_features(
     ids : sequence of str, optional
         Row labels (default: each gait's ``gait_id``); pass them when one gait appears several
         times with different cycles.
+    paper : bool, default False
+        Compute the features exactly as the paper states (:data:`PAPER_FEATURES`) instead of
+        the rig-invariant variant (:data:`FEATURES`).
 
     Returns
     -------
     DataFrame
-        Indexed by ``gait_id``, one column per name in :data:`FEATURES`, float64.
+        Indexed by ``gait_id``, one column per name in :data:`FEATURES` (or
+        :data:`PAPER_FEATURES`), float64.
 
     Raises
     ------
@@ -130,11 +194,14 @@ def compute_features(
     if len(cycles) != len(gaits):
         raise GaitError(f"got {len(cycles)} walk cycles for {len(gaits)} gaits")
     starts, ends = cycle_bounds(gaits, cycles)
-    values = feature_matrix(gaits, starts, ends)
+    if paper:
+        values, names = feature_matrix(gaits, starts, ends), PAPER_FEATURES
+    else:
+        values, names = invariant_feature_matrix(gaits, starts, ends), FEATURES
     index = [g.gait_id for g in gaits] if ids is None else [str(i) for i in ids]
     if len(index) != len(gaits):
         raise GaitError(f"got {len(index)} ids for {len(gaits)} gaits")
-    frame = pd.DataFrame(values, columns=list(FEATURES), index=pd.Index(index, name="gait_id"))
+    frame = pd.DataFrame(values, columns=list(names), index=pd.Index(index, name="gait_id"))
     return frame
 
 
@@ -159,7 +226,7 @@ def find_cycles(gaits: Sequence[Gait]) -> list[Any]:
 
 
 def feature_matrix(gaits: Sequence[Gait], starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    """The feature values as a ``(n_gaits, 29)`` float64 array (columns as :data:`FEATURES`).
+    """The paper's feature values as a ``(n_gaits, 29)`` array (columns :data:`PAPER_FEATURES`).
 
     Parameters
     ----------
@@ -197,7 +264,7 @@ def feature_matrix(gaits: Sequence[Gait], starts: np.ndarray, ends: np.ndarray) 
     per_frame = _posture_per_frame(cyc)
     sums = np.zeros((n, per_frame.shape[1]))
     np.add.at(sums, cyc_owner, per_frame)
-    n_post = len(POSTURE_FRAME_FEATURES)
+    n_post = len(PAPER_POSTURE_FRAME_FEATURES)
     out[:, :n_post] = sums / tau[:, None]
     # ----- stride length (eq. 2): largest distance between the feet over the cycle
     feet = np.linalg.norm(cyc[:, L_FOOT] - cyc[:, R_FOOT], axis=-1)
@@ -206,7 +273,7 @@ def feature_matrix(gaits: Sequence[Gait], starts: np.ndarray, ends: np.ndarray) 
     out[:, n_post] = stride
     # ----- movement (eq. 4): |d^k p / dt^k| by forward differences, averaged over the cycle
     joints = flat[:, [j for _, j in MOVEMENT_JOINTS]]  # (F, 5, 3)
-    col = len(POSTURE_FEATURES)
+    col = len(PAPER_POSTURE_FEATURES)
     deriv = joints
     mags = []
     for order in (1, 2, 3):
@@ -256,6 +323,87 @@ def _posture_per_frame(p: np.ndarray) -> np.ndarray:
         axis=1,
     )
     return np.column_stack([volume, area_hands, area_feet, dists, angles])
+
+
+def invariant_feature_matrix(
+    gaits: Sequence[Gait], starts: np.ndarray, ends: np.ndarray
+) -> np.ndarray:
+    """The rig-invariant feature values as a ``(n_gaits, 29)`` array (columns :data:`FEATURES`).
+
+    Per gait: the whole clip is low-pass filtered (:data:`CUTOFF_HZ`) at its own rate and
+    resampled to :data:`RESAMPLE_HZ` by a cubic spline; the cycle is the resampled samples in
+    ``[start / fps, end / fps)``; velocities, accelerations and jerks are central differences
+    (``numpy.gradient``) of the resampled clip; lengths are divided by
+    :func:`evakit.gait.walk.leg_length` (areas by its square, the volume by its cube); the
+    posture features use the landmarks of :func:`_landmarks` in place of the rig's root and
+    shoulder joints.
+    """
+    from evakit.gait.walk import leg_length
+
+    n = len(gaits)
+    out = np.empty((n, len(FEATURES)))
+    n_post = len(POSTURE_FRAME_FEATURES)
+    for i, (gait, start, end) in enumerate(zip(gaits, starts, ends, strict=True)):
+        fps = float(gait.fps)
+        p = _resampled(np.asarray(gait.positions, dtype=np.float64), fps)
+        grid = np.arange(p.shape[0]) / RESAMPLE_HZ
+        cyc = (grid >= start / fps - 1e-9) & (grid < end / fps - 1e-9)
+        if cyc.sum() < 2:
+            raise GaitError(f"gait '{gait.gait_id}': its walk cycle is too short to measure")
+        leg = leg_length(gait.positions)
+        q = _landmarks(p[cyc], leg)
+        per_frame = _posture_per_frame(q)
+        per_frame[:, 0] /= leg**3
+        per_frame[:, 1:3] /= leg**2
+        per_frame[:, 3:7] /= leg
+        out[i, :n_post] = per_frame.mean(axis=0)
+        out[i, n_post] = np.max(np.linalg.norm(q[:, L_FOOT] - q[:, R_FOOT], axis=1)) / leg
+        joints = p[:, [j for _, j in MOVEMENT_JOINTS]]
+        mags = []
+        deriv = joints
+        for _ in range(3):
+            deriv = np.gradient(deriv, 1.0 / RESAMPLE_HZ, axis=0)
+            mags.append(np.linalg.norm(deriv[cyc], axis=-1).mean(axis=0))
+        col = len(POSTURE_FEATURES)
+        out[i, col : col + 15] = np.stack(mags, axis=-1).reshape(15)
+        out[i, col + 15] = (end - start) / fps
+    return out
+
+
+def _landmarks(q: np.ndarray, leg: float) -> np.ndarray:
+    """Frames ``q`` with the rig-dependent joints replaced by landmarks rigs agree on.
+
+    - root -> the midpoint of the two hip joints (rigs put their root joint anywhere from the
+      hip-joint line to the lumbar spine; the hip joints they agree on);
+    - shoulders -> two points :data:`SHOULDER_WIDTH_LEG` leg lengths apart, centred on the
+      midpoint of the rig's shoulder joints, along the line through them (so a shrug, a tilt
+      and a turn of the shoulder line still count, the rig's shoulder width does not).
+    """
+    q = q.copy()
+    q[:, ROOT] = (q[:, L_HIP] + q[:, R_HIP]) / 2
+    mid = (q[:, L_SHOULDER] + q[:, R_SHOULDER]) / 2
+    line = q[:, L_SHOULDER] - q[:, R_SHOULDER]
+    line /= np.maximum(np.linalg.norm(line, axis=1, keepdims=True), 1e-12)
+    half = 0.5 * SHOULDER_WIDTH_LEG * leg * line
+    q[:, L_SHOULDER] = mid + half
+    q[:, R_SHOULDER] = mid - half
+    return q
+
+
+def _resampled(p: np.ndarray, fps: float) -> np.ndarray:
+    """``p`` low-pass filtered at its own rate and resampled to :data:`RESAMPLE_HZ`."""
+    from scipy.interpolate import CubicSpline
+    from scipy.signal import butter, sosfiltfilt
+
+    T = p.shape[0]
+    if 0.95 * 0.5 * fps > CUTOFF_HZ and T > 1:
+        sos = butter(4, CUTOFF_HZ, fs=fps, output="sos")
+        p = sosfiltfilt(sos, p, axis=0, padlen=min(3 * (2 * len(sos) + 1), T - 1))
+    if T < 2:
+        return p
+    times = np.arange(T) / fps
+    grid = np.arange(int(np.floor((T - 1) / fps * RESAMPLE_HZ + 1e-9)) + 1) / RESAMPLE_HZ
+    return CubicSpline(times, p, axis=0)(grid)
 
 
 def _triangle_area(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:

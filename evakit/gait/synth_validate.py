@@ -72,7 +72,9 @@ def read_real_walks(directory: str | Path) -> dict[str, object]:
     return walks
 
 
-def synth_feature_table(n: int = 342, seeds: Sequence[int] = REFERENCE_SEEDS) -> pd.DataFrame:
+def synth_feature_table(
+    n: int = 342, seeds: Sequence[int] = REFERENCE_SEEDS, *, paper: bool = True
+) -> pd.DataFrame:
     """The 29 features of synthesised libraries, with ``intended_emotion``, ``kind``, ``seed``.
 
     Parameters
@@ -81,6 +83,10 @@ def synth_feature_table(n: int = 342, seeds: Sequence[int] = REFERENCE_SEEDS) ->
         Library size per seed.
     seeds : sequence of int, default (0, 1, 2)
         One library per seed.
+    paper : bool, default True
+        The paper's feature definitions (the synthesiser was checked against the Bandai-Namco
+        walks with them); False = the rig-invariant variant, under which the Bandai-Namco rig's
+        shoulder angles fall outside the synthetic range (docs/features.md).
     """
     import pandas as pd
 
@@ -90,7 +96,7 @@ def synth_feature_table(n: int = 342, seeds: Sequence[int] = REFERENCE_SEEDS) ->
     frames = []
     for seed in seeds:
         gaits = synthesize_library(n, seed=seed)
-        features = compute_features(gaits)
+        features = compute_features(gaits, paper=paper)
         features.index = [f"s{seed}:{g.gait_id}" for g in gaits]
         features.insert(0, "intended_emotion", [g.meta["intended_emotion"] for g in gaits])
         features.insert(1, "kind", [g.meta["kind"] for g in gaits])
@@ -119,16 +125,18 @@ def compare_with_real(real: dict[str, object], synth: pd.DataFrame) -> pd.DataFr
     import numpy as np
     import pandas as pd
 
-    from evakit.gait.features import FEATURES, compute_features
+    from evakit.gait.features import compute_features, feature_sets
 
     emotions = list(real)
-    values = compute_features([real[e] for e in emotions], ids=emotions)
+    names = feature_sets(list(synth.columns))[0]
+    paper = "volume_leg3" not in names
+    values = compute_features([real[e] for e in emotions], ids=emotions, paper=paper)
     rows = []
     for emotion in emotions:
         sub = synth[synth["intended_emotion"] == emotion]
         if sub.empty:
             raise GaitError(f"no synthesised gaits of emotion '{emotion}' to compare with")
-        for feature in FEATURES:
+        for feature in names:
             col = sub[feature].to_numpy()
             value = float(values.loc[emotion, feature])
             q = np.quantile(col, [0.0, 0.25, 0.5, 0.75, 1.0])

@@ -6,8 +6,8 @@ decision_function_shape="ovr")``. The scaler is part of the pipeline, so in cros
 is fitted on each training fold only. The class probabilities that ``gea predict`` prints come
 from the same SVM with Platt scaling (``CalibratedClassifierCV(..., ensemble=False)``, an
 internal seeded stratified 5-fold split; scikit-learn 1.9 deprecated ``SVC(probability=True)``,
-which did the same). The predicted label is the SVM decision, which in rare borderline cases
-can differ from the most probable class.
+which did the same). The predicted label of :meth:`PepModel.predict` is the most probable class
+of those probabilities; cross-validation (:func:`evaluate_model`) scores the SVM decision.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import numpy as np
 
 from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GeaError
-from evakit.gait.features import FEATURES, MOVEMENT_FEATURES, POSTURE_FEATURES
+from evakit.gait.features import feature_sets
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -98,7 +98,7 @@ def make_proba_pipeline(
 
 
 def training_data(
-    features: pd.DataFrame, gea: pd.DataFrame, *, feature_names: tuple[str, ...] = FEATURES
+    features: pd.DataFrame, gea: pd.DataFrame, *, feature_names: tuple[str, ...] | None = None
 ) -> tuple[pd.DataFrame, np.ndarray]:
     """Join features and labels: the expressive gaits present in both tables.
 
@@ -108,6 +108,10 @@ def training_data(
         ``features.csv`` content, indexed by ``gait_id`` (or with a ``gait_id`` column).
     gea : DataFrame
         ``gea.csv`` content.
+    feature_names : tuple of str, optional
+        Columns to use; default: the rig-invariant 29 features, or the paper's 29 when the
+        table holds those (``evakit gait features --paper-features``), see
+        :func:`evakit.gait.features.feature_sets`.
 
     Returns
     -------
@@ -125,6 +129,8 @@ def training_data(
     if "gait_id" in features.columns:
         features = features.set_index("gait_id")
     features.index = features.index.astype(str)
+    if feature_names is None:
+        feature_names = feature_sets(list(features.columns))[0]
     missing = [c for c in feature_names if c not in features.columns]
     if missing:
         raise GeaError(
@@ -169,6 +175,9 @@ class PepModel:
         The classes, in the order of the probability columns.
     info : dict
         Seed, number of training gaits per label, hyper-parameters, evakit version.
+    domain : dict of str to (float, float, float), optional
+        The training distribution of every feature: ``(min, max, sd)`` over the training
+        gaits, for :func:`domain_check`. None for models saved before it was recorded.
     """
 
     pipeline: Any
@@ -176,6 +185,14 @@ class PepModel:
     feature_names: tuple[str, ...]
     labels: tuple[str, ...]
     info: dict[str, Any] = field(default_factory=dict)
+    domain: dict[str, tuple[float, float, float]] | None = None
+
+    @property
+    def paper_features(self) -> bool:
+        """True when the model was trained on the paper's feature definitions."""
+        from evakit.gait.features import PAPER_FEATURES
+
+        return tuple(self.feature_names) == PAPER_FEATURES
 
     def predict(self, features: pd.DataFrame) -> pd.DataFrame:
         """Predicted label and class probabilities of each row of ``features``.
@@ -183,21 +200,30 @@ class PepModel:
         Returns
         -------
         DataFrame
-            Indexed like ``features``; columns ``predicted`` and ``p_<emotion>`` for every
-            emotion of :data:`EMOTIONS` (0 for emotions the model was not trained on).
+            Indexed like ``features``; columns ``predicted`` (the emotion of the largest
+            probability, so the label always agrees with the printed numbers; ties go to the
+            first in :data:`EMOTIONS` order) and ``p_<emotion>`` for every emotion of
+            :data:`EMOTIONS` (0 for emotions the model was not trained on).
         """
         import pandas as pd
 
         missing = [c for c in self.feature_names if c not in features.columns]
         if missing:
-            raise GeaError(f"features lack column(s) {', '.join(missing)}", bad_input=True)
+            raise GeaError(
+                f"features lack column(s) {', '.join(missing)} (was the model trained on "
+                "the other feature variant? see --paper-features)",
+                bad_input=True,
+            )
         X = features[list(self.feature_names)].astype(float)
-        predicted = self.pipeline.predict(X)
         proba = self.proba_pipeline.predict_proba(X)
         classes = [str(c) for c in self.proba_pipeline.classes_]
+        table = np.column_stack(
+            [proba[:, classes.index(e)] if e in classes else np.zeros(len(X)) for e in EMOTIONS]
+        )
+        predicted = np.array(EMOTIONS)[np.argmax(table, axis=1)]
         out = pd.DataFrame({"predicted": predicted.astype(str)}, index=features.index)
-        for e in EMOTIONS:
-            out[f"p_{e}"] = proba[:, classes.index(e)] if e in classes else 0.0
+        for k, e in enumerate(EMOTIONS):
+            out[f"p_{e}"] = table[:, k]
         return out
 
 
@@ -252,7 +278,16 @@ def train_model(
         feature_names=tuple(X.columns),
         labels=tuple(str(c) for c in pipeline.classes_),
         info=info,
+        domain=training_domain(X),
     )
+
+
+def training_domain(X: pd.DataFrame) -> dict[str, tuple[float, float, float]]:
+    """``feature -> (min, max, sd)`` of the training rows ``X`` (the model's domain)."""
+    return {
+        str(c): (float(X[c].min()), float(X[c].max()), float(X[c].std(ddof=1)))
+        for c in X.columns
+    }
 
 
 def save_model(model: PepModel, path: str | Path) -> Path:
@@ -268,6 +303,7 @@ def save_model(model: PepModel, path: str | Path) -> Path:
             "feature_names": list(model.feature_names),
             "labels": list(model.labels),
             "info": model.info,
+            "domain": model.domain,
         },
         path,
     )
@@ -308,6 +344,7 @@ def load_model(path: str | Path) -> PepModel:
         feature_names=tuple(data["feature_names"]),
         labels=tuple(data["labels"]),
         info=dict(data.get("info", {})),
+        domain=data.get("domain"),
     )
 
 
@@ -382,6 +419,7 @@ def evaluate_model(
     from sklearn.model_selection import StratifiedKFold
 
     X, y = training_data(features, gea)
+    all_names, posture, movement = feature_sets(list(X.columns))
     notes: list[str] = []
     _, counts = np.unique(y, return_counts=True)
     k = int(min(n_splits, counts.min()))
@@ -396,9 +434,9 @@ def evaluate_model(
     splitter = StratifiedKFold(n_splits=k, shuffle=True, random_state=seed)
     folds = list(splitter.split(X, y))
     methods: dict[str, tuple[tuple[str, ...], str]] = {
-        "pep": (FEATURES, "all 29 features"),
-        "posture_only": (POSTURE_FEATURES, "13 posture features"),
-        "movement_only": (MOVEMENT_FEATURES, "16 movement features"),
+        "pep": (all_names, "all 29 features"),
+        "posture_only": (posture, "13 posture features"),
+        "movement_only": (movement, "16 movement features"),
         "majority": ((), "none (most frequent training label)"),
     }
     fold_rows = []

@@ -15,17 +15,42 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from evakit.gait.library import Gait
 
-PREDICTION_COLUMNS: tuple[str, ...] = ("gait", "predicted", *(f"p_{e}" for e in EMOTIONS))
+PREDICTION_COLUMNS: tuple[str, ...] = (
+    "gait",
+    "predicted",
+    *(f"p_{e}" for e in EMOTIONS),
+    "domain",
+    "n_outside",
+    "worst_feature",
+    "worst_excess_sd",
+    "verdict",
+)
 """Columns printed by ``evakit gea predict``."""
 
+OUT_OF_DOMAIN_SD = 1.0
+"""A gait is out of the model's domain when a feature lies more than this many training
+standard deviations beyond the training range (below its minimum or above its maximum)."""
 
-def load_gaits(paths: Sequence[str | Path]) -> list[Gait]:
+CONFIDENT_P = 0.6
+"""An in-domain prediction is called confident when its probability is at least this."""
+
+
+def load_gaits(
+    paths: Sequence[str | Path], *, skeleton: str | Path | None = None
+) -> list[Gait]:
     """Load gaits from library folders, ``.npz`` gait files and ``.bvh`` files.
+
+    A ``.bvh`` file is read with :func:`~evakit.gait.bvh.read_bvh` (``skeleton`` as for
+    ``evakit gait import``; None = detect the preset) and trimmed to its walking phase by
+    :func:`~evakit.gait.bvh.measure_walk`; an irregular walk is kept, its problems in
+    ``meta["walk_flags"]``.
 
     Raises
     ------
     GeaError
         (bad input) A path is missing or of an unknown kind.
+    GaitError
+        A BVH file cannot be read or holds no complete stride.
     """
     from evakit.gait.library import load_gait, load_library
 
@@ -37,9 +62,9 @@ def load_gaits(paths: Sequence[str | Path]) -> list[Gait]:
         elif path.suffix.lower() == ".npz" and path.is_file():
             gaits.append(load_gait(path))
         elif path.suffix.lower() == ".bvh" and path.is_file():
-            from evakit.gait.bvh import read_bvh
+            from evakit.gait.bvh import measure_walk, read_bvh
 
-            gaits.append(read_bvh(path))
+            gaits.append(measure_walk(read_bvh(path, skeleton=skeleton), allow_irregular=True))
         elif not path.exists():
             raise GeaError(f"{path}: no such file or folder", bad_input=True)
         else:
@@ -50,8 +75,85 @@ def load_gaits(paths: Sequence[str | Path]) -> list[Gait]:
     return gaits
 
 
+def domain_excess(model: PepModel, features: pd.DataFrame) -> pd.DataFrame:
+    """How far each feature of each row lies outside the model's training range.
+
+    Returns
+    -------
+    DataFrame
+        Like ``features[model.feature_names]``: 0 inside the training ``[min, max]``, else the
+        distance beyond it in training standard deviations.
+
+    Raises
+    ------
+    GeaError
+        The model records no training distribution (saved by an older evakit: retrain it).
+    """
+    import numpy as np
+    import pandas as pd
+
+    if model.domain is None:
+        raise GeaError(
+            "this model records no training distribution (it predates the domain check); "
+            "retrain it with 'evakit gea train'",
+            bad_input=True,
+        )
+    X = features[list(model.feature_names)].astype(float)
+    lo = np.array([model.domain[c][0] for c in X.columns])
+    hi = np.array([model.domain[c][1] for c in X.columns])
+    sd = np.array([model.domain[c][2] for c in X.columns])
+    v = X.to_numpy()
+    beyond = np.maximum(np.maximum(lo - v, v - hi), 0.0)
+    scale = np.where(sd > 0, sd, np.where(hi > lo, hi - lo, 1.0))
+    return pd.DataFrame(beyond / scale, index=X.index, columns=X.columns)
+
+
+def domain_check(model: PepModel, features: pd.DataFrame) -> pd.DataFrame:
+    """The domain verdict of each row: ``domain`` (``in`` or ``out``), ``n_outside``
+    (features outside the training range), ``worst_feature`` and ``worst_excess_sd``
+    (:func:`domain_excess` of the farthest feature); ``out`` when it exceeds
+    :data:`OUT_OF_DOMAIN_SD`."""
+    import pandas as pd
+
+    excess = domain_excess(model, features)
+    worst = excess.max(axis=1)
+    return pd.DataFrame(
+        {
+            "domain": ["out" if w > OUT_OF_DOMAIN_SD else "in" for w in worst],
+            "n_outside": (excess > 0).sum(axis=1).astype(int),
+            "worst_feature": [
+                str(excess.columns[int(row.argmax())]) if row.max() > 0 else ""
+                for row in excess.to_numpy()
+            ],
+            "worst_excess_sd": worst.to_numpy(),
+        },
+        index=features.index,
+    )
+
+
+def verdict(predicted: str, p_max: float, domain: str) -> str:
+    """``out-of-domain``, ``<emotion>`` (probability at least :data:`CONFIDENT_P`) or
+    ``uncertain (<emotion>)``."""
+    if domain == "out":
+        return "out-of-domain"
+    return predicted if p_max >= CONFIDENT_P else f"uncertain ({predicted})"
+
+
+def _with_domain(model: PepModel, features: pd.DataFrame) -> pd.DataFrame:
+    out = model.predict(features).join(domain_check(model, features))
+    p_max = out[[f"p_{e}" for e in EMOTIONS]].max(axis=1)
+    out["verdict"] = [
+        verdict(p, m, d) for p, m, d in zip(out["predicted"], p_max, out["domain"], strict=True)
+    ]
+    return out
+
+
 def predict_gaits(model: PepModel, gaits: Sequence[Gait]) -> pd.DataFrame:
     """Predict the perceived emotion of each gait from the features of its walk cycle.
+
+    The features are computed in the variant the model was trained on (rig-invariant, or the
+    paper's with ``--paper-features``). The label is the most probable emotion; each row also
+    carries the domain check (:func:`domain_check`) and a :func:`verdict`.
 
     Returns
     -------
@@ -60,8 +162,8 @@ def predict_gaits(model: PepModel, gaits: Sequence[Gait]) -> pd.DataFrame:
     """
     from evakit.gait.features import compute_features
 
-    features = compute_features(gaits)
-    out = model.predict(features).reset_index().rename(columns={"gait_id": "gait"})
+    features = compute_features(gaits, paper=model.paper_features)
+    out = _with_domain(model, features).reset_index().rename(columns={"gait_id": "gait"})
     return out[list(PREDICTION_COLUMNS)]
 
 
@@ -71,7 +173,7 @@ def predict_strides(model: PepModel, gait: Gait) -> pd.DataFrame:
     Returns
     -------
     DataFrame
-        ``gait, foot, start, end, predicted, p_happy, p_angry, p_sad, p_neutral``, in time
+        ``gait, foot, start, end``, then :data:`PREDICTION_COLUMNS` after ``gait``, in time
         order.
 
     Raises
@@ -89,8 +191,10 @@ def predict_strides(model: PepModel, gait: Gait) -> pd.DataFrame:
     if not strides:
         raise GaitError(f"gait '{gait.gait_id}' holds no complete stride")
     ids = [f"{gait.gait_id}:{s.foot}:{s.start}" for s in strides]
-    features = compute_features([gait] * len(strides), cycles=strides, ids=ids)
-    pred = model.predict(features).reset_index(drop=True)
+    features = compute_features(
+        [gait] * len(strides), cycles=strides, ids=ids, paper=model.paper_features
+    )
+    pred = _with_domain(model, features).reset_index(drop=True)
     pred.insert(0, "end", [s.end for s in strides])
     pred.insert(0, "start", [s.start for s in strides])
     pred.insert(0, "foot", [s.foot for s in strides])
@@ -152,12 +256,18 @@ def acted_style(name: str) -> str | None:
 
 
 def synthetic_model(
-    *, n: int = 342, library_seed: int = 0, ratings_seed: int = 2019, model_seed: int = 0
+    *,
+    n: int = 342,
+    library_seed: int = 0,
+    ratings_seed: int = 2019,
+    model_seed: int = 0,
+    paper: bool = False,
 ) -> PepModel:
     """The PEP model of the default synthetic study: ``synthesize_library(n, seed)`` labelled by
     simulated raters (``ratings_seed``, 10 raters per gait, theta 3.5), trained on all 29
     features. Defaults match ``evakit gait synth`` + ``evakit simulate ratings -c
-    configs/eva2019.yaml`` (seed 2019) + ``evakit gea label`` + ``evakit gea train``."""
+    configs/eva2019.yaml`` (seed 2019) + ``evakit gea label`` + ``evakit gea train``;
+    ``paper=True`` trains on the paper's feature definitions (``--paper-features``)."""
     from evakit.gait.features import compute_features, find_cycles
     from evakit.gait.synth import synthesize_library
     from evakit.gea.association import label_gaits
@@ -166,7 +276,7 @@ def synthetic_model(
 
     gaits = synthesize_library(n, seed=library_seed)
     cycles = find_cycles(gaits)
-    features = compute_features(gaits, cycles=cycles)
+    features = compute_features(gaits, cycles=cycles, paper=paper)
     gea = label_gaits(simulate_ratings(gaits, seed=ratings_seed, cycles=cycles))
     return train_model(features, gea, seed=model_seed)
 

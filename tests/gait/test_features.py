@@ -1,4 +1,6 @@
-"""Tests of the 29 gait features (paper Section 3.5).
+"""Tests of the 29 gait features as the paper defines them (paper Section 3.5,
+``compute_features(..., paper=True)``); the rig-invariant variant is tested in
+``test_features_invariant.py``.
 
 Reference values are hand geometry (stated beside each assertion) and an independent, frame by
 frame reimplementation of the definitions in ``docs/features.md`` (:func:`reference_features`).
@@ -6,18 +8,17 @@ frame reimplementation of the definitions in ``docs/features.md`` (:func:`refere
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 import pytest
 
 from evakit.errors import GaitError
-from evakit.gait.features import (
-    FEATURES,
-    MOVEMENT_FEATURES,
-    POSTURE_FEATURES,
-    compute_features,
-)
+from evakit.gait import features as feats
+from evakit.gait.features import PAPER_FEATURES as FEATURES
+from evakit.gait.features import PAPER_MOVEMENT_FEATURES as MOVEMENT_FEATURES
+from evakit.gait.features import PAPER_POSTURE_FEATURES as POSTURE_FEATURES
 from evakit.gait.library import Gait
 from evakit.gait.skeleton import (
     HEAD,
@@ -32,6 +33,8 @@ from evakit.gait.skeleton import (
     ROOT,
     SPINE,
 )
+
+compute_features = functools.partial(feats.compute_features, paper=True)
 
 
 def static_pose() -> np.ndarray:
@@ -71,6 +74,12 @@ def test_names_are_29_stable_snake_case():
     assert all(n == n.lower() and " " not in n for n in FEATURES)
     assert POSTURE_FEATURES[-1] == "stride_length_m" and MOVEMENT_FEATURES[-1] == "cycle_time_s"
     assert MOVEMENT_FEATURES[:3] == ("speed_l_hand_mps", "accel_l_hand_mps2", "jerk_l_hand_mps3")
+    # the rig-invariant names: lengths in leg lengths, same order, same movement names
+    assert feats.FEATURES[:3] == ("volume_leg3", "area_hands_neck_leg2", "area_feet_root_leg2")
+    assert feats.POSTURE_FEATURES[-1] == "stride_length_leg"
+    assert feats.MOVEMENT_FEATURES == MOVEMENT_FEATURES and len(feats.FEATURES) == 29
+    assert feats.feature_sets(list(FEATURES))[0] == FEATURES
+    assert feats.feature_sets(list(feats.FEATURES))[0] == feats.FEATURES
 
 
 def test_static_pose_geometry():

@@ -73,9 +73,18 @@ def test_full_flow(flow, study_dir):
     table = pd.read_csv(study_dir / "pep" / "table2_pep_accuracy.csv")
     assert (table["source"] == "this library").all() and len(table) == 4
 
-    lines = flow["predict"].output.strip().splitlines()
-    assert lines[0] == "gait,predicted,p_happy,p_angry,p_sad,p_neutral"
+    from io import StringIO
+
+    from evakit.gea.predict import PREDICTION_COLUMNS
+
+    lines = flow["predict"].stdout.strip().splitlines()
+    assert lines[0] == ",".join(PREDICTION_COLUMNS)
     assert lines[1].startswith("sad_00,")
+    # the printed label is the argmax of the printed probabilities, on every row
+    printed = pd.read_csv(StringIO(flow["predict"].stdout))
+    probs = printed[["p_happy", "p_angry", "p_sad", "p_neutral"]]
+    assert (probs.idxmax(axis=1).str.removeprefix("p_") == printed["predicted"]).all()
+    assert set(printed["domain"]) <= {"in", "out"}
     assert "gait,foot,start,end,predicted" in flow["strides"].output
 
 

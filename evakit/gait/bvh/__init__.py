@@ -25,7 +25,13 @@ from evakit.gait.bvh.export import (
     write_bvh,
     write_export_meta,
 )
-from evakit.gait.bvh.ingest import import_bvh
+from evakit.gait.bvh.ingest import (
+    ImportResult,
+    Refusal,
+    import_bvh,
+    import_bvh_files,
+    measure_walk,
+)
 from evakit.gait.bvh.parse import (
     POSITION_CHANNELS,
     ROTATION_CHANNELS,
@@ -65,6 +71,8 @@ __all__ = [
     "UNITS",
     "BvhFile",
     "BvhJoint",
+    "ImportResult",
+    "Refusal",
     "SkeletonMapping",
     "detect_preset",
     "detect_units",
@@ -74,7 +82,9 @@ __all__ = [
     "forward_kinematics",
     "get_preset",
     "import_bvh",
+    "import_bvh_files",
     "load_mapping",
+    "measure_walk",
     "parse_bvh",
     "preset_names",
     "read_bvh",

@@ -41,8 +41,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         },
         "signature": ["joint_Root", "Shoulder_L", "Shoulder_R", "Toes_L", "Toes_R"],
     },
-    # CMU Graphics Lab mocap as BVH (the common conversions): its units are the AMC
-    # "inches / 0.45" = 0.0254 / 0.45 m; the Daz-friendly conversion's names are the aliases.
+    # CMU Graphics Lab mocap as BVH: cgspeed's MotionBuilder-friendly release (LeftUpLeg,
+    # LeftArm, ...), the Daz-friendly conversion's names as aliases. Units: the AMC unit,
+    # "inches / 0.45" = 0.0254 / 0.45 m. cgspeed's files start with a T-pose frame, which
+    # evakit.gait.walk.trim_rest removes on import.
     "cmu": {
         "units": 0.0254 / 0.45,
         "up": None,
@@ -72,7 +74,40 @@ PRESETS: dict[str, dict[str, Any]] = {
             "rCollar", "lButtock", "rButtock",
         ],
     },
-    # Mixamo rigs exported as BVH: joint names carry a "mixamorig:" style prefix.
+    # CMU as cgspeed's 3dsMax-friendly release: other joint names, and "LeftShoulder" is the
+    # gleno-humeral joint here (after LeftCollar), where in the MotionBuilder release it is the
+    # clavicle; so this rig needs its own preset. Same AMC unit.
+    "cmu-3dsmax": {
+        "units": 0.0254 / 0.45,
+        "up": None,
+        "strip_prefix": None,
+        "heading": "normalize",
+        "joints": {
+            "root": ["Hips"],
+            "spine": ["Chest"],
+            "neck": ["Neck"],
+            "head": ["Head"],
+            "l_shoulder": ["LeftShoulder"],
+            "l_elbow": ["LeftElbow"],
+            "l_hand": ["LeftWrist"],
+            "r_shoulder": ["RightShoulder"],
+            "r_elbow": ["RightElbow"],
+            "r_hand": ["RightWrist"],
+            "l_hip": ["LeftHip"],
+            "l_knee": ["LeftKnee"],
+            "l_foot": ["LeftAnkle"],
+            "r_hip": ["RightHip"],
+            "r_knee": ["RightKnee"],
+            "r_foot": ["RightAnkle"],
+        },
+        "signature": [
+            "LHipJoint", "RHipJoint", "lowerback", "Chest2", "lowerneck", "LeftCollar",
+            "RightCollar", "LeftToe", "RightToe", "lhand", "rhand", "LFingers", "RFingers",
+            "LThumb", "RThumb",
+        ],
+    },
+    # Mixamo rigs exported as BVH: joint names carry a "mixamorig:" prefix, numbered
+    # ("mixamorig1:", "mixamorig12_") when several characters were in one scene.
     "mixamo": {
         "units": None,
         "up": None,

@@ -123,16 +123,17 @@ def read_bvh(path: str | Path, *, skeleton: str | Path | SkeletonMapping | None 
     path : str or Path
         The ``.bvh`` file.
     skeleton : str, Path, SkeletonMapping or None, default None
-        A preset name (``bandai-namco``, ``cmu``, ``mixamo``, ``evakit``), the path of a
-        mapping YAML file, or None to detect the preset from the joint names.
+        A preset name (``bandai-namco``, ``cmu``, ``cmu-3dsmax``, ``mixamo``, ``evakit``), the
+        path of a mapping YAML file, or None to detect the preset from the joint names.
 
     Returns
     -------
     Gait
         ``gait_id`` = file stem; positions in metres, Y up, facing +Z at the start, root
         starting above the origin (unless the mapping says ``heading: keep``); ``meta`` holds
-        ``source="bvh"``, ``file``, ``skeleton``, ``units_m``, ``up_axis`` and
-        ``heading_deg`` (the turn that was applied).
+        ``source="bvh"``, ``file``, ``skeleton``, ``skeleton_detected`` (True when the preset
+        was chosen by :func:`~evakit.gait.bvh.rigs.detect_preset`), ``units_m``, ``up_axis``
+        and ``heading_deg`` (the turn that was applied).
 
     Raises
     ------
@@ -146,6 +147,7 @@ def read_bvh(path: str | Path, *, skeleton: str | Path | SkeletonMapping | None 
     (347, 16, 3)
     """
     mapping = resolve_skeleton(skeleton)
+    detected = mapping is None
     bvh = parse_bvh(path)
     mapping, index = _map_joints(bvh, mapping)
     world, _ = forward_kinematics(bvh)
@@ -164,6 +166,7 @@ def read_bvh(path: str | Path, *, skeleton: str | Path | SkeletonMapping | None 
         "source": "bvh",
         "file": Path(path).name,
         "skeleton": mapping.name,
+        "skeleton_detected": detected,
         "units_m": float(units),
         "up_axis": up,
         "heading_deg": math.degrees(heading),
