@@ -9,6 +9,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 SHARED = REPO.parent / "shared"
 MOCAP = SHARED / "data" / "mocap" / "bandai-namco-1"
+MORE_RIGS = MOCAP.parent / "more-rigs"
 PAPER_TABLES = SHARED / "data" / "paper_tables"
 EVA_CONFIG = REPO / "configs" / "eva2019.yaml"
 
@@ -33,6 +34,15 @@ def mocap_dir() -> Path:
     if not MOCAP.is_dir():
         pytest.skip(f"shared mocap sample not found at {MOCAP} (../shared/data is absent)")
     return MOCAP
+
+
+@pytest.fixture(scope="session")
+def more_rigs_dir() -> Path:
+    """Real walks from other rigs (CMU, Mixamo, Bandai-Namco 2); skips where absent."""
+    if not MORE_RIGS.is_dir():
+        pytest.skip(f"shared mocap from other rigs not found at {MORE_RIGS} (../shared/data "
+                    "is absent)")
+    return MORE_RIGS
 
 
 @pytest.fixture(scope="session")

@@ -309,3 +309,31 @@ def real_walk_check(model: PepModel, paths: Sequence[str | Path]):
     strides.insert(1, "acted", strides["gait"].map(acted))
     strides["correct"] = strides["predicted"] == strides["acted"]
     return clips, strides
+
+
+def walk_table(
+    model: PepModel, paths: Sequence[str | Path], *, skeleton: str | Path | None = None
+) -> pd.DataFrame:
+    """One row per BVH walk: how it was read and what the model makes of it.
+
+    Columns ``file, preset, speed_mps, stride_speed_sd_mps, trimmed, walk_flags`` (from the
+    import, :func:`~evakit.gait.bvh.measure_walk`) then :data:`PREDICTION_COLUMNS` without
+    ``gait``. The table of docs/mocap.md (*Real walks from other rigs*) is this function's
+    output for the shared walks.
+    """
+    gaits = load_gaits(paths, skeleton=skeleton)
+    pred = predict_gaits(model, gaits).drop(columns="gait")
+    import pandas as pd
+
+    info = pd.DataFrame(
+        {
+            "file": [g.meta.get("file", g.gait_id) for g in gaits],
+            "preset": [g.meta.get("skeleton", "") for g in gaits],
+            "speed_mps": [g.meta.get("speed_mps") for g in gaits],
+            "stride_speed_sd_mps": [g.meta.get("stride_speed_sd_mps") for g in gaits],
+            "trimmed": [g.meta.get("trimmed", "") for g in gaits],
+            "walk_flags": [g.meta.get("walk_flags", "") for g in gaits],
+        }
+    )
+    return info.join(pred)
+
