@@ -10,7 +10,10 @@ numpy pass). Baselines, measured in the same run:
 - ``per-frame loop``: a plain Python loop over gaits and frames computing the same definitions
   with numpy on single vectors (on the first 40 gaits only, scaled to 342 by gait count).
 
-The script checks that both baselines give the subject's numbers before timing.
+The script checks that both baselines give the subject's numbers before timing. These three
+use the paper's definitions (``paper=True``). A third row times the default rig-invariant
+variant (per gait: 6 Hz Butterworth, 60 Hz cubic-spline resampling, landmarks) against the
+paper variant on the same gaits, in the same run.
 
 Usage: ``python benchmarks/bench_features.py [--quick]``
 """
@@ -94,10 +97,11 @@ def run(quick: bool = False) -> list[dict]:
     cycles = find_cycles(gaits)
     cycle_s = time.perf_counter() - t0
     repeats = 3 if quick else 9
-    subject = compute_features(gaits, cycles=cycles)
+    subject = compute_features(gaits, cycles=cycles, paper=True)
 
     def loop():
-        return [compute_features([g], cycles=[c]) for g, c in zip(gaits, cycles, strict=True)]
+        return [compute_features([g], cycles=[c], paper=True)
+                for g, c in zip(gaits, cycles, strict=True)]
 
     looped = np.vstack([f.to_numpy() for f in loop()])
     np.testing.assert_allclose(looped, subject.to_numpy(), rtol=1e-12)
@@ -110,7 +114,8 @@ def run(quick: bool = False) -> list[dict]:
     )
     np.testing.assert_allclose(slow, subject.to_numpy()[:n_slow], rtol=1e-6, atol=1e-9)
 
-    t_subject = _median_time(lambda: compute_features(gaits, cycles=cycles), repeats)
+    t_subject = _median_time(lambda: compute_features(gaits, cycles=cycles, paper=True), repeats)
+    t_invariant = _median_time(lambda: compute_features(gaits, cycles=cycles), repeats)
     t_loop = _median_time(loop, max(1, repeats // 3))
     t_slow = _median_time(
         lambda: [
@@ -122,7 +127,7 @@ def run(quick: bool = False) -> list[dict]:
     rows = [
         {
             "benchmark": "features",
-            "subject": "compute_features, 342 gaits at once",
+            "subject": "compute_features(paper=True), 342 gaits at once",
             "baseline": "per-gait loop of compute_features",
             "subject_median_s": t_subject,
             "baseline_median_s": t_loop,
@@ -130,11 +135,19 @@ def run(quick: bool = False) -> list[dict]:
         },
         {
             "benchmark": "features",
-            "subject": "compute_features, 342 gaits at once",
+            "subject": "compute_features(paper=True), 342 gaits at once",
             "baseline": f"per-frame Python loop ({n_slow} gaits, scaled to 342)",
             "subject_median_s": t_subject,
             "baseline_median_s": t_slow,
             "ratio": t_subject / t_slow,
+        },
+        {
+            "benchmark": "features",
+            "subject": "compute_features, rig-invariant (default), 342 gaits",
+            "baseline": "compute_features, paper=True, 342 gaits at once",
+            "subject_median_s": t_invariant,
+            "baseline_median_s": t_subject,
+            "ratio": t_invariant / t_subject,
         },
     ]
     print(f"walk_cycle of 342 gaits (once, not part of the ratio): {cycle_s * 1e3:.0f} ms")

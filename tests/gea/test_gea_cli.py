@@ -177,3 +177,38 @@ def test_label_from_study_database(study_dir, eva_config_path, tmp_path):
     assert r.exit_code == 0, r.output
     from_db = pd.read_csv(tmp_path / "db" / "gea.csv")
     pd.testing.assert_frame_equal(from_db, pd.read_csv(tmp_path / "csv" / "gea.csv"))
+
+
+def test_predict_bvh_with_skeleton_and_domain_warning(flow, tmp_path, study_dir, toy_gaits):
+    import numpy as np
+
+    from evakit.gait.bvh import write_bvh
+    from evakit.gait.library import Gait
+
+    model = study_dir / "pep" / "model.joblib"
+    gait = toy_gaits[1]
+    path = write_bvh(gait, tmp_path / "walk.bvh")
+    r = run("gea", "predict", "--model", model, path, "--skeleton", "evakit")
+    assert r.exit_code == 0, r.output
+    row = pd.read_csv(__import__("io").StringIO(r.stdout)).iloc[0]
+    assert row["gait"] == "walk" and row["domain"] in ("in", "out")
+    r = run("gea", "predict", "--model", model, path, "--skeleton", "vicon")
+    assert r.exit_code == 2 and "unknown skeleton preset 'vicon'" in r.output
+    # arms stretched far out: the hands-neck area leaves the training range -> a warning
+    p = np.asarray(gait.positions, dtype=np.float64).copy()
+    p[:, 6, 0] += 1.5
+    p[:, 9, 0] -= 1.5
+    save_gait(Gait("wide", p.astype(np.float32), gait.fps, dict(gait.meta)), tmp_path / "w.npz")
+    r = run("gea", "predict", "--model", model, tmp_path / "w.npz")
+    assert r.exit_code == 0, r.output
+    assert "warning: wide is out of the model's domain" in r.stderr
+    assert ",out," in r.stdout and "out-of-domain" in r.stdout
+
+
+def test_paper_features_option(study_dir, tmp_path):
+    from evakit.gait.features import PAPER_FEATURES
+
+    out = tmp_path / "paper.csv"
+    r = run("gait", "features", study_dir / "gaits", "-o", out, "--paper-features")
+    assert r.exit_code == 0, r.output
+    assert list(pd.read_csv(out).columns) == ["gait_id", *PAPER_FEATURES]
