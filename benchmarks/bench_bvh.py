@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-SHARED_WALK = (
-    Path(__file__).resolve().parents[1].parent
-    / "shared" / "data" / "mocap" / "bandai-namco-1" / "dataset-1_walk_sad_001.bvh"
-)
+from evakit.contracts.shared_data import not_found_where, shared_data_path
+
+WALK_PARTS = ("mocap", "bandai-namco-1", "dataset-1_walk_sad_001.bvh")
+SHARED_WALK = shared_data_path(*WALK_PARTS)
 TARGET_BYTES = 500_000
 
 
@@ -103,8 +103,8 @@ def run(quick: bool = False) -> list[dict]:
     """Median times of evakit's import and the PyPI ``bvh`` baseline on a ~500 KB file."""
     from evakit.gait.bvh import forward_kinematics, parse_bvh, read_bvh
 
-    if not SHARED_WALK.is_file():
-        print(f"# bench_bvh: skipped, {SHARED_WALK} is absent")
+    if SHARED_WALK is None or not SHARED_WALK.is_file():
+        print(f"# bench_bvh: skipped, the shared walk was not found {not_found_where(*WALK_PARTS)}")
         return []
     with tempfile.TemporaryDirectory() as tmp:
         path = make_input(Path(tmp))

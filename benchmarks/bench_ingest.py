@@ -17,8 +17,6 @@ import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-
 
 def _bare_load(csv_path: Path, db: Path) -> int:
     import pandas as pd
@@ -46,7 +44,7 @@ def run(quick: bool = False) -> list[dict]:
     from evakit.store.ingest import ingest_file
     from evakit.store.writers import write_qualtrics
 
-    study = load_study(REPO / "configs" / "eva2019.yaml")
+    study = load_study("eva2019")
     repeats = 3 if quick else 9
     tmp = Path(tempfile.mkdtemp(prefix="evakit-bench-ingest-"))
     try:

@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-CONFIG = REPO / "configs" / "eva2019.yaml"
+CONFIG = "eva2019"  # the built-in config (evakit.config.builtin)
 
 
 def paper_sized_study():

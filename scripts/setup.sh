@@ -41,6 +41,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-# 3. the virtual environment, exactly as locked
-"$UV" sync --frozen --quiet
+# 3. the virtual environment, exactly as locked, compiled to byte-code: uv installs without it
+#    by default, and where PYTHONDONTWRITEBYTECODE is set (as CI sets it) every process would
+#    compile each import from source again (benchmarks/bench_bytecode.py measures the cost).
+#    evakit itself is an editable install (its sources stay here), so compile it too.
+"$UV" sync --frozen --quiet --compile-bytecode
+.venv/bin/python -m compileall -q -j 0 evakit >/dev/null
 touch .venv/.evakit-ready

@@ -17,14 +17,16 @@ import click
 from evakit._cli.options import experiment_dir_option
 from evakit.errors import EvakitError
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[2] / "configs" / "eva2019.yaml"
+DEFAULT_STUDY = "eva2019"
+"""The built-in study the demo runs (:func:`evakit.config.builtin.builtin_config`)."""
 
 
 @dataclass
 class DemoSettings:
     """Sizes of a demo run (the defaults give a full-size study with short, small clips)."""
 
-    config: Path = DEFAULT_CONFIG
+    config: str | Path = DEFAULT_STUDY
+    """A study config file, or the name of a built-in study."""
     experiment_dir: Path | None = None
     report_dir: Path | None = None
     participants: int | None = None
@@ -78,15 +80,16 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     DemoResult
     """
     from evakit._cli.root import cli
-    from evakit.config import load_study
+    from evakit.config import find_study_config, load_study
     from evakit.contracts.layout import ExperimentDir, report_dir
 
-    study = load_study(settings.config)
+    config_path = find_study_config(settings.config)
+    study = load_study(config_path)
     layout = ExperimentDir.for_study(study.name, settings.experiment_dir).mkdir()
     exp = layout.root
     out = report_dir(study.name, settings.report_dir)
     _clear_simulated_database(layout.database)
-    config = str(settings.config)
+    config = str(config_path)
     result = DemoResult(experiment_dir=exp, report_dir=out)
     n_part = [] if settings.participants is None else ["--participants", str(settings.participants)]
     n_gaits = [] if settings.gaits is None else ["--n", str(settings.gaits)]
@@ -206,8 +209,8 @@ def _pep_accuracy(pep_dir: Path) -> float | None:
 
 @click.command("demo")
 @click.option("-c", "--config", type=click.Path(dir_okay=False, path_type=Path),
-              default=DEFAULT_CONFIG, show_default="configs/eva2019.yaml",
-              help="Study config.")
+              default=DEFAULT_STUDY, show_default="eva2019, built in",
+              help="Study config: a YAML file or a built-in study's name.")
 @experiment_dir_option()
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Report folder [default: reports/<study name>/].")

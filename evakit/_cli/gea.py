@@ -12,8 +12,8 @@ from evakit.contracts.emotions import EMOTIONS
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import GeaError
 
-_REPO = Path(__file__).resolve().parents[2]
-DEFAULT_PAPER_TABLE = _REPO.parent / "shared" / "data" / "paper_tables" / "table2_pep_accuracy.csv"
+PAPER_TABLE_PARTS = ("paper_tables", "table2_pep_accuracy.csv")
+"""The paper's Table 2 inside the shared data folder (:mod:`evakit.contracts.shared_data`)."""
 
 _path_in = click.Path(exists=True, path_type=Path)
 _file_in = click.Path(exists=True, dir_okay=False, path_type=Path)
@@ -271,9 +271,9 @@ def train_command(features: Path | None, gea: Path | None, output: Path | None,
 @click.option(
     "--paper-table",
     type=click.Path(dir_okay=False, path_type=Path),
-    default=DEFAULT_PAPER_TABLE,
-    show_default=True,
-    help="The paper's published Table 2 (rows left out when absent).",
+    default=None,
+    help="The paper's published Table 2 (rows left out when absent) "
+    "[default: paper_tables/table2_pep_accuracy.csv of $EVAKIT_SHARED_DATA or ../shared/data].",
 )
 def evaluate_command(
     features: Path | None,
@@ -283,7 +283,7 @@ def evaluate_command(
     seed: int,
     folds: int,
     grid: bool,
-    paper_table: Path,
+    paper_table: Path | None,
 ) -> None:
     """10-fold stratified cross-validation of PEP beside baselines and Table 2.
 
@@ -305,7 +305,11 @@ def evaluate_command(
         _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid,
         progress=sys.stderr.isatty(),
     )
+    from evakit.contracts.shared_data import not_found_where, shared_data_path
+
     output_dir = output_dir or _beside(exp, gea).pep
+    if paper_table is None:
+        paper_table = shared_data_path(*PAPER_TABLE_PARTS)
     paths = write_evaluation(evaluation, output_dir, paper_table=paper_table)
     acc = evaluation.accuracy.set_index("method")["accuracy"] * 100
     click.echo(
@@ -313,7 +317,10 @@ def evaluate_command(
         f"{acc['posture_only']:.1f}%, movement only {acc['movement_only']:.1f}%, majority "
         f"{acc['majority']:.1f}% -> {paths['table2']}"
     )
-    if not Path(paper_table).is_file():
+    if paper_table is None:
+        where = not_found_where(*PAPER_TABLE_PARTS)
+        click.echo(f"note: the paper's Table 2 was not found {where}; its rows are left out")
+    elif not Path(paper_table).is_file():
         click.echo(f"note: {paper_table} not found; the paper's rows are left out")
 
 

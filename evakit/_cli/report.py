@@ -110,7 +110,8 @@ def analyze_command(responses, identification, output_dir, alpha, correction, p_
 @click.option("--paper-tables", "paper_tables", type=click.Path(file_okay=False, path_type=Path),
               default=None,
               help="Folder of the paper's tables, for a config with analysis.replicates "
-              "[default: ../shared/data/paper_tables].")
+              "[default: $EVAKIT_PAPER_TABLES, else paper_tables/ of $EVAKIT_SHARED_DATA or of "
+              "the checkout's ../shared/data].")
 @click.option("--missing", type=click.Choice(["pairwise", "listwise"]), default=None,
               help=MISSING_HELP + " [default: the config's analysis.missing, pairwise if unset]")
 @click.option("--binomial-alternative", "binomial_alternative",

@@ -13,6 +13,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from evakit.config.builtin import builtin_study_names, find_study_config
 from evakit.config.schema import KeyPathError, Layout, Study
 from evakit.errors import ConfigError
 
@@ -25,7 +26,8 @@ def load_study(path: str | Path) -> Study:
     Parameters
     ----------
     path : str or Path
-        The YAML file, e.g. ``configs/eva2019.yaml``.
+        The YAML file, e.g. ``configs/eva2019.yaml``, or the name of a built-in study
+        (``"eva2019"``, see :func:`evakit.config.builtin.find_study_config`).
 
     Returns
     -------
@@ -43,8 +45,16 @@ def load_study(path: str | Path) -> Study:
     >>> study = load_study("configs/eva2019.yaml")  # doctest: +SKIP
     >>> study.scenario_ids
     ('crossing', 'garden', 'parking', 'scifi')
+    >>> load_study("eva2019").name  # the built-in config, from the checkout or the wheel
+    'eva2019'
     """
-    return _load(Path(path), Study)
+    resolved = find_study_config(path)
+    if not resolved.is_file():
+        raise ConfigError(
+            f"{resolved}: no such file (expected a YAML study file, or the name of a built-in "
+            f"study: {', '.join(builtin_study_names())})"
+        )
+    return _load(resolved, Study)
 
 
 def load_layout(path: str | Path) -> Layout:

@@ -8,6 +8,8 @@ checks it), so any layer may use it:
   paths of an experiment directory, the gait library's files and the default report folder.
 - :mod:`evakit.contracts.provenance`: the ``<file>.provenance.json`` sidecar (one writer, one
   reader).
+- :mod:`evakit.contracts.shared_data`: where the shared data folder (the paper's tables, the
+  acted mocap walks) is: ``$EVAKIT_SHARED_DATA``, else a checkout's ``../shared/data``.
 
 Import the modules directly (``from evakit.contracts.layout import ExperimentDir``); this
 package re-exports nothing, so new contract modules can be added beside these.

@@ -552,9 +552,8 @@ def table2(
                 }
             )
     else:
-        notes.append(
-            f"published accuracies not found at {paper_table}: the paper's rows are left out"
-        )
+        where = "(no shared data folder)" if paper_table is None else f"at {paper_table}"
+        notes.append(f"published accuracies not found {where}: the paper's rows are left out")
     for _, r in evaluation.accuracy.iterrows():
         rows.append(
             {

@@ -290,10 +290,10 @@ def build_report(
     if spec.replicates == paper.PAPER_ID:
         tables = paper.load_paper_tables(paper_tables_dir)
         if tables is None:
-            where = paper_tables_dir or paper.default_paper_tables_dir()
             res.paper_note = (
-                f"This study replicates {paper.PAPER_ID}, but the paper's tables were not found "
-                f"at {where}; the comparison with the published values is left out."
+                f"This study replicates {paper.PAPER_ID}, but "
+                f"{paper.paper_tables_missing(paper_tables_dir)}; the comparison with the "
+                "published values is left out."
             )
         else:
             res.comparison = paper.compare(

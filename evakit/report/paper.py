@@ -1,6 +1,6 @@
 """The EVA paper's published tables beside this study's values, cell by cell.
 
-Reads the transcriptions in ``../shared/data/paper_tables/`` (``table3_friedman.csv``,
+Reads the transcriptions in ``paper_tables/`` of the shared data folder (``table3_friedman.csv``,
 ``table4_confusion_percent.csv``, ``table5_wilcoxon.csv``), keeps the paper's numbers as the
 text it printed, and builds comparison tables whose cells read ``ours (paper)``. A cell is
 marked ``diff`` where the two disagree: the significance decision for Tables 3 and 5 (the paper's
@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.shared_data import not_found_where, shared_data_path
 from evakit.errors import AnalysisError
 from evakit.report.tables import (
     DASH,
@@ -68,15 +69,27 @@ class PaperComparison:
     paper_text, agree`` (one row per compared cell)."""
 
 
-def default_paper_tables_dir() -> Path:
-    """Where the paper's tables are looked for.
+def default_paper_tables_dir() -> Path | None:
+    """Where the paper's tables are looked for, or None when no place is known.
 
-    ``$EVAKIT_PAPER_TABLES`` if set, else ``<repository>/../shared/data/paper_tables``.
+    ``$EVAKIT_PAPER_TABLES`` if set, else ``paper_tables/`` in the shared data folder
+    (:func:`evakit.contracts.shared_data.shared_data_dir`: ``$EVAKIT_SHARED_DATA``, or the
+    checkout's ``../shared/data``).
     """
     env = os.environ.get("EVAKIT_PAPER_TABLES")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "paper_tables"
+    return shared_data_path("paper_tables")
+
+
+def paper_tables_missing(directory: str | Path | None = None) -> str:
+    """Why the paper's tables were not found (``directory``: the folder asked for, if any)."""
+    if directory is not None:
+        return f"the paper's tables were not found at {directory}"
+    if os.environ.get("EVAKIT_PAPER_TABLES"):
+        return (f"the paper's tables were not found at {os.environ['EVAKIT_PAPER_TABLES']} "
+                "(from $EVAKIT_PAPER_TABLES)")
+    return f"the paper's tables were not found {not_found_where('paper_tables')}"
 
 
 def load_paper_tables(directory: str | Path | None = None) -> PaperTables | None:
@@ -90,7 +103,7 @@ def load_paper_tables(directory: str | Path | None = None) -> PaperTables | None
     import pandas as pd
 
     directory = Path(directory) if directory is not None else default_paper_tables_dir()
-    if not directory.is_dir():
+    if directory is None or not directory.is_dir():
         return None
     frames = {}
     for key, (name, columns) in _FILES.items():

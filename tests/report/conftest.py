@@ -20,8 +20,8 @@ from report_data import (  # noqa: E402
 
 @pytest.fixture(scope="session")
 def paper_tables_or_none():
-    """The paper-tables folder, or None where ../shared is absent."""
-    return PAPER_TABLES if PAPER_TABLES.is_dir() else None
+    """The paper-tables folder, or None where the shared data folder is absent."""
+    return PAPER_TABLES if PAPER_TABLES is not None and PAPER_TABLES.is_dir() else None
 
 
 @pytest.fixture(scope="module")

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 
-PAPER_TABLES = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "paper_tables"
+from evakit.contracts.shared_data import shared_data_path
+
+PAPER_TABLES = shared_data_path("paper_tables")
+"""The paper's tables in the shared data folder (None where no folder is known)."""
 
 EMOTIONS = ("happy", "angry", "sad", "neutral")
 SCENARIOS = ("crossing", "garden", "parking", "scifi")

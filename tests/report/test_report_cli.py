@@ -14,9 +14,9 @@ from click.testing import CliRunner
 from report_data import paper_like_responses, table4_identification
 
 from evakit.cli import cli
+from evakit.config.builtin import builtin_config
 
-REPO = Path(__file__).resolve().parents[2]
-CONFIG = REPO / "configs" / "eva2019.yaml"
+CONFIG = builtin_config("eva2019")
 
 
 def _write_small(path: Path, n: int = 8, seed: int = 0) -> Path:
