@@ -10,7 +10,6 @@ import difflib
 from pathlib import Path
 from typing import Any, TypeVar
 
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from evakit.config.builtin import builtin_study_names, find_study_config
@@ -69,17 +68,12 @@ def load_layout(path: str | Path) -> Layout:
 
 
 def _load(path: Path, model: type[M]) -> M:
+    from evakit.contracts.safe_yaml import load_yaml
+
     if not path.is_file():
         raise ConfigError(f"{path}: no such file (expected a YAML {model.__name__.lower()} file)")
-    text = path.read_text(encoding="utf-8")
-    try:
-        data = yaml.safe_load(text)
-        lines = _line_index(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"{path}:{mark.line + 1}" if mark is not None else str(path)
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ConfigError(f"{where}: not valid YAML ({problem})") from exc
+    data, root = load_yaml(path, error=ConfigError)
+    lines = _line_index(root)
     if not isinstance(data, dict):
         raise ConfigError(
             f"{path}: expected a mapping of keys at the top level, found {type(data).__name__}"
@@ -186,21 +180,22 @@ def _inner_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def _line_index(text: str) -> dict[tuple, int]:
-    """Map key paths (tuples of keys and list indices) to 1-based line numbers."""
+def _line_index(root) -> dict[tuple, int]:
+    """Map key paths (tuples of keys and list indices) to 1-based line numbers.
+
+    ``root`` is the composed document (:func:`evakit.contracts.safe_yaml.load_yaml`), whose
+    expanded size is already bounded, so walking it cannot blow up.
+    """
     index: dict[tuple, int] = {}
-    try:
-        root = yaml.compose(text)
-    except yaml.YAMLError:
-        return index
+    from yaml import MappingNode, SequenceNode
 
     def walk(node, loc):
-        if isinstance(node, yaml.MappingNode):
+        if isinstance(node, MappingNode):
             for key_node, value_node in node.value:
                 key = key_node.value
                 index[(*loc, key)] = key_node.start_mark.line + 1
                 walk(value_node, (*loc, key))
-        elif isinstance(node, yaml.SequenceNode):
+        elif isinstance(node, SequenceNode):
             for i, child in enumerate(node.value):
                 index[(*loc, i)] = child.start_mark.line + 1
                 walk(child, (*loc, i))

@@ -17,10 +17,50 @@ from evakit.contracts.emotions import EMOTIONS
 DesignName = Literal["williams", "latin", "full", "random", "fixed"]
 
 
-class Model(BaseModel):
-    """Base of every config model: unknown keys refused, values frozen."""
+MAX_PARTICIPANTS = 10_000
+"""Largest ``participants.count`` (a within-subject lab study; 10,000 is far beyond any)."""
+MAX_AGENTS = 1_000
+"""Largest ``scenarios[].agents`` (RVO2 crowds of the paper have 4-8)."""
+MAX_PER_EMOTION = 100
+"""Largest ``identification.agents_per_emotion``."""
+MAX_RATINGS_PER_GAIT = 10_000
+"""Largest ``perception.ratings_per_gait``."""
+MAX_LIBRARY_SIZE = 100_000
+"""Largest ``gaits.library_size``."""
+MAX_BOOTSTRAP = 1_000_000
+"""Largest ``analysis.bootstrap_resamples``."""
+MAX_PIXELS = 8192
+"""Largest ``render.width`` and ``render.height``."""
+MAX_FPS = 240
+"""Largest ``render.fps``."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+
+class Model(BaseModel):
+    """Base of every config model: unknown keys refused, values frozen, numbers are numbers.
+
+    A YAML boolean (``true``/``false``/``yes``/``no``) where a number is expected is refused
+    (pydantic would read ``true`` as 1), and so are ``.inf`` and ``.nan``.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_booleans_for_numbers(cls, data):
+        if not isinstance(data, dict):
+            return data
+        for name, info in cls.model_fields.items():
+            if name not in data:
+                continue
+            value = data[name]
+            where = _boolean_in_number(info.annotation, value)
+            if where is not None:
+                raise KeyPathError(
+                    (name, *where),
+                    f"expected a number, found the YAML boolean {_bool_text(value, where)} "
+                    "(write a number; true/false/yes/no/on/off are booleans)",
+                )
+        return data
 
 
 # --------------------------------------------------------------------------- scales & items
@@ -70,9 +110,36 @@ class Item(Model):
 class Participants(Model):
     """Who takes part."""
 
-    count: int = Field(30, ge=1)
+    count: int = Field(30, ge=1, le=MAX_PARTICIPANTS)
     id_format: str = "P{:02d}"
     """Python format string turning 1..count into participant ids."""
+
+    @model_validator(mode="after")
+    def _check_id_format(self) -> Participants:
+        try:
+            ids = self.ids()
+        except (ValueError, IndexError, KeyError, TypeError) as exc:
+            raise KeyPathError(
+                ("id_format",),
+                f"'{self.id_format}' cannot format the participant numbers ({exc}); expected "
+                "a Python format string with one integer field, such as 'P{:02d}'",
+            ) from None
+        bad = next((i for i in ids if not i.strip() or any(c in i for c in "/\\,\"\n\r")),
+                   None)
+        if bad is not None:
+            raise KeyPathError(
+                ("id_format",),
+                f"'{self.id_format}' makes the id {bad!r}; expected ids that are not blank and "
+                "hold no slash, comma, quote or line break",
+            )
+        if len(set(ids)) != len(ids):
+            dup = next(i for i in ids if ids.count(i) > 1)
+            raise KeyPathError(
+                ("id_format",),
+                f"'{self.id_format}' gives several participants the id '{dup}'; expected a "
+                "format that uses the participant number, such as 'P{:02d}'",
+            )
+        return self
 
     def ids(self, count: int | None = None) -> list[str]:
         """Participant ids ``P01``, ``P02``, ... for ``count`` (default: :attr:`count`)."""
@@ -85,7 +152,7 @@ class Scenario(Model):
 
     id: str
     name: str = ""
-    agents: int = Field(ge=1)
+    agents: int = Field(ge=1, le=MAX_AGENTS)
     layout: str
     """Path of the layout YAML, relative to the config file."""
 
@@ -123,7 +190,7 @@ class Counterbalancing(Model):
 class Identification(Model):
     """The emotion identification task after the scenarios."""
 
-    agents_per_emotion: int = Field(2, ge=1)
+    agents_per_emotion: int = Field(2, ge=1, le=MAX_PER_EMOTION)
     genders: tuple[str, ...] = ("male", "female")
     scenario: str | None = None
     """Scenario whose layout the identification agents walk in (default: the first)."""
@@ -134,13 +201,13 @@ class Perception(Model):
 
     scale: str = "agree5"
     threshold: float = 3.5
-    ratings_per_gait: int = Field(10, ge=1)
+    ratings_per_gait: int = Field(10, ge=1, le=MAX_RATINGS_PER_GAIT)
 
 
 class GaitSettings(Model):
     """Which gaits the agents use."""
 
-    library_size: int = Field(342, ge=4)
+    library_size: int = Field(342, ge=4, le=MAX_LIBRARY_SIZE)
     selection: Literal["random", "nearest_speed"] = "random"
     preferred_speed_mps: float = Field(1.3, gt=0)
     """Target speed for ``nearest_speed`` selection."""
@@ -174,9 +241,9 @@ class Gaze(Model):
 class RenderSettings(Model):
     """Default stimulus rendering settings."""
 
-    width: int = Field(1280, ge=16)
-    height: int = Field(720, ge=16)
-    fps: int = Field(30, ge=1)
+    width: int = Field(1280, ge=16, le=MAX_PIXELS)
+    height: int = Field(720, ge=16, le=MAX_PIXELS)
+    fps: int = Field(30, ge=1, le=MAX_FPS)
     duration_s: float | None = None
     """None: the scenario's trial duration."""
     fov_deg: float = Field(100.0, gt=10, lt=170)
@@ -196,7 +263,7 @@ class Analysis(Model):
     answer in every condition, the Friedman test's participants)."""
     binomial_alternative: Literal["greater", "two-sided"] = "greater"
     """Alternative of the binomial test of identification accuracy against chance."""
-    bootstrap_resamples: int = Field(2000, ge=100)
+    bootstrap_resamples: int = Field(2000, ge=100, le=MAX_BOOTSTRAP)
     replicates: str | None = None
     """Published study this one replicates (``eva2019``: show the paper's tables beside)."""
 
@@ -301,6 +368,8 @@ class Study(Model):
                         loc, f"duplicate id '{ident}' (also {what}[{ids.index(ident)}]); "
                         f"expected unique {what} ids"
                     )
+        for what, entries in (("scenarios", self.scenarios), ("conditions", self.conditions)):
+            _check_display_names(what, entries)
         for i, q in enumerate(self.questionnaire):
             if q.scale not in self.scales:
                 raise KeyPathError(
@@ -419,6 +488,88 @@ def _did_you_mean(value: str, allowed) -> str:
 
     hint = difflib.get_close_matches(str(value), [str(a) for a in allowed], n=1)
     return f" (did you mean '{hint[0]}'?)" if hint else ""
+
+
+def _norm_label(text: str) -> str:
+    """How answer files match ids and names: case and spaces ignored."""
+    return "".join(str(text).split()).casefold()
+
+
+def _check_display_names(what: str, entries) -> None:
+    """A display name must not read as another entry's id or name.
+
+    Answer files may name a scenario or condition by its id or its display name (case and
+    spaces ignored), so a condition named ``baseline`` beside a condition whose id is
+    ``baseline`` would make every answer for one of them be stored as the other.
+    """
+    owner: dict[str, tuple[int, str]] = {}
+    for i, entry in enumerate(entries):
+        owner.setdefault(_norm_label(entry.id), (i, "id"))
+    for i, entry in enumerate(entries):
+        if not entry.name:
+            continue
+        key = _norm_label(entry.name)
+        j, kind = owner.get(key, (i, "name"))
+        if j != i:
+            raise KeyPathError(
+                (what, i, "name"),
+                f"display name '{entry.name}' of {what}[{i}] ('{entry.id}') reads as the {kind} "
+                f"of {what}[{j}] ('{entries[j].id}'); answer files name {what} by id or display "
+                "name (case and spaces ignored), so expected a name no other entry uses",
+            )
+        owner.setdefault(key, (i, "name"))
+
+
+_NUMBER_TYPES = (int, float)
+
+
+def _boolean_in_number(annotation, value) -> tuple | None:
+    """Where (a key path below the field) a YAML boolean stands for a number, or None."""
+    import typing
+
+    if isinstance(value, bool):
+        return () if _is_number_type(annotation) else None
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is tuple and isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            arg = args[0] if len(args) == 2 and args[1] is Ellipsis else (
+                args[i] if i < len(args) else None)
+            if arg is not None:
+                inner = _boolean_in_number(arg, v)
+                if inner is not None:
+                    return (i, *inner)
+    elif origin is dict and isinstance(value, dict) and len(args) == 2:
+        for k, v in value.items():
+            inner = _boolean_in_number(args[1], v)
+            if inner is not None:
+                return (k, *inner)
+    elif origin in (typing.Union, getattr(__import__("types"), "UnionType", None)):
+        for arg in args:
+            if arg is type(None):
+                continue
+            inner = _boolean_in_number(arg, value)
+            if inner is not None:
+                return inner
+    return None
+
+
+def _is_number_type(annotation) -> bool:
+    import typing
+
+    if annotation in _NUMBER_TYPES:
+        return True
+    if typing.get_origin(annotation) in (typing.Union, getattr(__import__("types"), "UnionType",
+                                                                   None)):
+        args = [a for a in typing.get_args(annotation) if a is not type(None)]
+        return bool(args) and all(a in _NUMBER_TYPES for a in args)
+    return False
+
+
+def _bool_text(value, where: tuple) -> str:
+    for part in where:
+        value = value[part]
+    return str(value).lower()
 
 
 def _check_keys(where: str, mapping: dict, allowed) -> None:

@@ -214,8 +214,10 @@ def write_schedule(schedule: Schedule, directory: str | Path, study: Study) -> d
         "identification": exp.identification,
         "balance": exp.balance,
     }
-    schedule.trials.to_csv(paths["schedule"], index=False, lineterminator="\n")
-    schedule.identification.to_csv(paths["identification"], index=False, lineterminator="\n")
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(schedule.trials, paths["schedule"], index=False)
+    write_frame(schedule.identification, paths["identification"], index=False)
     paths["balance"].write_text(balance_markdown(schedule, study), encoding="utf-8")
     return paths
 

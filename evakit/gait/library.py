@@ -140,7 +140,9 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
     extra = [c for c in frame.columns if c not in INDEX_COLUMNS]
     frame = frame[list(INDEX_COLUMNS) + extra]
     index_path = gait_index(directory)
-    frame.to_csv(index_path, index=False, float_format="%.6g")
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(frame, index_path, index=False, float_format="%.6g")
     return index_path
 
 

@@ -233,15 +233,17 @@ def write_association(
         "correlation_csv": directory / "emotion_correlation.csv",
         "correlation_png": directory / "emotion_correlation.png",
     }
-    gea.to_csv(paths["gea"], index=False, float_format="%.6g")
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(gea, paths["gea"], index=False, float_format="%.6g")
     dist = emotion_distribution(gea)
-    dist.to_csv(paths["distribution_csv"], index=False, float_format="%.4f")
+    write_frame(dist, paths["distribution_csv"], index=False, float_format="%.4f")
     plot_distribution(dist, paths["distribution_png"])
     try:
         corr = response_correlation(gea)
     except GeaError:  # too few gaits: the labels still stand, Table 1 is left out
         del paths["correlation_csv"], paths["correlation_png"]
         return paths
-    corr.to_csv(paths["correlation_csv"], float_format="%.4f")
+    write_frame(corr, paths["correlation_csv"], float_format="%.4f")
     plot_correlation(corr, paths["correlation_png"])
     return paths

@@ -613,14 +613,16 @@ def write_evaluation(
         "predictions": directory / "cv_predictions.csv",
         "summary": directory / "evaluation.md",
     }
-    table.to_csv(paths["table2"], index=False, float_format="%.2f")
-    evaluation.accuracy.to_csv(paths["accuracy"], index=False, float_format="%.4f")
-    evaluation.folds.to_csv(paths["folds"], index=False, float_format="%.4f")
-    evaluation.per_class.to_csv(paths["per_class"], index=False, float_format="%.4f")
-    evaluation.confusion_counts.to_csv(paths["confusion_counts"])
-    evaluation.confusion_percent.to_csv(paths["confusion"], float_format="%.2f")
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(table, paths["table2"], index=False, float_format="%.2f")
+    write_frame(evaluation.accuracy, paths["accuracy"], index=False, float_format="%.4f")
+    write_frame(evaluation.folds, paths["folds"], index=False, float_format="%.4f")
+    write_frame(evaluation.per_class, paths["per_class"], index=False, float_format="%.4f")
+    write_frame(evaluation.confusion_counts, paths["confusion_counts"])
+    write_frame(evaluation.confusion_percent, paths["confusion"], float_format="%.2f")
     plot_confusion(evaluation.confusion_percent, paths["confusion_png"])
-    evaluation.predictions.to_csv(paths["predictions"], index=False)
+    write_frame(evaluation.predictions, paths["predictions"], index=False)
     lines = [
         "# Perceived-emotion prediction (PEP): cross-validated accuracy",
         "",

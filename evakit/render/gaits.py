@@ -7,7 +7,6 @@ speed reads; plus a contact sheet of every clip's middle frame.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -150,10 +149,9 @@ def render_gaits(
     rows = []
     for g in tqdm(gaits, desc="render gaits", unit="gait", disable=not progress):
         rows.append(render_gait_clip(g, out, options))
-    with open(out / "gait_clips.csv", "w", newline="", encoding="utf-8") as f:
-        w = csv.DictWriter(f, fieldnames=list(CLIP_COLUMNS), lineterminator="\n")
-        w.writeheader()
-        w.writerows(rows)
+    from evakit.contracts.csv_out import write_dicts
+
+    write_dicts(out / "gait_clips.csv", rows, CLIP_COLUMNS)
     labels = [
         f"{r['gait_id']}" + (f" ({r['intended_emotion']})" if r["intended_emotion"] else "")
         for r in rows

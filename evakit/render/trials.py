@@ -10,7 +10,6 @@ in parallel processes (joblib/loky), each of which selects its own OpenGL backen
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -243,9 +242,6 @@ def render_trials(
 def write_stimuli_csv(rows: list[dict], path: str | Path) -> Path:
     """Write ``stimuli.csv`` (columns :data:`STIMULI_COLUMNS`)."""
     path = Path(path)
-    with open(path, "w", newline="", encoding="utf-8") as f:
-        w = csv.DictWriter(f, fieldnames=list(STIMULI_COLUMNS), lineterminator="\n")
-        w.writeheader()
-        for row in rows:
-            w.writerow({k: row.get(k, "") for k in STIMULI_COLUMNS})
-    return path
+    from evakit.contracts.csv_out import write_dicts
+
+    return write_dicts(path, rows, STIMULI_COLUMNS)

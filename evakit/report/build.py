@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.csv_out import write_frame
 from evakit.errors import AnalysisError
 from evakit.report.spec import ReportSpec, check_against_spec, spec_from_data, spec_from_study
 
@@ -134,7 +135,7 @@ def software_versions() -> dict[str, str]:
 
 def frame_sha256(df: pd.DataFrame) -> str:
     """SHA-256 of a DataFrame's canonical CSV text (columns in order, no index, repr floats)."""
-    text = df.to_csv(index=False, lineterminator="\n")
+    text = write_frame(df, None, index=False)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
@@ -266,7 +267,7 @@ def build_report(
 
     def write_csv(df, name, **kw):
         path = out / name
-        df.to_csv(path, lineterminator="\n", **kw)
+        write_frame(df, path, **kw)
         files.append(path)
 
     write_csv(res.friedman, "friedman.csv", index=False)

@@ -17,11 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from evakit.contracts.answers import RESPONSE_COLUMNS
 from evakit.errors import AnalysisError
 from evakit.stats._cells import DEFAULT_MISSING, check_test_options, participants_note, run_cell
 from evakit.stats.descriptives import describe
 
-REQUIRED_COLUMNS = ("participant", "scenario", "condition", "item", "response")
+REQUIRED_COLUMNS = RESPONSE_COLUMNS
+"""The long-format columns (owned by :mod:`evakit.contracts.answers`)."""
 FRIEDMAN_COLUMNS = ("scenario", "item", "n", "chi2", "df", "p", "kendall_w", "significant",
                     "note")
 WILCOXON_COLUMNS = (

@@ -13,14 +13,19 @@ Tables (schema version in ``PRAGMA user_version``, see :data:`MIGRATIONS`):
 - ``ratings(gait_id, rater, emotion, rating, ingest_id)``.
 
 Connections run in WAL mode with foreign keys on; every write is one ``BEGIN IMMEDIATE ...
-COMMIT`` transaction (:func:`transaction`), so a crash part-way leaves the file as it was.
+COMMIT`` transaction (:func:`transaction`), so a crash part-way leaves the file as it was. A
+writer waits at most :data:`BUSY_TIMEOUT_S` for another writer, then stops with "another evakit
+is writing to ...; try again". Readers (:func:`open_readonly`) open the file with SQLite's
+``mode=ro``, so a study folder archived read-only can still be reported.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
 import sqlite3
+import urllib.parse
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -35,6 +40,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from evakit.config.schema import Study
 
+BUSY_TIMEOUT_S = 10.0
+"""Seconds a writer waits for another writer's transaction before giving up."""
 
 SCHEDULE_COLUMNS: tuple[str, ...] = (
     "participant", "position", "block", "scenario", "trial", "condition",
@@ -120,7 +127,7 @@ SCHEMA_VERSION: int = MIGRATIONS[-1].version
 
 
 def open_database(path: str | Path, *, create: bool = True) -> sqlite3.Connection:
-    """Open (and if needed create or migrate) a study database.
+    """Open (and if needed create or migrate) a study database for writing.
 
     Parameters
     ----------
@@ -133,13 +140,15 @@ def open_database(path: str | Path, *, create: bool = True) -> sqlite3.Connectio
     -------
     sqlite3.Connection
         In autocommit mode (``isolation_level=None``: write through :func:`transaction`), WAL
-        journal, foreign keys on, a 10 s busy timeout, rows as :class:`sqlite3.Row`.
+        journal, foreign keys on, a :data:`BUSY_TIMEOUT_S` busy timeout, rows as
+        :class:`sqlite3.Row`.
 
     Raises
     ------
     StoreError
-        The file is missing (``create=False``), is not an SQLite database, or was written by a
-        newer evakit (``user_version`` above :data:`SCHEMA_VERSION`).
+        The file is missing (``create=False``), is not an SQLite database, is read-only, is
+        locked by another writer for longer than :data:`BUSY_TIMEOUT_S`, was written by a
+        newer evakit (``user_version`` above :data:`SCHEMA_VERSION`), or cannot be migrated.
     """
     path = Path(path)
     if not path.exists():
@@ -150,32 +159,158 @@ def open_database(path: str | Path, *, create: bool = True) -> sqlite3.Connectio
                 bad_input=True,
             )
         path.parent.mkdir(parents=True, exist_ok=True)
+    elif not os.access(path, os.W_OK) or not os.access(path.parent, os.W_OK):
+        raise StoreError(
+            f"{path}: the database (or its folder) is read-only, so nothing can be written "
+            "to it; reports and status still read it. Copy the study folder somewhere "
+            "writable to change it",
+            bad_input=True,
+        )
     try:
-        conn = sqlite3.connect(path, isolation_level=None, timeout=10.0)
+        conn = sqlite3.connect(path, isolation_level=None, timeout=BUSY_TIMEOUT_S)
+    except sqlite3.Error as exc:
+        raise StoreError(f"{path}: cannot open the database ({exc})") from exc
+    try:
         conn.row_factory = sqlite3.Row
         conn.execute("PRAGMA foreign_keys = ON")
         mode = conn.execute("PRAGMA journal_mode = WAL").fetchone()[0]
         version = conn.execute("PRAGMA user_version").fetchone()[0]
     except sqlite3.DatabaseError as exc:
+        conn.close()
+        if _is_busy(exc):
+            raise _busy_error(path) from exc
+        if _is_readonly(exc):
+            raise StoreError(
+                f"{path}: the database is read-only ({exc}); copy the study folder somewhere "
+                "writable to change it", bad_input=True,
+            ) from exc
         raise StoreError(f"{path}: not a readable SQLite database ({exc})") from exc
     if mode.lower() != "wal":  # pragma: no cover - e.g. a read-only folder
         conn.close()
         raise StoreError(f"{path}: could not switch the database to WAL mode (got {mode})")
-    if version > SCHEMA_VERSION:
+    try:
+        _check_version(conn, path, version)
+        if version < SCHEMA_VERSION:
+            apply_migrations(conn, path=path)
+    except BaseException:
         conn.close()
+        raise
+    return conn
+
+
+def open_readonly(path: str | Path) -> sqlite3.Connection:
+    """Open a study database for reading only (SQLite ``mode=ro``); never writes to it.
+
+    A database in a read-only folder (an archived study) is opened too: SQLite cannot make
+    the shared-memory file a WAL database needs there, so it is then read as ``immutable``
+    (no other process can be writing to a read-only folder), provided no write-ahead log
+    with unmerged changes lies beside it. A database of an older schema version is migrated
+    first when it is writable, and refused with a message when it is not.
+
+    Raises
+    ------
+    StoreError
+        Missing, not SQLite, newer or older schema that cannot be migrated, or a read-only
+        folder holding an unmerged write-ahead log.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise StoreError(
+            f"{path}: no study database here; it is made by 'evakit schedule' or by the "
+            "first 'evakit ingest'",
+            bad_input=True,
+        )
+    uri = "file:" + urllib.parse.quote(str(path.resolve())) + "?mode=ro"
+    try:
+        conn = _connect_ro(uri)
+    except sqlite3.OperationalError as exc:
+        if _is_busy(exc):
+            raise _busy_error(path) from exc
+        wal = path.with_name(path.name + "-wal")
+        if wal.exists() and wal.stat().st_size > 0:
+            raise StoreError(
+                f"{path}: cannot read the database read-only ({exc}): a write-ahead log "
+                f"({wal.name}) with changes not yet merged lies beside it in a folder "
+                "evakit cannot write; copy the study folder somewhere writable and read it "
+                "there"
+            ) from exc
+        try:
+            conn = _connect_ro(uri + "&immutable=1")
+        except sqlite3.DatabaseError as exc2:
+            raise StoreError(f"{path}: not a readable SQLite database ({exc2})") from exc2
+    except sqlite3.DatabaseError as exc:
+        raise StoreError(f"{path}: not a readable SQLite database ({exc})") from exc
+    version = conn.execute("PRAGMA user_version").fetchone()[0]
+    try:
+        _check_version(conn, path, version)
+    except BaseException:
+        conn.close()
+        raise
+    if version < SCHEMA_VERSION:
+        conn.close()
+        if not (os.access(path, os.W_OK) and os.access(path.parent, os.W_OK)):
+            raise StoreError(
+                f"{path}: schema version {version} is older than this evakit's "
+                f"({SCHEMA_VERSION}) and the database is read-only, so it cannot be "
+                "migrated; copy the study folder somewhere writable and run 'evakit status' "
+                "there (which migrates it)",
+                bad_input=True,
+            )
+        open_database(path, create=False).close()  # migrates, in transactions
+        conn = _connect_ro(uri)
+    return conn
+
+
+def _connect_ro(uri: str) -> sqlite3.Connection:
+    conn = sqlite3.connect(uri, uri=True, isolation_level=None, timeout=BUSY_TIMEOUT_S)
+    try:
+        conn.row_factory = sqlite3.Row
+        conn.execute("PRAGMA user_version").fetchone()
+        conn.execute("SELECT count(*) FROM sqlite_master").fetchone()
+    except BaseException:
+        conn.close()
+        raise
+    return conn
+
+
+def _check_version(conn: sqlite3.Connection, path: Path, version: int) -> None:
+    if version > SCHEMA_VERSION:
         raise StoreError(
             f"{path}: schema version {version} is newer than this evakit knows "
             f"({SCHEMA_VERSION}); upgrade evakit"
         )
-    if version < SCHEMA_VERSION:
-        if version == 0 and _has_tables(conn):
-            conn.close()
-            raise StoreError(f"{path}: an SQLite file with tables but no evakit schema version")
-        apply_migrations(conn)
-    return conn
+    if version == 0 and _has_tables(conn):
+        raise StoreError(f"{path}: an SQLite file with tables but no evakit schema version")
 
 
-def apply_migrations(conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION) -> list[int]:
+def _is_busy(exc: Exception) -> bool:
+    text = str(exc).lower()
+    return "locked" in text or "busy" in text
+
+
+def _is_readonly(exc: Exception) -> bool:
+    text = str(exc).lower()
+    return "readonly" in text or "read-only" in text
+
+
+def _busy_error(path: str | Path) -> StoreError:
+    return StoreError(
+        f"another evakit is writing to {path}; try again (waited {BUSY_TIMEOUT_S:g} s for it "
+        "to finish)"
+    )
+
+
+def _database_file(conn: sqlite3.Connection) -> str:
+    try:
+        row = conn.execute("PRAGMA database_list").fetchone()
+        return row[2] or "the study database"
+    except sqlite3.Error:  # pragma: no cover
+        return "the study database"
+
+
+def apply_migrations(
+    conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION, path: str | Path | None = None
+) -> list[int]:
     """Apply the migrations above the database's ``user_version`` up to ``target``.
 
     Each migration runs in its own ``BEGIN IMMEDIATE`` transaction together with the new
@@ -185,7 +320,14 @@ def apply_migrations(conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION) 
     -------
     list of int
         The versions applied (empty when already at ``target``).
+
+    Raises
+    ------
+    StoreError
+        A migration's statements fail (the tables do not match the version the file claims);
+        that migration is rolled back.
     """
+    where = path if path is not None else _database_file(conn)
     applied = []
     for migration in MIGRATIONS:
         if migration.version > target:
@@ -196,8 +338,16 @@ def apply_migrations(conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION) 
                 continue
             if migration.version != current + 1:  # pragma: no cover - MIGRATIONS is contiguous
                 raise StoreError(f"no migration from schema version {current}")
-            for statement in migration.statements:
-                conn.execute(statement)
+            try:
+                for statement in migration.statements:
+                    conn.execute(statement)
+            except sqlite3.DatabaseError as exc:
+                raise StoreError(
+                    f"{where}: cannot migrate schema version {current} to "
+                    f"{migration.version} ({migration.description}): {exc}; the database "
+                    f"is unchanged. Its tables do not match schema version {current}: restore "
+                    "it from a backup"
+                ) from exc
             conn.execute(f"PRAGMA user_version = {int(migration.version)}")
             applied.append(migration.version)
     return applied
@@ -205,14 +355,35 @@ def apply_migrations(conn: sqlite3.Connection, *, target: int = SCHEMA_VERSION) 
 
 @contextmanager
 def transaction(conn: sqlite3.Connection) -> Iterator[sqlite3.Connection]:
-    """``BEGIN IMMEDIATE`` ... ``COMMIT``; any exception rolls the whole block back."""
-    conn.execute("BEGIN IMMEDIATE")
+    """``BEGIN IMMEDIATE`` ... ``COMMIT``; any exception rolls the whole block back.
+
+    Raises
+    ------
+    StoreError
+        Another writer held the database for longer than :data:`BUSY_TIMEOUT_S`
+        ("another evakit is writing to ...; try again"), or it is read-only.
+    """
+    try:
+        conn.execute("BEGIN IMMEDIATE")
+    except sqlite3.OperationalError as exc:
+        if _is_busy(exc):
+            raise _busy_error(_database_file(conn)) from exc
+        if _is_readonly(exc):
+            raise StoreError(f"{_database_file(conn)}: the database is read-only ({exc})",
+                             bad_input=True) from exc
+        raise
     try:
         yield conn
     except BaseException:
         conn.execute("ROLLBACK")
         raise
-    conn.execute("COMMIT")
+    try:
+        conn.execute("COMMIT")
+    except sqlite3.OperationalError as exc:
+        conn.execute("ROLLBACK")
+        if _is_busy(exc):
+            raise _busy_error(_database_file(conn)) from exc
+        raise
 
 
 def schema_version(conn: sqlite3.Connection) -> int:
@@ -227,7 +398,7 @@ def _has_tables(conn: sqlite3.Connection) -> bool:
 
 @contextmanager
 def _reading(path: str | Path) -> Iterator[sqlite3.Connection]:
-    conn = open_database(path, create=False)
+    conn = open_readonly(path)
     try:
         yield conn
     finally:

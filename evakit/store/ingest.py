@@ -16,6 +16,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from evakit.contracts.answers import SPECS, Records, read_records
 from evakit.contracts.layout import ExperimentDir
 from evakit.contracts.provenance import read_provenance
 from evakit.errors import IngestError
@@ -28,7 +29,6 @@ from evakit.store.database import (
     set_meta,
     transaction,
 )
-from evakit.store.formats import SPECS, Records, read_records
 from evakit.store.validate import (
     Context,
     Reject,
@@ -135,7 +135,7 @@ def ingest_file(
     fmt : {"long", "wide", "qualtrics", "xlsx"}, optional
         Detected when not given.
     mapping, participant_column, sheet
-        See :func:`evakit.store.formats.read_records`.
+        See :func:`evakit.contracts.answers.read_records`.
     replace : bool, default False
         Replace stored answers that the file changes (the old values go into the ingest
         record). Without it, any changed answer refuses the whole file.
@@ -184,6 +184,25 @@ def ingest_file(
         context = _context(trials, plan, gait_ids)
         checked = (context, _validate_or_fail(records, study, context, path))
 
+    created = not db.exists()
+    try:
+        result, recorded = _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest,
+                                      provenance, replace, path)
+    except BaseException:
+        if created:
+            _remove_database(db)  # a failed first ingest leaves no database behind
+        raise
+    result.schedule = recorded
+    result.simulated = simulated
+    stale = rejects_path(path)
+    if stale.exists():
+        stale.unlink()
+    return result
+
+
+def _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest, provenance, replace,
+               path):
+    """The transaction of :func:`ingest_file`: ``(result, schedule record or None)``."""
     conn = open_database(db)
     try:
         with transaction(conn):
@@ -206,14 +225,16 @@ def ingest_file(
             else:
                 rows = _validate_or_fail(records, study, context, path)
             result = _write(conn, records, rows, digest, provenance, replace, path, db)
-            result.schedule = recorded
-            result.simulated = simulated
     finally:
         conn.close()
-    stale = rejects_path(path)
-    if stale.exists():
-        stale.unlink()
-    return result
+    return result, recorded
+
+
+def _remove_database(db: Path) -> None:
+    """Delete a database file this ingest created, with its WAL and shared-memory files."""
+    for suffix in ("", "-wal", "-shm", "-journal"):
+        target = db.with_name(db.name + suffix)
+        target.unlink(missing_ok=True)
 
 
 # --------------------------------------------------------------------------- helpers

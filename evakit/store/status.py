@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from evakit.store.database import get_meta, open_database, schema_version
+from evakit.store.database import get_meta, open_readonly, schema_version
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -116,7 +116,7 @@ def study_status(path: str | Path, study: Study | None = None) -> StudyStatus:
     import pandas as pd
 
     path = Path(path)
-    conn = open_database(path, create=False)
+    conn = open_readonly(path)
     try:
         name = get_meta(conn, "study") or (study.name if study else "?")
         items = list(study.item_ids) if study else json.loads(get_meta(conn, "items") or "[]")

@@ -6,7 +6,6 @@ expected); validation never stops at the first one, so a researcher fixes a file
 
 from __future__ import annotations
 
-import csv
 import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -14,7 +13,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from evakit.store.formats import SPECS, Records
+from evakit.contracts.answers import SPECS, Records, parse_integer, printable
 
 if TYPE_CHECKING:  # pragma: no cover
     from evakit.config.schema import Scale, Study
@@ -36,7 +35,10 @@ class Reject:
 
     def line(self) -> str:
         """``file:row: column 'c': 'value': expected ...``."""
-        return f"{self.file}:{self.row}: column '{self.column}': '{self.value}': {self.expected}"
+        return (
+            f"{printable(self.file)}:{self.row}: column '{printable(self.column)}': "
+            f"'{printable(self.value)}': {printable(self.expected)}"
+        )
 
 
 @dataclass
@@ -62,22 +64,30 @@ def norm(text: str) -> str:
 def parse_scale(text: str, scale: Scale) -> int | None:
     """An answer on an ordinal scale: an integer in range, or one of the scale's labels.
 
-    Returns None when the text is neither (``'5.0'`` counts as 5; ``'5.5'`` does not).
+    Returns None when the text is neither. Numbers are read by
+    :func:`evakit.contracts.answers.parse_integer`: ``'5.0'`` counts as 5; ``'5.5'``,
+    ``'0_7'``, ``'4.9999999999999999'``, ``'5e0'`` and ``'inf'`` do not.
     """
     t = text.strip()
-    try:
-        number = float(t)
-    except ValueError:
-        number = None
+    number = parse_integer(t)
     if number is not None:
-        if number.is_integer() and scale.min <= number <= scale.max:
-            return int(number)
+        return number if scale.min <= number <= scale.max else None
+    if _looks_numeric(t):
         return None
     key = norm(t)
     for offset, label in enumerate(scale.labels):
         if norm(label) == key:
             return scale.min + offset
     return None
+
+
+def _looks_numeric(text: str) -> bool:
+    """Text Python's ``float`` reads as a number (``'0_7'``, ``'1e0'``, ``'inf'``)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def scale_expected(scale: Scale, given: str | None = None) -> str:
@@ -129,7 +139,7 @@ def validate_records(
     Parameters
     ----------
     records : Records
-        As read by :func:`evakit.store.formats.read_records`.
+        As read by :func:`evakit.contracts.answers.read_records`.
     study : Study
         Ids, scales and labels come from here.
     context : Context
@@ -285,7 +295,7 @@ def _ignore_foreign_wide_columns(records: Records, study: Study, context: Contex
 
     A column close to a known id (``id1`` for ``id01``) stays, so it is reported with a
     "did you mean". Responses need no such step: their answer columns are the dotted
-    ``<scenario>.<condition>.<item>`` ones (:mod:`evakit.store.formats`).
+    ``<scenario>.<condition>.<item>`` ones (:mod:`evakit.contracts.answers`).
     """
     if not records.format.endswith("wide") or records.kind == "responses":
         return
@@ -312,13 +322,17 @@ def _ignore_foreign_wide_columns(records: Records, study: Study, context: Contex
 
 
 def write_rejects(rejects: list[Reject], path: Path) -> Path:
-    """Write rejects as CSV (``file, row, column, value, expected``)."""
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(REJECT_COLUMNS)
-        for r in rejects:
-            writer.writerow([r.file, r.row, r.column, r.value, r.expected])
-    return path
+    """Write rejects as CSV (``file, row, column, value, expected``), spreadsheet-safe.
+
+    Written through :func:`evakit.contracts.csv_out.write_rows`: a bad value such as
+    ``=cmd|' /C calc'!A0`` is stored as ``'=cmd|' /C calc'!A0`` (see that module).
+    """
+    from evakit.contracts.csv_out import write_rows
+
+    return write_rows(
+        path, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
+        header=REJECT_COLUMNS, lineterminator="\r\n",
+    )
 
 
 def rejects_path(input_path: Path) -> Path:

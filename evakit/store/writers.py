@@ -1,4 +1,4 @@
-"""Write answers in the layouts :mod:`evakit.store.formats` reads: long, wide and Qualtrics.
+"""Write answers in the layouts :mod:`evakit.contracts.answers` reads: long, wide and Qualtrics.
 
 Used by the participant simulator (so every ingestion path can be shown end to end) and by
 tests; the writers and readers live side by side so that they stay inverse to each other.
@@ -9,8 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.answers import SPECS
 from evakit.errors import IngestError
-from evakit.store.formats import SPECS
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -58,11 +58,11 @@ def to_wide(frame: pd.DataFrame, kind: str) -> pd.DataFrame:
 def write_table(frame: pd.DataFrame, path: Path) -> Path:
     """CSV (``.csv``) or XLSX (``.xlsx``) by the file's suffix; blanks for missing values."""
     path.parent.mkdir(parents=True, exist_ok=True)
+    from evakit.contracts.csv_out import write_excel, write_frame
+
     if path.suffix.lower() in (".xlsx", ".xlsm"):
-        frame.to_excel(path, index=False)
-    else:
-        frame.to_csv(path, index=False, lineterminator="\n")
-    return path
+        return write_excel(frame, path, index=False)
+    return write_frame(frame, path, index=False)
 
 
 def write_qualtrics(
@@ -87,9 +87,9 @@ def write_qualtrics(
     (Path, Path)
         The CSV and the mapping YAML ``<stem>.mapping.yaml`` beside it.
     """
-    import csv
-
     import yaml
+
+    from evakit.contracts.csv_out import write_rows
 
     path = Path(path)
     if not study.scales or any(not study.item_scale(i).labels for i in study.item_ids):
@@ -150,9 +150,7 @@ def write_qualtrics(
     for n, p in enumerate(participants, start=1):
         rows.append(_meta_row(n, "IP Address", f"R_{n:015d}") + answers[p] + [p])
     path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="", encoding="utf-8-sig") as fh:
-        writer = csv.writer(fh, lineterminator="\n")
-        writer.writerows([header, texts, imports, *rows])
+    write_rows(path, [texts, imports, *rows], header=header, encoding="utf-8-sig")
     mapping = {
         "participant_column": "participant",
         "status_column": "Status",

@@ -93,19 +93,21 @@ def test_analyze_simulated_input_says_so(tmp_path):
     ("content", "pattern"),
     [
         ("participant,scenario,item,response\np1,s,Q1,3\n",
-         r"line 1 \(header\): missing column\(s\) condition; expected columns participant, "
+         r"row 1: missing column\(s\) condition; a long responses file needs participant, "
          r"scenario, condition, item, response"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,3\np1,s,b,Q1,lots\n",
          r"line 3, column 'response': 'lots' is not a number"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,3\n,s,b,Q1,4\n",
-         r"line 3, column 'participant': empty value"),
+         r"line 3, column 'participant': empty value; expected a participant id"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,3\np1,s,b,Q1,4\n"
-         "p1,s,a,Q1,5\n", r"lines 2 and 4: two answers for the same participant x cell"),
+         "p1,s,a,Q1,5\n",
+         r"lines 2 and 4: two answers for the same participant x scenario x condition x item"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,3\np2,s,a,Q1,4\n",
          r"only one condition \('a'\); expected at least two"),
         ("", r"the file is empty; expected a header line"),
+        # the one reader reads semicolon- and tab-separated files, as ingest does
         ("participant;scenario;condition;item;response\np1;s;a;Q1;3\n",
-         r"looks semicolon- or tab-separated, expected commas"),
+         r"only one condition \('a'\)"),
         ("participant,scenario,condition,item,response\n", r"no data rows below the header"),
         ("participant,scenario,condition,item,response\np1,s,a,Q1,\np1,s,b,Q1,\n",
          r"every answer is missing"),

@@ -229,17 +229,15 @@ EXPORT_META_COLUMNS: tuple[str, ...] = ("gait_id", "subject", "gender", "intende
 
 def write_export_meta(gaits: Iterable[Gait], folder: str | Path) -> Path:
     """Write :data:`EXPORT_META` (gait_id, subject, gender, intended_emotion) into ``folder``."""
-    import csv
+    from evakit.contracts.csv_out import write_rows
 
     path = Path(folder) / EXPORT_META
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(EXPORT_META_COLUMNS)
-        for g in gaits:
-            writer.writerow([g.gait_id, *(
-                "" if g.meta.get(c) is None or str(g.meta.get(c)) == "nan" else g.meta[c]
-                for c in EXPORT_META_COLUMNS[1:])])
-    return path
+    return write_rows(path, (
+        [g.gait_id, *(
+            "" if g.meta.get(c) is None or str(g.meta.get(c)) == "nan" else g.meta[c]
+            for c in EXPORT_META_COLUMNS[1:])]
+        for g in gaits
+    ), header=EXPORT_META_COLUMNS, lineterminator="\r\n")
 
 
 def read_export_meta(folder: str | Path) -> dict[str, dict[str, str]]:
