@@ -148,7 +148,9 @@ def features_command(library: Path | None, output: Path | None,
     elapsed = time.perf_counter() - t0
     output = output or _beside(exp, library).features
     output.parent.mkdir(parents=True, exist_ok=True)
-    features.to_csv(output, float_format="%.8g")
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(features, output, float_format="%.8g")
     click.echo(
         f"{len(features)} gaits x {features.shape[1]} features in {elapsed * 1e3:.1f} ms "
         f"-> {output}"
@@ -356,8 +358,10 @@ def predict_command(
     loaded = load_gaits(gaits, skeleton=skeleton)
     if not loaded:
         raise GeaError("no gaits to predict", bad_input=True)
+    from evakit.contracts.csv_out import write_frame
+
     table = predict_gaits(model, loaded)
-    click.echo(table.to_csv(index=False, float_format="%.3f"), nl=False)
+    click.echo(write_frame(table, None, index=False, float_format="%.3f"), nl=False)
     for row in table.itertuples(index=False):
         if row.domain == "out":
             click.echo(
@@ -369,7 +373,7 @@ def predict_command(
     if strides:
         per = pd.concat([predict_strides(model, g) for g in loaded], ignore_index=True)
         click.echo("")
-        click.echo(per.to_csv(index=False, float_format="%.3f"), nl=False)
+        click.echo(write_frame(per, None, index=False, float_format="%.3f"), nl=False)
 
 
 @click.command("ratings")
@@ -426,7 +430,9 @@ def ratings_command(
     )
     output = output or _beside(exp, library).ratings
     output.parent.mkdir(parents=True, exist_ok=True)
-    frame.to_csv(output, index=False)
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(frame, output, index=False)
     write_provenance(
         output,
         **ratings_provenance(seed, model, extra={

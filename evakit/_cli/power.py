@@ -78,8 +78,10 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
         result = power_analysis(study, counts, reps=reps, seed=seed, model=model,
                                 progress=lambda n: bar.update(1))
     elapsed = time.perf_counter() - t0
-    result.table.to_csv(out / "power.csv", index=False)
-    result.primary.to_csv(out / "power_primary.csv", index=False)
+    from evakit.contracts.csv_out import write_frame
+
+    write_frame(result.table, out / "power.csv", index=False)
+    write_frame(result.primary, out / "power_primary.csv", index=False)
     figures = power_figure(result, out / "power_curves")
     meta = {
         "study": study.name, "config": str(config), "participants": list(result.participants),

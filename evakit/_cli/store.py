@@ -26,6 +26,9 @@ def _ingest_options(func):
         click.option("--participant-column", default=None,
                      help="Qualtrics: column holding the participant (or rater) ids."),
         click.option("--sheet", default=None, help="XLSX: the sheet (default: the first)."),
+        click.option("--header-rows", type=click.IntRange(1, 3), default=None,
+                     help="Qualtrics: header rows of the export (default 3, told by the "
+                          "ImportIds in row 3; 1 when rows 2-3 were deleted)."),
         click.option("--replace", is_flag=True,
                      help="Replace stored answers this file changes (old values are logged)."),
     ]
@@ -35,14 +38,15 @@ def _ingest_options(func):
 
 
 def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
-            participant_column, sheet, replace) -> None:
+            participant_column, sheet, header_rows, replace) -> None:
     from evakit.config import load_study
     from evakit.store.ingest import ingest_file
 
     study = load_study(config)
     result = ingest_file(
         file, study, kind=kind, experiment_dir=experiment_dir, fmt=fmt, mapping=mapping,
-        participant_column=participant_column, sheet=sheet, replace=replace,
+        participant_column=participant_column, sheet=sheet, header_rows=header_rows,
+        replace=replace,
     )
     click.echo(result.summary())
 
@@ -51,7 +55,7 @@ def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_responses_command(file, config, experiment_dir, fmt, mapping, participant_column,
-                             sheet, replace) -> None:
+                             sheet, header_rows, replace) -> None:
     """Ingest questionnaire answers (all-or-nothing).
 
     FILE is long (participant, scenario, condition, item, response), wide (participant +
@@ -66,14 +70,14 @@ def ingest_responses_command(file, config, experiment_dir, fmt, mapping, partici
           --format qualtrics --mapping export.mapping.yaml
     """
     _ingest("responses", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
-            replace)
+            header_rows, replace)
 
 
 @click.command("identification")
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
-                                  participant_column, sheet, replace) -> None:
+                                  participant_column, sheet, header_rows, replace) -> None:
     """Ingest emotion-identification answers (all-or-nothing).
 
     FILE is long (participant, agent, [emotion], response), wide (participant + one column
@@ -86,14 +90,14 @@ def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
           --config configs/eva2019.yaml
     """
     _ingest("identification", file, config, experiment_dir, fmt, mapping, participant_column,
-            sheet, replace)
+            sheet, header_rows, replace)
 
 
 @click.command("ratings")
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participant_column,
-                           sheet, replace) -> None:
+                           sheet, header_rows, replace) -> None:
     """Ingest perception-study ratings (all-or-nothing).
 
     FILE is long (gait_id, rater, emotion, rating), wide (gait_id, rater + one column per
@@ -105,7 +109,7 @@ def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participa
       evakit ingest ratings experiments/eva2019/ratings.csv --config configs/eva2019.yaml
     """
     _ingest("ratings", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
-            replace)
+            header_rows, replace)
 
 
 @click.command("status")

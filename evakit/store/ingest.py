@@ -116,6 +116,7 @@ def ingest_file(
     mapping: str | Path | None = None,
     participant_column: str | None = None,
     sheet: str | None = None,
+    header_rows: int | None = None,
     replace: bool = False,
     db_path: str | Path | None = None,
 ) -> IngestResult:
@@ -134,7 +135,7 @@ def ingest_file(
         ``identification.csv`` and ``gaits/index.csv``.
     fmt : {"long", "wide", "qualtrics", "xlsx"}, optional
         Detected when not given.
-    mapping, participant_column, sheet
+    mapping, participant_column, sheet, header_rows
         See :func:`evakit.contracts.answers.read_records`.
     replace : bool, default False
         Replace stored answers that the file changes (the old values go into the ingest
@@ -165,7 +166,8 @@ def ingest_file(
     exp = ExperimentDir.for_study(study.name, experiment_dir)
     db = Path(db_path) if db_path is not None else exp.database
     records = read_records(
-        path, kind, fmt=fmt, mapping=mapping, participant_column=participant_column, sheet=sheet
+        path, kind, fmt=fmt, mapping=mapping, participant_column=participant_column, sheet=sheet,
+        header_rows=header_rows,
     )
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     sidecar = read_provenance(path)
