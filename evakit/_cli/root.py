@@ -60,8 +60,19 @@ class EvakitClickError(click.ClickException):
     """An :class:`EvakitError` shown by click: message without traceback, the error's exit code."""
 
     def __init__(self, error: EvakitError) -> None:
-        super().__init__(error.message)
+        super().__init__(terminal_safe(error.message))
         self.exit_code = error.exit_code
+
+
+def terminal_safe(message: str) -> str:
+    """A message with control characters (terminal escape sequences) escaped, lines kept.
+
+    Error messages quote values read from users' files; a value holding ``\\x1b[2J`` must
+    not clear the terminal it is printed on.
+    """
+    from evakit.contracts.answers import printable
+
+    return "\n".join(printable(line) for line in message.split("\n"))
 
 
 class RootGroup(LazyGroup):
@@ -74,7 +85,7 @@ class RootGroup(LazyGroup):
             raise EvakitClickError(exc) from exc
         except OSError as exc:  # a path the file system refuses: a message, not a traceback
             where = f"{exc.filename}: " if getattr(exc, "filename", None) else ""
-            error = click.ClickException(f"{where}{exc.strerror or exc}")
+            error = click.ClickException(terminal_safe(f"{where}{exc.strerror or exc}"))
             error.exit_code = 1
             raise error from exc
 
