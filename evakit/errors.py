@@ -78,3 +78,9 @@ class AnalysisError(EvakitError):
 
 class PowerError(EvakitError):
     """A power analysis cannot be computed."""
+
+
+class ServeError(EvakitError):
+    """The live server cannot start or serve as asked (``evakit serve``)."""
+
+    bad_input_default = True

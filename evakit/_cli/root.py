@@ -185,6 +185,7 @@ ingest_group = lazy_group(
         "report": ("evakit._cli.report:report_command", "Report a study from its database."),
         "power": ("evakit._cli.power:power_command", "Power analysis by simulation."),
         "demo": ("evakit._cli.demo:demo_command", "Run the whole EVA study flow end to end."),
+        "serve": ("evakit._cli.serve:serve_command", "Serve live trials (WebGL/WebXR viewer)."),
     },
 )
 @click.version_option(__version__, prog_name="evakit")

@@ -648,6 +648,10 @@ class Region(Model):
     z: tuple[float, float]
 
 
+DEFAULT_TRACKING_SIZE_M = 3.0
+"""Side (m) of the default live tracking area (a room-scale headset's play space)."""
+
+
 class ParticipantView(Model):
     """Where the participant stands and looks."""
 
@@ -655,6 +659,19 @@ class ParticipantView(Model):
     eye_height: float = Field(1.65, gt=0)
     look_at: Point
     """Point on the ground plane the participant faces at the start."""
+    tracking_area: Region | None = None
+    """Where a live participant may walk (the headset's tracked floor, ``evakit serve``);
+    default: :data:`DEFAULT_TRACKING_SIZE_M` square centred on :attr:`position`."""
+    radius: float = Field(0.3, gt=0)
+    """Radius (m) of the participant's disc that live agents avoid (a moving RVO2 agent)."""
+
+    def tracking_region(self) -> Region:
+        """The tracking area, or the default square around the standing point."""
+        if self.tracking_area is not None:
+            return self.tracking_area
+        h = DEFAULT_TRACKING_SIZE_M / 2
+        x, z = self.position
+        return Region(x=(x - h, x + h), z=(z - h, z + h))
 
 
 class Layout(Model):

@@ -23,6 +23,9 @@ TURN_RATE = np.radians(360.0)
 MIN_TURN_SPEED = 0.05
 """Below this speed (m/s) an agent keeps its heading (no turning on the spot from jitter)."""
 
+PARTICIPANT_MARGIN = 0.2
+"""Extra radius (m) of the participant's RVO2 disc over their own (see ``set_participant``)."""
+
 
 @dataclass
 class Frame:
@@ -60,6 +63,10 @@ class EvaEngine:
     pref_tolerance : float
         A preferred velocity is sent to RVO2 only when it changed by more than this (m/s)
         since it was last sent; 0 sends every agent every step.
+    participant_radius : float, optional
+        Live trials: the participant is a moving obstacle of this radius (m), placed every step
+        from :meth:`set_participant`. Omitted (offline trials), the participant is only the
+        fixed gaze target ``participant_eye`` and RVO2 holds the agents alone.
     """
 
     def __init__(
@@ -72,6 +79,7 @@ class EvaEngine:
         rng: np.random.Generator,
         *,
         pref_tolerance: float = 1e-3,
+        participant_radius: float | None = None,
     ) -> None:
         n = crowd.num_agents
         if not (steering.num_agents == player.num_agents == gaze.codes.size == n):
@@ -94,19 +102,71 @@ class EvaEngine:
         self._ids = np.arange(n)
         self.pref_sent = 0
         """Preferred velocities sent to RVO2 so far (for benchmarks)."""
+        self.participant_radius = None if participant_radius is None else float(participant_radius)
+        """Radius (m) of the participant's disc when the participant is an obstacle (live)."""
+        self.participant_velocity = np.zeros(2)
+        self.participant_pushes = 0
+        """Times an agent was moved out of the participant's disc after an RVO2 step."""
+        self._pid: int | None = None
+        if self.participant_radius is not None:
+            # The participant is one more RVO2 agent, moved by the caller every step; ORCA
+            # assumes every agent takes half of an avoidance, so the participant's disc is
+            # widened by PARTICIPANT_MARGIN to make up for the half they do not take.
+            xz = self.participant_eye[[0, 2]]
+            radius = self.participant_radius + PARTICIPANT_MARGIN
+            self._pid = int(crowd.add_agents(xz[None, :], radius=radius)[0])
 
     @property
     def num_agents(self) -> int:
-        """Number of agents."""
-        return self.crowd.num_agents
+        """Number of agents (the participant's RVO2 disc is not one)."""
+        return int(self._ids.size)
+
+    def set_participant(self, eye, velocity_xz=(0.0, 0.0)) -> None:
+        """Move the participant: the gaze target and, when it is one, the RVO2 obstacle.
+
+        Parameters
+        ----------
+        eye : array, shape (3,)
+            The participant's eye (x, height, z), metres.
+        velocity_xz : array, shape (2,)
+            Their ground velocity (m/s), what the agents' ORCA expects them to keep doing.
+        """
+        self.participant_eye = np.asarray(eye, dtype=np.float64).reshape(3)
+        self.participant_velocity = np.asarray(velocity_xz, dtype=np.float64).reshape(2)
+
+    def _place_participant(self) -> None:
+        xz = self.participant_eye[[0, 2]]
+        v = self.participant_velocity
+        self.crowd.set_position(self._pid, xz)
+        self.crowd.set_velocity(self._pid, v)
+        self.crowd.set_pref_velocity(self._pid, v)
+
+    def _keep_out_of_participant(self, new: np.ndarray) -> np.ndarray:
+        # A participant can walk into an agent faster than it can step aside; it is then
+        # moved to the edge of the participant's disc (counted in participant_pushes).
+        c = self.participant_eye[[0, 2]]
+        d = new - c
+        dist = np.hypot(d[:, 0], d[:, 1])
+        r = self.participant_radius + self.crowd.radius
+        inside = dist < r
+        if not inside.any():
+            return new
+        for i in np.flatnonzero(inside):
+            u = d[i] / dist[i] if dist[i] > 1e-9 else np.array([1.0, 0.0])
+            new[i] = c + u * r
+            self.crowd.set_position(int(i), new[i])
+            self.participant_pushes += 1
+        return new
 
     def navigate(self) -> np.ndarray:
         """Steering + RVO2 step + positions; returns the distance each agent moved."""
         pref = self.steering.update(self.position, self.dt, self.rng)
+        if self._pid is not None:
+            self._place_participant()
         if self.pref_tolerance > 0:
             changed = np.abs(pref - self._sent).max(axis=1) > self.pref_tolerance
             if changed.all():
-                self.crowd.set_pref_velocities(pref)
+                self.crowd.set_pref_velocities(pref, None if self._pid is None else self._ids)
                 self._sent = pref
                 self.pref_sent += len(pref)
             elif changed.any():
@@ -115,10 +175,12 @@ class EvaEngine:
                 self._sent[changed] = pref[changed]
                 self.pref_sent += len(ids)
         else:
-            self.crowd.set_pref_velocities(pref)
+            self.crowd.set_pref_velocities(pref, None if self._pid is None else self._ids)
             self.pref_sent += len(pref)
         self.crowd.step()
         new = self.crowd.positions()
+        if self._pid is not None:
+            new = self._keep_out_of_participant(new[: len(self._ids)])
         move = new - self.position
         self.position = new
         dist = np.hypot(move[:, 0], move[:, 1])

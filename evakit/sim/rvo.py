@@ -186,8 +186,10 @@ class RVOCrowd:
             self._processed = True
 
     # ------------------------------------------------------------------ agents
-    def add_agents(self, positions, *, velocities=None) -> np.ndarray:
+    def add_agents(self, positions, *, velocities=None, radius: float | None = None) -> np.ndarray:
         """Add agents at ``positions`` (``(n, 2)`` in (x, z)); returns their ids.
+
+        ``radius`` (m) overrides the crowd's default radius for these agents.
 
         Raises
         ------
@@ -201,6 +203,7 @@ class RVOCrowd:
             if velocities is None
             else _as_points(velocities, "agent velocities", len(pos))
         )
+        r = self.radius if radius is None else _positive("radius", radius)
         ids = np.empty(len(pos), dtype=np.int64)
         for k, (p, v) in enumerate(zip(pos.tolist(), vel.tolist(), strict=True)):
             ret = self._sim.add_agent(
@@ -209,7 +212,7 @@ class RVOCrowd:
                 self.max_neighbors,
                 self.time_horizon,
                 self.time_horizon_obst,
-                self.radius,
+                r,
                 self.max_speed,
                 v,
             )
@@ -251,6 +254,13 @@ class RVOCrowd:
         p = _as_points([position], "position")[0]
         self._sim.set_agent_position(i, p.tolist())
         self.calls["set_agent_position"] += 1
+
+    def set_velocity(self, agent: int, velocity: Sequence[float]) -> None:
+        """Set one agent's current velocity (x, z) (what its neighbours see it doing)."""
+        i = self._check_id(agent)
+        v = _as_points([velocity], "velocity")[0]
+        self._sim.set_agent_velocity(i, v.tolist())
+        self.calls["set_agent_velocity"] += 1
 
     def set_pref_velocity(self, agent: int, velocity: Sequence[float]) -> None:
         """Set one agent's preferred velocity (x, z)."""

@@ -19,6 +19,11 @@ key                           type                  meaning
                                                     view, layout path, study, participant id
 ============================  ====================  ==========================================
 
+A live trial (``evakit serve``) adds the participant's pose track (:data:`LIVE_KEYS`):
+``participant_eye`` float32[T, 3] (the eye the frame's gaze looked at), ``participant_quat``
+float32[T, 4] (head orientation, quaternion x, y, z, w) and ``pose_log`` float64[P, 9] (every
+accepted pose: server seconds since the start, client milliseconds, x, y, z, qx, qy, qz, qw).
+
 The same inputs and seed give the same bytes (``np.savez`` writes fixed zip timestamps).
 """
 
@@ -64,6 +69,9 @@ MANIFEST_KEYS: tuple[str, ...] = (
 )
 """Arrays of a trial manifest, in the order they are written."""
 
+LIVE_KEYS: tuple[str, ...] = ("participant_eye", "participant_quat", "pose_log")
+"""Arrays a live trial adds after :data:`MANIFEST_KEYS` (the participant's pose track)."""
+
 
 @dataclass(frozen=True)
 class Trial:
@@ -81,6 +89,17 @@ class Trial:
     agent: np.ndarray
     agent_radius: float
     meta: dict[str, Any] = field(default_factory=dict)
+    participant_eye: np.ndarray | None = None
+    """Live trials: float[T, 3] eye position per frame (None offline: the layout's fixed eye)."""
+    participant_quat: np.ndarray | None = None
+    """Live trials: float[T, 4] head orientation per frame (x, y, z, w)."""
+    pose_log: np.ndarray | None = None
+    """Live trials: float64[P, 9] every accepted pose (see the module docstring)."""
+
+    @property
+    def is_live(self) -> bool:
+        """Whether the trial holds a participant pose track."""
+        return self.participant_eye is not None
 
     @property
     def num_frames(self) -> int:
@@ -112,6 +131,16 @@ class Trial:
             "agent": np.asarray(self.agent, dtype=str),
             "agent_radius": np.float64(self.agent_radius),
             "meta": np.array(json.dumps(self.meta, sort_keys=True)),
+            **self._live_arrays(),
+        }
+
+    def _live_arrays(self) -> dict[str, np.ndarray]:
+        if not self.is_live:
+            return {}
+        return {
+            "participant_eye": np.asarray(self.participant_eye, dtype=np.float32),
+            "participant_quat": np.asarray(self.participant_quat, dtype=np.float32),
+            "pose_log": np.asarray(self.pose_log, dtype=np.float64).reshape(-1, 9),
         }
 
     def save(self, path: str | Path) -> Path:
@@ -148,6 +177,14 @@ def load_trial(path: str | Path) -> Trial:
                     f"{path}: not a trial manifest: missing {', '.join(missing)}", bad_input=True
                 )
             arrays = {k: data[k] for k in MANIFEST_KEYS}
+            live = [k for k in LIVE_KEYS if k in data.files]
+            if live and len(live) != len(LIVE_KEYS):
+                raise SimulationError(
+                    f"{path}: a live trial manifest needs all of {', '.join(LIVE_KEYS)}; "
+                    f"it has only {', '.join(live)}",
+                    bad_input=True,
+                )
+            arrays.update({k: data[k] for k in live})
     except (OSError, ValueError, EOFError, zlib.error, zipfile.BadZipFile) as exc:
         raise SimulationError(f"{path}: not a readable .npz file ({exc})", bad_input=True) from exc
     root = arrays["root_xz"]
@@ -171,6 +208,19 @@ def load_trial(path: str | Path) -> Trial:
             raise SimulationError(
                 f"{path}: {key} must have shape {shape}, got {arrays[key].shape}", bad_input=True
             )
+    if "participant_eye" in arrays:
+        live_shapes = {"participant_eye": (t, 3), "participant_quat": (t, 4)}
+        for key, shape in live_shapes.items():
+            if arrays[key].shape != shape:
+                raise SimulationError(
+                    f"{path}: {key} must have shape {shape}, got {arrays[key].shape}",
+                    bad_input=True,
+                )
+        log = arrays["pose_log"]
+        if log.ndim != 2 or log.shape[1] != 9:
+            raise SimulationError(
+                f"{path}: pose_log must have shape (P, 9), got {log.shape}", bad_input=True
+            )
     try:
         meta = json.loads(str(arrays["meta"]))
     except json.JSONDecodeError as exc:
@@ -188,6 +238,9 @@ def load_trial(path: str | Path) -> Trial:
         agent=arrays["agent"],
         agent_radius=float(arrays["agent_radius"]),
         meta=meta,
+        participant_eye=arrays.get("participant_eye"),
+        participant_quat=arrays.get("participant_quat"),
+        pose_log=arrays.get("pose_log"),
     )
 
 
@@ -264,6 +317,200 @@ def simulate_trial(
     Returns
     -------
     Trial
+
+    Raises
+    ------
+    SimulationError
+        Unknown scenario or condition, bad library or gea file, a layout that cannot hold
+        the agents (bad input).
+    """
+    setup = prepare_trial(
+        study,
+        scenario_id,
+        condition_id,
+        library_dir=library_dir,
+        gea_path=gea_path,
+        seed=seed,
+        duration_s=duration_s,
+        fps=fps,
+        participant=participant,
+        n_agents=n_agents,
+        emotions=emotions,
+        genders=genders,
+        spawn_within_m=spawn_within_m,
+    )
+    recorder = TrialRecorder(setup, setup.frames)
+    for _ in range(setup.frames):
+        recorder.record(setup.advance())
+    return recorder.trial()
+
+
+@dataclass
+class TrialSetup:
+    """A trial ready to step (made by :func:`prepare_trial`).
+
+    Attributes
+    ----------
+    engine : EvaEngine
+    steps_per_frame : int
+        Navigation steps per recorded frame.
+    fps : float
+        Recorded frames per second.
+    frames : int
+        Frames of the trial's duration.
+    meta : dict
+        The manifest's ``meta`` (``targets_reached`` is added when the trial is recorded).
+    emotion, gender, gait_id, agent : ndarray of str
+    agent_radius : float
+    """
+
+    engine: EvaEngine
+    steps_per_frame: int
+    fps: float
+    frames: int
+    meta: dict[str, Any]
+    emotion: np.ndarray
+    gender: np.ndarray
+    gait_id: np.ndarray
+    agent: np.ndarray
+    agent_radius: float
+
+    @property
+    def num_agents(self) -> int:
+        """``N``."""
+        return int(self.agent.size)
+
+    def advance(self) -> np.ndarray:
+        """Step one recorded frame (``steps_per_frame`` navigation steps, then pose and gaze).
+
+        Returns
+        -------
+        ndarray, float32 (N, 16, 3)
+            World joints after gaze.
+        """
+        engine, k = self.engine, self.steps_per_frame
+        dist = np.zeros(self.num_agents)
+        for _ in range(k):
+            dist += engine.navigate()
+        world, _ = engine.pose(dist) if k == 1 else _pose_after(engine, dist, k)
+        return world
+
+
+class TrialRecorder:
+    """Frames of a stepped :class:`TrialSetup`, kept for a :class:`Trial`.
+
+    Parameters
+    ----------
+    setup : TrialSetup
+    capacity : int
+        Most frames it holds (more raise ``IndexError``).
+    """
+
+    def __init__(self, setup: TrialSetup, capacity: int) -> None:
+        n = setup.num_agents
+        self.setup = setup
+        self.count = 0
+        self.root = np.empty((capacity, n, 2), dtype=np.float32)
+        self.heading = np.empty((capacity, n), dtype=np.float32)
+        self.joints = np.empty((capacity, n, N_JOINTS, 3), dtype=np.float32)
+        self.flex = np.empty((capacity, n), dtype=np.float32)
+        self.rot = np.empty((capacity, n), dtype=np.float32)
+
+    def record(self, world: np.ndarray) -> int:
+        """Keep the engine's state after :meth:`TrialSetup.advance`; returns the frame index."""
+        f, engine = self.count, self.setup.engine
+        if f >= self.root.shape[0]:
+            raise IndexError(f"the recorder holds {self.root.shape[0]} frames")
+        self.root[f] = engine.position
+        self.heading[f] = engine.heading
+        self.joints[f] = world
+        self.flex[f] = np.degrees(engine.gaze.flexion)
+        self.rot[f] = np.degrees(engine.gaze.rotation)
+        self.count += 1
+        return f
+
+    def trial(self, *, meta: dict[str, Any] | None = None, **live) -> Trial:
+        """The frames recorded so far as a :class:`Trial`.
+
+        ``meta`` entries are added to the setup's; ``live`` are the pose-track arrays of a
+        live trial (``participant_eye``, ``participant_quat``, ``pose_log``).
+        """
+        setup, f = self.setup, self.count
+        full = {**setup.meta, "targets_reached": setup.engine.steering.reached.tolist()}
+        full.update(meta or {})
+        return Trial(
+            fps=setup.fps,
+            root_xz=self.root[:f],
+            heading=self.heading[:f],
+            joints=self.joints[:f],
+            neck_flexion_deg=self.flex[:f],
+            neck_rotation_deg=self.rot[:f],
+            emotion=setup.emotion,
+            gender=setup.gender,
+            gait_id=setup.gait_id,
+            agent=setup.agent,
+            agent_radius=setup.agent_radius,
+            meta=full,
+            **live,
+        )
+
+
+def prepare_trial(
+    study: Study,
+    scenario_id: str,
+    condition_id: str,
+    *,
+    library_dir: str | Path,
+    gea_path: str | Path,
+    seed: int | None = None,
+    duration_s: float | None = None,
+    fps: float | None = None,
+    participant: str | None = None,
+    n_agents: int | None = None,
+    emotions: list[str] | tuple[str, ...] | None = None,
+    genders: list[str] | tuple[str, ...] | None = None,
+    spawn_within_m: float | None = None,
+    live_participant_radius: float | None = None,
+) -> TrialSetup:
+    """Build a trial's engine: layout, spawn, gait assignment, RVO2 crowd, gait playback, gaze.
+
+    What :func:`simulate_trial` steps with a fixed eye and the live server (``evakit.web``)
+    steps with the participant's streamed pose.
+
+    Parameters
+    ----------
+    study : Study
+    scenario_id, condition_id : str
+        Ids from the study config.
+    library_dir : path
+        The gait library (``<exp>/gaits/``).
+    gea_path : path
+        ``gea.csv`` (GEA sets).
+    seed : int, optional
+        Default :func:`default_seed` (same across conditions of a scenario).
+    duration_s : float, optional
+        Default: the layout's ``duration_s``.
+    fps : float, optional
+        Recorded frame rate; default ``study.render.fps``. Navigation runs at
+        ``study.navigation.time_step`` rounded so that a whole number of steps makes a frame.
+    participant : str, optional
+        Participant id for per-participant stimuli (changes the default seed; recorded).
+    n_agents : int, optional
+        Default: the scenario's ``agents`` (or the length of ``emotions``/``genders``).
+    emotions, genders : sequence of str, optional
+        Force each agent's desired emotion (conditions with emotional gaits only) and gender
+        instead of drawing them (see :func:`evakit.sim.gaits.assign_gaits`); the emotion
+        identification agents use this.
+    spawn_within_m : float, optional
+        Start agents within this horizontal distance (m) of the participant (default: anywhere
+        in the spawn regions); recorded in ``meta.spawn_within_m`` when given.
+    live_participant_radius : float, optional
+        Live trials: the participant is a moving RVO2 obstacle of this radius (m)
+        (see :class:`evakit.sim.engine.EvaEngine`).
+
+    Returns
+    -------
+    TrialSetup
 
     Raises
     ------
@@ -351,23 +598,8 @@ def simulate_trial(
         rng_steer=rng_spawn,
         rng_nav=rng_nav,
         rng_phase=rng_phase,
+        participant_radius=live_participant_radius,
     )
-    frames = int(round(duration * fps))
-    root = np.empty((frames, n, 2), dtype=np.float32)
-    heading = np.empty((frames, n), dtype=np.float32)
-    joints = np.empty((frames, n, N_JOINTS, 3), dtype=np.float32)
-    flex = np.empty((frames, n), dtype=np.float32)
-    rot = np.empty((frames, n), dtype=np.float32)
-    for f in range(frames):
-        dist = np.zeros(n)
-        for _ in range(k):
-            dist += engine.navigate()
-        world, _ = engine.pose(dist) if k == 1 else _pose_after(engine, dist, k)
-        root[f] = engine.position
-        heading[f] = engine.heading
-        joints[f] = world
-        flex[f] = np.degrees(engine.gaze.flexion)
-        rot[f] = np.degrees(engine.gaze.rotation)
     meta = {
         "scenario": scenario_id,
         "condition": condition_id,
@@ -386,23 +618,20 @@ def simulate_trial(
         "gender_mismatch": [f"id{a + 1:02d}" for a in assignment.gender_mismatch],
         "time_step": dt,
         "steps_per_frame": k,
-        "targets_reached": engine.steering.reached.tolist(),
     }
     if spawn_within_m is not None:
         meta["spawn_within_m"] = float(spawn_within_m)
-    return Trial(
+    return TrialSetup(
+        engine=engine,
+        steps_per_frame=k,
         fps=fps,
-        root_xz=root,
-        heading=heading,
-        joints=joints,
-        neck_flexion_deg=flex,
-        neck_rotation_deg=rot,
+        frames=int(round(duration * fps)),
+        meta=meta,
         emotion=np.array(assignment.emotion),
         gender=np.array(assignment.gender),
         gait_id=np.array(assignment.gait_id),
         agent=np.array([f"id{a + 1:02d}" for a in range(n)]),
         agent_radius=float(nav.agent_radius),
-        meta=meta,
     )
 
 
@@ -430,8 +659,12 @@ def build_engine(
     rng_steer: np.random.Generator,
     rng_nav: np.random.Generator,
     rng_phase: np.random.Generator,
+    participant_radius: float | None = None,
 ) -> EvaEngine:
-    """Set up RVO2, steering, gait playback and gaze for agents of a layout."""
+    """Set up RVO2, steering, gait playback and gaze for agents of a layout.
+
+    ``participant_radius`` makes the participant a moving RVO2 obstacle (live trials).
+    """
     nav = study.navigation
     crowd = RVOCrowd(
         dt,
@@ -462,4 +695,6 @@ def build_engine(
     )
     pv = layout.participant
     eye = np.array([pv.position[0], pv.eye_height, pv.position[1]])
-    return EvaEngine(crowd, steering, player, controller, eye, rng_nav)
+    return EvaEngine(
+        crowd, steering, player, controller, eye, rng_nav, participant_radius=participant_radius
+    )

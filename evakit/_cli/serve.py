@@ -1,0 +1,65 @@
+"""Command ``evakit serve`` (the web framework is imported inside)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from evakit._cli.options import experiment_dir_option
+
+
+@click.command("serve")
+@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@experiment_dir_option("Experiment directory: gaits/, gea.csv; recordings go to its trials/ "
+                       "[default: experiments/<study name>/].")
+@click.option("--host", default="127.0.0.1", show_default=True,
+              help="Address to listen on. Anything but loopback needs an access token.")
+@click.option("--port", type=click.IntRange(0, 65535), default=8765, show_default=True,
+              help="TCP port (0: any free port).")
+@click.option("--token", default=None, help="Access token every request must carry. Bound "
+              "beyond loopback without one, a random token is made and printed in the URL.")
+@click.option("--rate", type=click.FloatRange(10, 240), default=90.0, show_default=True,
+              help="Engine steps per second (and recorded frames per second).")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Trial length in seconds (default: each layout's duration_s).")
+@click.option("--force", is_flag=True,
+              help="Let a live trial replace an existing recording of the same name.")
+def serve_command(config: Path, experiment_dir: Path | None, host: str, port: int,
+                  token: str | None, rate: float, duration: float | None, force: bool) -> None:
+    """Serve live trials: the EVA engine in real time and a WebGL/WebXR viewer.
+
+    Open the printed URL, pick a participant and a trial; walk with the mouse and WASD keys
+    (or put on a headset: ENTER VR). Each trial is recorded as
+    <exp>/trials/<scenario>__<condition>__<participant>.npz with the participant's pose track.
+
+    \b
+    Examples:
+      evakit serve configs/eva2019.yaml
+      evakit serve configs/eva2019.yaml -e experiments/pilot --port 9000
+      evakit serve configs/eva2019.yaml --host 0.0.0.0 --token s3cret
+    """
+    from evakit.config import load_study
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.web.app import ServerSettings, is_loopback
+    from evakit.web.auth import new_token
+    from evakit.web.serve import run_server
+
+    study = load_study(config)
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
+    made = False
+    if token is None and not is_loopback(host):
+        token, made = new_token(), True
+    settings = ServerSettings(study=study, experiment_dir=exp, token=token, force=force,
+                              rate_hz=rate, duration_s=duration)
+
+    def ready(url: str) -> None:
+        if made:
+            click.echo(f"--host {host} is reachable from other machines: made the access "
+                       f"token {token} (every request must carry it)")
+        click.echo(f"evakit serve: {study.name} live trials at {url}  (Ctrl-C stops)")
+
+    try:
+        run_server(settings, host, port, on_ready=ready)
+    except KeyboardInterrupt:  # pragma: no cover - interactive stop
+        click.echo("stopped")

@@ -1,0 +1,103 @@
+"""The ASGI application of ``evakit serve`` (Starlette).
+
+:func:`create_app` assembles one route module per feature (:mod:`evakit.web.routes`): the
+trial pages, scene files and live WebSocket (``routes.trials``) and the static files
+(``routes.assets``). A later feature adds its own module and list of routes.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from evakit.config.schema import Study
+from evakit.errors import ServeError
+
+LOOPBACK_HOSTS = ("localhost",)
+
+
+@dataclass
+class ServerSettings:
+    """What every route needs.
+
+    Attributes
+    ----------
+    study : Study
+    experiment_dir : Path
+        Gait library (``gaits/``), ``gea.csv``, and where recordings go (``trials/``).
+    token : str or None
+        Access token every request must carry (None: loopback only, no token).
+    force : bool
+        Let a live trial replace an existing recording of the same name.
+    rate_hz : float
+        Engine steps per second.
+    duration_s : float or None
+        Trial length (default: each layout's ``duration_s``).
+    """
+
+    study: Study
+    experiment_dir: Path
+    token: str | None = None
+    force: bool = False
+    rate_hz: float = 90.0
+    duration_s: float | None = None
+    active: set = field(default_factory=set)
+    """Recordings being made now (one live session per file)."""
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` is a loopback address (127.0.0.0/8, ::1, ``localhost``)."""
+    if host in LOOPBACK_HOSTS:
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def three_dir() -> Path:
+    """Where ``npm ci`` put three.js (``<repo>/node_modules/three``).
+
+    Raises
+    ------
+    ServeError
+        three.js is not installed.
+    """
+    root = Path(__file__).resolve().parents[2]
+    d = root / "node_modules" / "three"
+    if not (d / "build" / "three.module.js").is_file():
+        raise ServeError(
+            f"three.js is not installed in {d.parent}: run scripts/setup.sh (it runs `npm ci` "
+            "from package-lock.json), then start evakit serve again"
+        )
+    return d
+
+
+def create_app(settings: ServerSettings):
+    """The Starlette app serving ``settings.study``'s live trials.
+
+    Raises
+    ------
+    ServeError
+        three.js is missing, or the experiment lacks its gait library or ``gea.csv``.
+    """
+    from starlette.applications import Starlette
+
+    from evakit.web.auth import TokenMiddleware
+    from evakit.web.routes import assets, trials
+
+    exp = Path(settings.experiment_dir)
+    missing = [p for p in (exp / "gaits" / "index.csv", exp / "gea.csv") if not p.is_file()]
+    if missing:
+        raise ServeError(
+            f"{exp}: a live trial needs the gait library and its association "
+            f"({', '.join(str(p) for p in missing)} missing); make them with `evakit gait "
+            f"synth` and `evakit gea label` (or run `evakit demo`), or pass -e DIR"
+        )
+    routes = [*trials.routes(settings), *assets.routes(three_dir())]
+    app = Starlette(routes=routes)
+    app.state.settings = settings
+    if settings.token:
+        return TokenMiddleware(app, settings.token)
+    return app

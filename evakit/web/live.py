@@ -1,0 +1,309 @@
+"""A live trial: the offline engine stepped in real time with the participant's head pose.
+
+:class:`LiveTrial` is plain Python (no web framework): :func:`evakit.sim.trial.prepare_trial`
+builds the trial exactly as ``evakit simulate trial`` does, with the participant as a moving
+RVO2 obstacle; every :meth:`LiveTrial.step` puts the newest pose into the engine (gaze target
+and obstacle) and records one frame. :func:`run_session` drives it at its rate over any
+WebSocket with Starlette's methods (``receive``, ``send_bytes``, ``send_text``).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from evakit.config.schema import Layout, Study
+from evakit.sim.trial import Trial, TrialRecorder, TrialSetup, prepare_trial
+from evakit.web.protocol import Pose, PoseGate, encode_frame
+
+LIVE_RATE_HZ = 90.0
+"""Engine steps per second of a live trial (a headset's display rate)."""
+MAX_PARTICIPANT_SPEED = 3.0
+"""Fastest participant ground speed (m/s) passed to RVO2 (faster estimates are clipped)."""
+
+
+def start_quaternion(layout: Layout) -> np.ndarray:
+    """Head orientation (x, y, z, w) facing the layout's ``look_at``, level.
+
+    A three.js camera looks along its local -Z, so the yaw about +Y is that of the backward
+    direction.
+    """
+    pv = layout.participant
+    dx, dz = pv.look_at[0] - pv.position[0], pv.look_at[1] - pv.position[1]
+    yaw = math.atan2(-dx, -dz)
+    return np.array([0.0, math.sin(yaw / 2), 0.0, math.cos(yaw / 2)])
+
+
+@dataclass
+class LiveStats:
+    """What a live session measured (kept in the recording's ``meta.live``)."""
+
+    steps: int = 0
+    late_steps: int = 0
+    """Steps that started more than one period after their scheduled time."""
+    max_lateness_ms: float = 0.0
+    step_ms: list[float] = field(default_factory=list)
+    """Wall time of every engine step (ms)."""
+    pose_to_frame_ms: list[float] = field(default_factory=list)
+    """For every pose used: its arrival to the end of sending the frame that used it (ms)."""
+
+    def summary(self) -> dict:
+        """Counts and percentiles (ms) as JSON-ready values."""
+        def pct(values, q):
+            return round(float(np.percentile(values, q)), 3) if values else None
+
+        return {
+            "steps": self.steps, "late_steps": self.late_steps,
+            "max_lateness_ms": round(self.max_lateness_ms, 3),
+            "step_ms_p50": pct(self.step_ms, 50), "step_ms_p99": pct(self.step_ms, 99),
+            "pose_to_frame_ms_p50": pct(self.pose_to_frame_ms, 50),
+            "pose_to_frame_ms_p95": pct(self.pose_to_frame_ms, 95),
+        }
+
+
+class LiveTrial:
+    """One participant's live trial.
+
+    Parameters
+    ----------
+    study : Study
+    layout : Layout
+        The scenario's layout (tracking area, start pose).
+    scenario_id, condition_id : str
+    participant : str
+    library_dir, gea_path : path
+        The gait library and ``gea.csv`` (as for ``evakit simulate trial``).
+    rate_hz : float
+        Engine steps per second (also the recorded frame rate).
+    duration_s : float, optional
+        Default: the layout's.
+    seed : int, optional
+        Default: the offline trial's seed for this scenario and participant.
+    """
+
+    def __init__(
+        self,
+        study: Study,
+        layout: Layout,
+        scenario_id: str,
+        condition_id: str,
+        participant: str,
+        *,
+        library_dir,
+        gea_path,
+        rate_hz: float = LIVE_RATE_HZ,
+        duration_s: float | None = None,
+        seed: int | None = None,
+    ) -> None:
+        self.study, self.layout = study, layout
+        self.scenario, self.condition, self.participant = scenario_id, condition_id, participant
+        pv = layout.participant
+        self.setup: TrialSetup = prepare_trial(
+            study, scenario_id, condition_id, library_dir=library_dir, gea_path=gea_path,
+            fps=rate_hz, duration_s=duration_s, seed=seed, participant=participant,
+            live_participant_radius=pv.radius,
+        )
+        self.rate_hz = float(self.setup.fps)
+        self.frames = self.setup.frames
+        area = pv.tracking_region()
+        self.gate = PoseGate(area_x=tuple(area.x), area_z=tuple(area.z))
+        self.recorder = TrialRecorder(self.setup, self.frames)
+        self.eye = np.array([pv.position[0], pv.eye_height, pv.position[1]], dtype=np.float64)
+        self.quat = start_quaternion(layout)
+        self.velocity = np.zeros(2)
+        self.eyes = np.empty((self.frames, 3), dtype=np.float32)
+        self.quats = np.empty((self.frames, 4), dtype=np.float32)
+        self.pose_log: list[list[float]] = []
+        self.stats = LiveStats()
+        self._last_pose: tuple[float, np.ndarray] | None = None
+        self._fresh: list[float] = []
+        self.echo_ms = float("nan")
+        self.t0 = time.perf_counter()
+        self.ended_by = ""
+
+    @property
+    def done(self) -> bool:
+        """All frames stepped."""
+        return self.recorder.count >= self.frames
+
+    def submit(self, pose: Pose, now: float) -> None:
+        """Take a checked pose (arrival time ``now``, ``time.perf_counter`` seconds)."""
+        if self._last_pose is not None:
+            t_prev, eye_prev = self._last_pose
+            dt = now - t_prev
+            if dt > 1e-4:
+                v = (pose.eye[[0, 2]] - eye_prev[[0, 2]]) / dt
+                speed = float(np.hypot(*v))
+                if speed > MAX_PARTICIPANT_SPEED:
+                    v *= MAX_PARTICIPANT_SPEED / speed
+                self.velocity = 0.5 * self.velocity + 0.5 * v
+        self._last_pose = (now, pose.eye)
+        self.eye, self.quat = pose.eye, pose.quat
+        self.echo_ms = pose.client_ms
+        self._fresh.append(now)
+        self.pose_log.append([now - self.t0, pose.client_ms, *pose.eye, *pose.quat])
+
+    def receive(self, message, now: float) -> bool:
+        """Handle one client message (bytes or str); returns False when it asks to end."""
+        if isinstance(message, (bytes, bytearray, memoryview)):
+            pose = self.gate.check(bytes(message), now)
+            if pose is not None:
+                self.submit(pose, now)
+            return True
+        msg = self.gate.control(str(message), now)
+        return not (msg is not None and msg["type"] == "end")
+
+    def step(self) -> bytes:
+        """One engine step with the newest pose; records the frame and returns its message."""
+        t = time.perf_counter()
+        engine = self.setup.engine
+        engine.set_participant(self.eye, self.velocity)
+        world = self.setup.advance()
+        f = self.recorder.record(world)
+        self.eyes[f] = self.eye
+        self.quats[f] = self.quat
+        yaw = engine.heading + engine.gaze.rotation
+        msg = encode_frame(f, (f + 1) / self.rate_hz, self.echo_ms, world, yaw,
+                           engine.gaze.flexion)
+        self.stats.step_ms.append((time.perf_counter() - t) * 1e3)
+        self.stats.steps += 1
+        return msg
+
+    def frame_sent(self, now: float) -> None:
+        """The frame of the last step is out: the poses it used have their latency."""
+        self.stats.pose_to_frame_ms.extend((now - a) * 1e3 for a in self._fresh)
+        self._fresh.clear()
+
+    def trial(self) -> Trial:
+        """What was recorded so far, as a trial manifest with the pose track."""
+        f = self.recorder.count
+        log = np.array(self.pose_log, dtype=np.float64).reshape(-1, 9)
+        area = self.layout.participant.tracking_region()
+        meta = {
+            "live": {
+                "rate_hz": self.rate_hz, "frames_planned": self.frames, "frames": f,
+                "completed": f >= self.frames, "ended_by": self.ended_by,
+                "poses": self.gate.counts(), "participant_radius":
+                    float(self.layout.participant.radius),
+                "tracking_area": {"x": list(area.x), "z": list(area.z)},
+                "participant_pushes": int(self.setup.engine.participant_pushes),
+                **self.stats.summary(),
+            },
+        }
+        return self.recorder.trial(
+            meta=meta, participant_eye=self.eyes[:f], participant_quat=self.quats[:f],
+            pose_log=log,
+        )
+
+    def hello(self, scene_url: str) -> dict:
+        """The ``hello`` message: what the viewer needs to draw this trial."""
+        from evakit.render.figure import figure_style
+
+        pv = self.layout.participant
+        area = pv.tracking_region()
+        agents = []
+        counts = {"male": 0, "female": 0}
+        for a, gender in enumerate(self.setup.gender.tolist()):
+            key = "female" if str(gender).lower().startswith("f") else "male"
+            style = figure_style(gender, counts[key])
+            counts[key] += 1
+            agents.append({
+                "id": str(self.setup.agent[a]), "gender": key,
+                "shirt": style.shirt, "trousers": style.trousers, "skin": style.skin,
+                "hair": style.hair, "limb_scale": style.limb_scale,
+            })
+        return {
+            "type": "hello", "scenario": self.scenario, "condition": self.condition,
+            "participant": self.participant, "rate_hz": self.rate_hz, "frames": self.frames,
+            "duration_s": self.frames / self.rate_hz, "agents": agents,
+            "agent_radius": self.setup.agent_radius,
+            "tracking_area": {"x": list(area.x), "z": list(area.z)},
+            "start": {"position": list(pv.position), "eye_height": pv.eye_height,
+                      "look_at": list(pv.look_at), "quaternion": self.quat.tolist()},
+            "fov_deg": float(self.study.render.fov_deg),
+            "sky_color": list(self.layout.sky_color), "scene_url": scene_url,
+        }
+
+
+async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
+    """Step ``live`` in real time over ``ws`` until it ends; save the recording.
+
+    The trial ends when every frame is stepped, the client sends ``{"type": "end"}`` or the
+    socket closes; what was recorded is saved to ``save_to`` in each case (when at least one
+    frame was stepped). Returns the saved path (None when nothing was saved).
+    """
+    stop = asyncio.Event()
+
+    async def receive() -> None:
+        try:
+            while not stop.is_set():
+                msg = await ws.receive()
+                kind = msg.get("type")
+                if kind == "websocket.disconnect":
+                    live.ended_by = live.ended_by or "closed"
+                    break
+                data = msg.get("bytes")
+                if data is None:
+                    data = msg.get("text", "")
+                if not live.receive(data, time.perf_counter()):
+                    live.ended_by = "client"
+                    break
+        except Exception:  # noqa: BLE001 - a broken socket ends the trial, never the server
+            live.ended_by = live.ended_by or "closed"
+        finally:
+            stop.set()
+
+    reader = asyncio.create_task(receive())
+    period = 1.0 / live.rate_hz
+    start = time.perf_counter()
+    live.t0 = start
+    closed = False
+    try:
+        while not live.done and not stop.is_set():
+            due = start + live.stats.steps * period
+            delay = due - time.perf_counter()
+            if delay > 0:
+                try:
+                    await asyncio.wait_for(stop.wait(), timeout=delay)
+                    break
+                except TimeoutError:
+                    pass
+            lateness = time.perf_counter() - due
+            if lateness > period:
+                live.stats.late_steps += 1
+            live.stats.max_lateness_ms = max(live.stats.max_lateness_ms, lateness * 1e3)
+            try:
+                await ws.send_bytes(live.step())
+            except Exception:  # noqa: BLE001 - the client went away
+                live.ended_by = live.ended_by or "closed"
+                closed = True
+                break
+            live.frame_sent(time.perf_counter())
+        if live.done:
+            live.ended_by = "completed"
+    finally:
+        stop.set()
+        reader.cancel()
+        with contextlib.suppress(asyncio.CancelledError, Exception):
+            await reader
+    saved = None
+    if save_to is not None and live.recorder.count > 0:
+        saved = live.trial().save(save_to)
+    if not closed:
+        try:
+            await ws.send_text(json.dumps({
+                "type": "end", "ended_by": live.ended_by,
+                "recording": saved.name if saved else None,
+                "frames": live.recorder.count, "poses": live.gate.counts(),
+            }))
+            await ws.close()
+        except Exception:  # noqa: BLE001 - already closed
+            pass
+    return saved

@@ -1,0 +1,197 @@
+"""Live trials: the index, trial pages, scene files and the engine's WebSocket.
+
+=========================================  =====================================================
+``GET /``                                  every scenario x condition, with a participant field
+``GET /trial/{scenario}/{condition}``      the viewer (``?participant=ID&quality=default``)
+``GET /bench/bare/{scenario}``             a bare three.js page drawing the same meshes
+                                           (the viewer's frame-rate baseline)
+``GET /scene/{scenario}.glb``              the scenery as binary glTF (:mod:`evakit.web.scene`)
+``WS  /ws/trial/{scenario}/{condition}``   the live engine (``?participant=ID``; protocol in
+                                           :mod:`evakit.web.protocol`)
+=========================================  =====================================================
+
+A scenario or condition not in the config is a 404 saying which ids exist; a participant id
+that cannot be a file name is a 400; a recording that exists already is a 409 (unless the server
+runs with ``--force``).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import html
+import re
+from functools import lru_cache
+from pathlib import Path
+
+from starlette.responses import HTMLResponse, Response
+from starlette.routing import Route, WebSocketRoute
+from starlette.websockets import WebSocket
+
+from evakit.config.load import load_layout
+from evakit.errors import EvakitError
+from evakit.sim.trial import trial_path
+from evakit.web.app import ServerSettings
+from evakit.web.live import LiveTrial, run_session
+
+PARTICIPANT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,39}$")
+"""What a participant id in a URL may look like (it becomes part of a file name)."""
+QUALITIES = ("low", "default", "high")
+
+IMPORT_MAP = (
+    '<script type="importmap">{"imports": {"three": "/vendor/three/build/three.module.js", '
+    '"three/addons/": "/vendor/three/examples/jsm/"}}</script>'
+)
+
+
+def _page(title: str, body: str, status: int = 200) -> HTMLResponse:
+    return HTMLResponse(
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+        "<link rel='stylesheet' href='/static/viewer.css'></head>"
+        f"<body class='page'>{body}</body></html>",
+        status_code=status,
+    )
+
+
+def _error(status: int, message: str) -> HTMLResponse:
+    return _page(f"evakit: {status}", f"<h1>{status}</h1><p class='error'>"
+                 f"{html.escape(message)}</p><p><a href='/'>all trials</a></p>", status)
+
+
+def check_trial(settings: ServerSettings, scenario: str, condition: str) -> str | None:
+    """None when both ids are in the config, else the 404 message."""
+    study = settings.study
+    if scenario not in study.scenario_ids:
+        return (f"unknown scenario '{scenario}': the config {study.source or study.name} has "
+                f"{', '.join(study.scenario_ids)}")
+    if condition not in study.condition_ids:
+        return (f"unknown condition '{condition}': the config {study.source or study.name} has "
+                f"{', '.join(study.condition_ids)}")
+    return None
+
+
+def check_participant(settings: ServerSettings, scenario: str, condition: str,
+                      participant: str | None) -> tuple[int, str] | None:
+    """None when a live trial may record for ``participant``, else (status, message)."""
+    if not participant:
+        return 400, "add ?participant=ID to the URL (the recording is named after it)"
+    if not PARTICIPANT_ID.match(participant):
+        return 400, (f"participant id '{participant}' must be 1-40 letters, digits, '_' or '-' "
+                     "(starting with a letter or digit)")
+    path = trial_path(settings.experiment_dir, scenario, condition, participant)
+    if path in settings.active:
+        return 409, f"{path.name} is being recorded by another live session now"
+    if path.exists() and not settings.force:
+        return 409, (f"{path} exists: this participant has done this trial; choose another "
+                     "participant id, move the file away, or run evakit serve --force")
+    return None
+
+
+@lru_cache(maxsize=16)
+def _scene_bytes(layout_path: str, mtime: float) -> bytes:
+    from evakit.web.scene import environment_glb
+
+    return environment_glb(load_layout(layout_path))
+
+
+def routes(settings: ServerSettings) -> list:
+    """The trial routes for ``settings``."""
+    study = settings.study
+
+    async def index(request) -> HTMLResponse:
+        rows = []
+        for s in study.scenario_ids:
+            cells = "".join(
+                f"<td><a class='trial' data-href='/trial/{s}/{c}' href='/trial/{s}/{c}'>"
+                f"{html.escape(c)}</a></td>" for c in study.condition_ids)
+            rows.append(f"<tr><th>{html.escape(s)}</th>{cells}</tr>")
+        body = (
+            f"<h1>{html.escape(study.title or study.name)}: live trials</h1>"
+            "<p><label>participant <input id='participant' value='P01'></label> "
+            "<label>quality <select id='quality'><option>default</option><option>low</option>"
+            "<option>high</option></select></label></p>"
+            f"<table>{''.join(rows)}</table>"
+            "<script src='/static/index.js'></script>"
+        )
+        return _page(f"evakit: {study.name}", body)
+
+    async def trial_page(request) -> HTMLResponse:
+        s, c = request.path_params["scenario"], request.path_params["condition"]
+        problem = check_trial(settings, s, c)
+        if problem:
+            return _error(404, problem)
+        refused = check_participant(settings, s, c, request.query_params.get("participant"))
+        if refused:
+            return _error(*refused)
+        quality = request.query_params.get("quality", "default")
+        if quality not in QUALITIES:
+            return _error(400, f"quality '{quality}' must be one of {', '.join(QUALITIES)}")
+        return HTMLResponse(
+            "<!doctype html><html><head><meta charset='utf-8'>"
+            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+            f"<title>evakit live: {html.escape(s)} / {html.escape(c)}</title>"
+            "<link rel='stylesheet' href='/static/viewer.css'>"
+            f"{IMPORT_MAP}</head><body>"
+            "<div id='hud'>loading...</div>"
+            "<script type='module' src='/static/viewer.js'></script></body></html>"
+        )
+
+    async def bare_page(request) -> HTMLResponse:
+        s = request.path_params["scenario"]
+        if s not in study.scenario_ids:
+            return _error(404, check_trial(settings, s, study.condition_ids[0]))
+        return HTMLResponse(
+            "<!doctype html><html><head><meta charset='utf-8'>"
+            "<title>evakit bare three.js baseline</title>"
+            f"<link rel='stylesheet' href='/static/viewer.css'>{IMPORT_MAP}</head><body>"
+            "<script type='module' src='/static/bare.js'></script></body></html>"
+        )
+
+    async def scene(request) -> Response:
+        s = request.path_params["scenario"]
+        if s not in study.scenario_ids:
+            return Response(check_trial(settings, s, study.condition_ids[0]), 404,
+                            media_type="text/plain")
+        path = Path(study.layout_path(s))
+        data = await asyncio.to_thread(_scene_bytes, str(path), path.stat().st_mtime)
+        return Response(data, media_type="model/gltf-binary",
+                        headers={"cache-control": "no-cache"})
+
+    async def live(ws: WebSocket) -> None:
+        s, c = ws.path_params["scenario"], ws.path_params["condition"]
+        participant = ws.query_params.get("participant")
+        problem = check_trial(settings, s, c)
+        refused = (404, problem) if problem else check_participant(settings, s, c, participant)
+        if refused:
+            await ws.accept()
+            await ws.send_json({"type": "error", "status": refused[0], "message": refused[1]})
+            await ws.close(code=4000 + refused[0])
+            return
+        path = trial_path(settings.experiment_dir, s, c, participant)
+        settings.active.add(path)
+        try:
+            exp = Path(settings.experiment_dir)
+            try:
+                layout = load_layout(study.layout_path(s))
+                trial = await asyncio.to_thread(
+                    LiveTrial, study, layout, s, c, participant, library_dir=exp / "gaits",
+                    gea_path=exp / "gea.csv", rate_hz=settings.rate_hz,
+                    duration_s=settings.duration_s,
+                )
+            except EvakitError as exc:
+                await ws.accept()
+                await ws.send_json({"type": "error", "status": 500, "message": exc.message})
+                await ws.close(code=4500)
+                return
+            await ws.accept()
+            await ws.send_json(trial.hello(f"/scene/{s}.glb"))
+            await run_session(trial, ws, path)
+        finally:
+            settings.active.discard(path)
+
+    return [
+        Route("/", index),
+        Route("/trial/{scenario}/{condition}", trial_page),
+        Route("/bench/bare/{scenario}", bare_page),
+        Route("/scene/{scenario}.glb", scene),
+        WebSocketRoute("/ws/trial/{scenario}/{condition}", live),
+    ]

@@ -1,0 +1,39 @@
+"""One scene description for both renderers: a scenario's scenery as binary glTF.
+
+:func:`environment_glb` exports the meshes that :func:`evakit.render.environment.add_environment`
+gives pyrender (the same :func:`~evakit.render.environment.environment_items`, merged by colour
+the same way) through trimesh, so the browser viewer and the offline stimuli draw one geometry.
+Colours are written as glTF ``baseColorFactor`` (linear, as pyrender gets them); emissive parts
+keep their glow in ``emissiveFactor``.
+"""
+
+from __future__ import annotations
+
+import trimesh
+
+from evakit.config.schema import Layout
+from evakit.render.environment import environment_items
+from evakit.render.geometry import srgb_to_linear
+
+
+def environment_scene(layout: Layout) -> trimesh.Scene:
+    """The static scenery of ``layout`` as a trimesh scene (one mesh per colour)."""
+    groups: dict[tuple, list[trimesh.Trimesh]] = {}
+    for mesh, color, smooth, emissive in environment_items(layout):
+        groups.setdefault((tuple(round(c, 4) for c in color), smooth, emissive), []).append(mesh)
+    scene = trimesh.Scene()
+    for k, ((color, _smooth, emissive), meshes) in enumerate(groups.items()):
+        lin = [float(c) for c in srgb_to_linear(color)]
+        mesh = trimesh.util.concatenate(meshes)
+        material = trimesh.visual.material.PBRMaterial(
+            name=f"m{k}", baseColorFactor=[*lin, 1.0], metallicFactor=0.0, roughnessFactor=0.9,
+            emissiveFactor=[0.8 * c for c in lin] if emissive else None,
+        )
+        mesh.visual = trimesh.visual.TextureVisuals(material=material)
+        scene.add_geometry(mesh, node_name=f"part{k}", geom_name=f"part{k}")
+    return scene
+
+
+def environment_glb(layout: Layout) -> bytes:
+    """The scenery of ``layout`` as a binary glTF (``.glb``) file's bytes."""
+    return environment_scene(layout).export(file_type="glb")

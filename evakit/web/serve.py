@@ -1,0 +1,103 @@
+"""Run the live server on uvicorn (what ``evakit serve`` calls)."""
+
+from __future__ import annotations
+
+import contextlib
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator
+
+from evakit.errors import ServeError
+from evakit.web.app import ServerSettings, create_app, is_loopback
+
+
+def bind(host: str, port: int) -> socket.socket:
+    """A listening TCP socket on ``host:port`` (port 0: any free port).
+
+    Raises
+    ------
+    ServeError
+        The address cannot be bound (in use, not this machine's).
+    """
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host, port))
+    except OSError as exc:
+        sock.close()
+        raise ServeError(f"cannot listen on {host}:{port}: {exc.strerror or exc}") from exc
+    sock.listen(128)
+    return sock
+
+
+def server_url(sock: socket.socket, host: str, token: str | None) -> str:
+    """The URL to open (with ``?token=`` when the server needs one)."""
+    port = sock.getsockname()[1]
+    shown = f"[{host}]" if ":" in host else host
+    return f"http://{shown}:{port}/" + (f"?token={token}" if token else "")
+
+
+def run_server(settings: ServerSettings, host: str, port: int, *,
+               on_ready: Callable[[str], None] = print, log_level: str = "warning") -> None:
+    """Serve ``settings`` until interrupted (Ctrl-C).
+
+    Raises
+    ------
+    ServeError
+        Bound beyond loopback without a token, the port cannot be bound, or the app cannot
+        be made (see :func:`evakit.web.app.create_app`).
+    """
+    import uvicorn
+
+    if not is_loopback(host) and not settings.token:
+        raise ServeError(
+            f"--host {host} is reachable from other machines: give --token (or let evakit "
+            "serve make one; see --help)"
+        )
+    app = create_app(settings)
+    sock = bind(host, port)
+    try:
+        config = uvicorn.Config(app, log_level=log_level, ws_max_size=64 * 1024,
+                                ws_ping_interval=None, lifespan="off")
+        server = uvicorn.Server(config)
+        on_ready(server_url(sock, host, settings.token))
+        server.run(sockets=[sock])
+    finally:
+        sock.close()
+
+
+@contextlib.contextmanager
+def serving(settings: ServerSettings, host: str = "127.0.0.1", port: int = 0,
+            *, timeout_s: float = 20.0) -> Iterator[str]:
+    """Run the server in a background thread while the block runs; yields its base URL.
+
+    For tests and benchmarks (loopback by default); the server is stopped and its thread
+    joined when the block ends, whatever happens in it.
+
+    Raises
+    ------
+    ServeError
+        The server did not start within ``timeout_s``.
+    """
+    import uvicorn
+
+    app = create_app(settings)
+    sock = bind(host, port)
+    config = uvicorn.Config(app, log_level="warning", ws_max_size=64 * 1024,
+                            ws_ping_interval=None, lifespan="off")
+    server = uvicorn.Server(config)
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    try:
+        deadline = time.monotonic() + timeout_s
+        while not server.started:
+            if not thread.is_alive() or time.monotonic() > deadline:
+                raise ServeError(f"the test server did not start within {timeout_s:g} s")
+            time.sleep(0.02)
+        yield server_url(sock, host, None).rstrip("/")
+    finally:
+        server.should_exit = True
+        thread.join(timeout=timeout_s)
+        sock.close()

@@ -1,0 +1,14 @@
+// The index page: carry the participant id and quality into every trial link.
+(function () {
+  const field = document.getElementById('participant');
+  const quality = document.getElementById('quality');
+  function update() {
+    for (const a of document.querySelectorAll('a.trial')) {
+      const q = new URLSearchParams({ participant: field.value.trim(), quality: quality.value });
+      a.href = a.dataset.href + '?' + q.toString();
+    }
+  }
+  field.addEventListener('input', update);
+  quality.addEventListener('change', update);
+  update();
+})();

@@ -1,0 +1,217 @@
+// The live trial viewer: draws the scenery and the agents the server streams, and sends the
+// participant's head pose (desktop camera or WebXR headset) every displayed frame.
+// Protocol: evakit/web/protocol.py. The engine (crowd, gaits, gaze) runs only on the server.
+import * as THREE from 'three';
+import { VRButton } from 'three/addons/webxr/VRButton.js';
+import { addLights, frameClock, loadScenery, makeRenderer, qualityFrom } from './common.js';
+import { Crowd } from './agents.js';
+
+const params = new URLSearchParams(location.search);
+const [, , scenario, condition] = location.pathname.split('/');
+const participant = params.get('participant');
+const quality = qualityFrom(params);
+const hud = document.getElementById('hud');
+
+const renderer = makeRenderer(quality);
+const scene = new THREE.Scene();
+const camera = new THREE.PerspectiveCamera(70, window.innerWidth / window.innerHeight, 0.05, 300);
+const rig = new THREE.Group(); // the tracked floor's origin in the world (headset mode)
+rig.add(camera);
+scene.add(rig);
+const clock = frameClock();
+
+const state = {
+  status: 'loading', hello: null, crowd: null, frame: null, framesReceived: 0, posesSent: 0,
+  end: null, error: null, frozen: false, yaw: 0, pitch: 0, pos: new THREE.Vector3(),
+  eyeHeight: 1.65, area: null, keys: new Set(), ws: null, lastT: null,
+};
+
+function show(text) { hud.textContent = text; }
+
+function startPose(h) {
+  const s = h.start;
+  state.eyeHeight = s.eye_height;
+  state.area = h.tracking_area;
+  state.pos.set(s.position[0], s.eye_height, s.position[1]);
+  const dx = s.look_at[0] - s.position[0], dz = s.look_at[1] - s.position[1];
+  state.yaw = Math.atan2(-dx, -dz); // a camera looks along its -Z
+  state.pitch = 0;
+  camera.fov = Math.min(h.fov_deg, 100);
+  camera.updateProjectionMatrix();
+  scene.background = new THREE.Color().setRGB(...h.sky_color, THREE.SRGBColorSpace);
+  // headset: the tracked floor's origin at the start point, facing look_at
+  rig.position.set(s.position[0], 0, s.position[1]);
+  rig.rotation.set(0, state.yaw, 0);
+}
+
+function clampToArea(p) {
+  const a = state.area;
+  if (!a) return;
+  p.x = Math.min(Math.max(p.x, a.x[0]), a.x[1]);
+  p.z = Math.min(Math.max(p.z, a.z[0]), a.z[1]);
+}
+
+// ---------------------------------------------------------------- desktop controls
+const WALK = 1.4; // m/s
+const LOOK = 0.004; // rad per pixel
+let dragging = false;
+renderer.domElement.addEventListener('mousedown', () => { dragging = true; });
+window.addEventListener('mouseup', () => { dragging = false; });
+window.addEventListener('mousemove', (e) => {
+  if (!dragging && document.pointerLockElement !== renderer.domElement) return;
+  state.yaw -= e.movementX * LOOK;
+  state.pitch = Math.min(Math.max(state.pitch - e.movementY * LOOK, -1.4), 1.4);
+});
+renderer.domElement.addEventListener('dblclick', () => renderer.domElement.requestPointerLock?.());
+window.addEventListener('keydown', (e) => state.keys.add(e.key.toLowerCase()));
+window.addEventListener('keyup', (e) => state.keys.delete(e.key.toLowerCase()));
+window.addEventListener('blur', () => state.keys.clear());
+window.addEventListener('resize', () => {
+  camera.aspect = window.innerWidth / window.innerHeight;
+  camera.updateProjectionMatrix();
+  renderer.setSize(window.innerWidth, window.innerHeight);
+});
+
+function desktopMove(dt) {
+  const k = state.keys;
+  let f = 0, r = 0;
+  if (k.has('w') || k.has('arrowup')) f += 1;
+  if (k.has('s') || k.has('arrowdown')) f -= 1;
+  if (k.has('d') || k.has('arrowright')) r += 1;
+  if (k.has('a') || k.has('arrowleft')) r -= 1;
+  if (k.has('q')) state.yaw += 1.5 * dt;
+  if (k.has('e')) state.yaw -= 1.5 * dt;
+  if (f || r) {
+    const n = Math.hypot(f, r);
+    const fx = -Math.sin(state.yaw), fz = -Math.cos(state.yaw);
+    state.pos.x += (fx * f - fz * r) / n * WALK * dt;
+    state.pos.z += (fz * f + fx * r) / n * WALK * dt;
+    clampToArea(state.pos);
+  }
+  state.pos.y = state.eyeHeight;
+  // the camera's parent is the rig: express the desktop pose in rig coordinates
+  const world = new THREE.Object3D();
+  world.position.copy(state.pos);
+  world.rotation.set(state.pitch, state.yaw, 0, 'YXZ');
+  world.updateMatrix();
+  rig.updateMatrixWorld();
+  const local = new THREE.Matrix4().copy(rig.matrixWorld).invert().multiply(world.matrix);
+  local.decompose(camera.position, camera.quaternion, camera.scale);
+}
+
+// ---------------------------------------------------------------- pose out, frames in
+const poseBuf = new Float64Array(8);
+const _p = new THREE.Vector3();
+const _q = new THREE.Quaternion();
+
+function sendPose() {
+  const ws = state.ws;
+  if (!ws || ws.readyState !== WebSocket.OPEN || ws.bufferedAmount > 4096) return;
+  const cam = renderer.xr.isPresenting ? renderer.xr.getCamera() : camera;
+  cam.updateMatrixWorld(true);
+  cam.getWorldPosition(_p);
+  cam.getWorldQuaternion(_q);
+  poseBuf[0] = performance.now();
+  poseBuf[1] = _p.x; poseBuf[2] = _p.y; poseBuf[3] = _p.z;
+  poseBuf[4] = _q.x; poseBuf[5] = _q.y; poseBuf[6] = _q.z; poseBuf[7] = _q.w;
+  ws.send(poseBuf.buffer);
+  state.posesSent += 1;
+}
+
+function onFrame(buf) {
+  const head = new Float64Array(buf, 0, 4);
+  const n = head[3];
+  const joints = new Float32Array(buf, 32, n * 48);
+  const yaw = new Float32Array(buf, 32 + n * 192, n);
+  const pitch = new Float32Array(buf, 32 + n * 196, n);
+  state.frame = { step: head[0], time: head[1], echo: head[2], joints, yaw, pitch };
+  state.framesReceived += 1;
+}
+
+function connect() {
+  const proto = location.protocol === 'https:' ? 'wss' : 'ws';
+  const q = new URLSearchParams({ participant });
+  const ws = new WebSocket(`${proto}://${location.host}/ws/trial/${scenario}/${condition}?${q}`);
+  ws.binaryType = 'arraybuffer';
+  state.ws = ws;
+  ws.onmessage = (e) => {
+    if (typeof e.data !== 'string') { onFrame(e.data); return; }
+    const msg = JSON.parse(e.data);
+    if (msg.type === 'hello') {
+      state.hello = msg;
+      startPose(msg);
+      state.crowd = new Crowd(scene, msg.agents, quality);
+      state.status = 'live';
+    } else if (msg.type === 'end') {
+      state.end = msg;
+      state.status = 'ended';
+    } else if (msg.type === 'error') {
+      state.error = msg.message;
+      state.status = 'error';
+    }
+  };
+  ws.onclose = () => { if (state.status === 'live') state.status = 'closed'; };
+}
+
+// ---------------------------------------------------------------- loop
+function hudText() {
+  if (state.status === 'error') return `cannot start: ${state.error}`;
+  const h = state.hello;
+  if (!h) return state.status;
+  const t = state.frame ? state.frame.time : 0;
+  const lines = [`${h.scenario} / ${h.condition} / ${h.participant}   ${state.status}`,
+    `${t.toFixed(1)} / ${h.duration_s.toFixed(0)} s   ${clock.fps(1000).toFixed(0)} fps   quality ${quality.name}`];
+  if (!renderer.xr.isPresenting) lines.push('drag or double-click: look   WASD/arrows: walk');
+  if (state.end) lines.push(`trial over: ${state.end.recording || 'nothing'} recorded`);
+  return lines.join('\n');
+}
+
+let hudAt = 0;
+function frame(t) {
+  clock.tick(t);
+  const dt = state.lastT === null ? 0 : Math.min((t - state.lastT) / 1000, 0.1);
+  state.lastT = t;
+  if (!renderer.xr.isPresenting && state.hello) desktopMove(dt);
+  if (state.status === 'live') sendPose();
+  if (state.crowd && state.frame && !state.frozen) {
+    const f = state.frame;
+    state.crowd.update(f.joints, f.yaw, f.pitch);
+  }
+  renderer.render(scene, camera);
+  if (t - hudAt > 250) { show(hudText()); hudAt = t; }
+}
+
+async function main() {
+  if (!participant) { show('add ?participant=ID to the URL'); return; }
+  addLights(scene, quality);
+  show('loading the scenery...');
+  await loadScenery(scene, `/scene/${scenario}.glb`, quality);
+  renderer.xr.enabled = true;
+  renderer.xr.setReferenceSpaceType('local-floor');
+  renderer.xr.setFramebufferScaleFactor(quality.xrScale);
+  if (navigator.xr) {
+    navigator.xr.isSessionSupported('immersive-vr').then((ok) => {
+      if (ok) document.body.appendChild(VRButton.createButton(renderer));
+    }).catch(() => {});
+  }
+  connect();
+  renderer.setAnimationLoop(frame);
+}
+
+// For tests and benchmarks (read through WebDriver).
+window.evaViewer = {
+  state, clock, camera,
+  freeze(v) { state.frozen = v; },
+  setAgentsVisible(v) { state.crowd && state.crowd.setVisible(v); },
+  project() {
+    return state.crowd ? state.crowd.project(camera, window.innerWidth, window.innerHeight) : [];
+  },
+  summary() {
+    return { status: state.status, posesSent: state.posesSent, framesReceived: state.framesReceived,
+      fps: clock.fps(), end: state.end, error: state.error, frames: clock.times.length,
+      pos: [state.pos.x, state.pos.y, state.pos.z], yaw: state.yaw };
+  },
+  end() { state.ws && state.ws.send(JSON.stringify({ type: 'end' })); },
+};
+
+main().catch((e) => { state.status = 'error'; state.error = String(e); show(`error: ${e}`); });
