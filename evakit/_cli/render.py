@@ -50,9 +50,12 @@ def _look_options(func):
               help="Render only these stimuli (e.g. crossing__eva-g); repeatable.")
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing trial manifests first (needs <exp>/gaits and gea.csv).")
+@click.option("--recorded", is_flag=True,
+              help="Render the live recordings of `evakit serve` instead (<scenario>__"
+                   "<condition>__<participant>.npz with a pose track), from the recorded eye.")
 @_look_options
 def trials_command(config, experiment_dir, width, height, fps, duration, jobs, only,
-                   simulate_missing, no_shadows, no_progress):
+                   simulate_missing, recorded, no_shadows, no_progress):
     """Render every scenario x condition trial to an MP4 stimulus.
 
     Reads <exp>/trials/<scenario>__<condition>[__<participant>].npz (from `evakit simulate
@@ -64,12 +67,14 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     Example:
       evakit render trials configs/eva2019.yaml --width 640 --height 360 --jobs 2
       evakit render trials configs/eva2019.yaml --only crossing__eva-g --duration 5
+      evakit render trials configs/eva2019.yaml --recorded --only crossing__eva-g__P01
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
     from evakit.render.trials import (
         ensure_manifests,
         options_from_study,
+        plan_recorded,
         plan_trials,
         render_trials,
         write_stimuli_csv,
@@ -79,7 +84,16 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     exp = ExperimentDir.for_study(study.name, experiment_dir)
     options = options_from_study(study, width=width, height=height, fps=fps,
                                  duration_s=duration, shadows=not no_shadows)
-    jobs_list = plan_trials(study, exp)
+    if recorded:
+        if simulate_missing:
+            raise click.UsageError("--recorded renders what was recorded; drop "
+                                   "--simulate-missing")
+        jobs_list = plan_recorded(study, exp)
+        if not jobs_list:
+            raise RenderError(f"--recorded: no live recording in {exp.trials} (record one "
+                              "with `evakit serve`)", bad_input=True)
+    else:
+        jobs_list = plan_trials(study, exp)
     if only:
         known = {j.stimulus for j in jobs_list}
         unknown = [o for o in only if o not in known]
@@ -93,7 +107,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     out = exp.stimuli
     rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
     csv_path = exp.stimuli_csv
-    if only and csv_path.is_file():
+    if (only or recorded) and csv_path.is_file():
         rows = _merge_rows(csv_path, rows)
     elif csv_path.is_file():  # a full render replaces the trial rows, not the identification ones
         from evakit.contracts.layout import identification_stem

@@ -26,6 +26,8 @@ REQUIRED = (
     "fps", "root_xz", "heading", "joints", "neck_flexion_deg", "neck_rotation_deg",
     "emotion", "gender", "gait_id", "meta",
 )
+LIVE_FIELDS = ("participant_eye", "participant_quat")
+"""Fields of a live recording (``evakit serve``) that move the camera along the recorded eye."""
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,10 @@ class Manifest:
     gender: tuple[str, ...]
     gait_id: tuple[str, ...]
     meta: dict[str, Any] = field(default_factory=dict)
+    participant_eye: np.ndarray | None = None
+    """Live recordings: float (T, 3) the participant's eye per frame."""
+    participant_quat: np.ndarray | None = None
+    """Live recordings: float (T, 4) their head orientation (x, y, z, w) per frame."""
 
     @property
     def frames(self) -> int:
@@ -73,6 +79,40 @@ class Manifest:
         yaw = self.heading.astype(np.float64) + np.radians(self.neck_rotation_deg)
         pitch = np.radians(self.neck_flexion_deg.astype(np.float64))
         return yaw, pitch
+
+    def camera_poses(self, times_s: np.ndarray) -> np.ndarray | None:
+        """The recorded eye's camera poses ``(len(times_s), 4, 4)`` (None: not a recording).
+
+        Camera-to-world matrices (looking along the camera's -Z, OpenGL and three.js alike):
+        the eye interpolated linearly between frames, the orientation normalised-linearly
+        along the shorter arc; times past the end hold the last frame.
+        """
+        if self.participant_eye is None or self.participant_quat is None:
+            return None
+        pos = np.clip(np.asarray(times_s, dtype=np.float64) * self.fps, 0, self.frames - 1)
+        i0 = np.floor(pos).astype(int)
+        i1 = np.minimum(i0 + 1, self.frames - 1)
+        w = (pos - i0)[:, None]
+        eye = (1 - w) * self.participant_eye[i0] + w * self.participant_eye[i1]
+        q0 = self.participant_quat[i0].astype(np.float64)
+        q1 = self.participant_quat[i1].astype(np.float64)
+        q1 = np.where(np.sum(q0 * q1, axis=1, keepdims=True) < 0, -q1, q1)
+        q = (1 - w) * q0 + w * q1
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        x, y, z, s = q.T
+        m = np.zeros((len(q), 4, 4))
+        m[:, 0, 0] = 1 - 2 * (y * y + z * z)
+        m[:, 0, 1] = 2 * (x * y - z * s)
+        m[:, 0, 2] = 2 * (x * z + y * s)
+        m[:, 1, 0] = 2 * (x * y + z * s)
+        m[:, 1, 1] = 1 - 2 * (x * x + z * z)
+        m[:, 1, 2] = 2 * (y * z - x * s)
+        m[:, 2, 0] = 2 * (x * z - y * s)
+        m[:, 2, 1] = 2 * (y * z + x * s)
+        m[:, 2, 2] = 1 - 2 * (x * x + y * y)
+        m[:, :3, 3] = eye
+        m[:, 3, 3] = 1.0
+        return m
 
     def tracks(self, times_s: np.ndarray | None = None) -> list[AgentTrack]:
         """One :class:`AgentTrack` per agent, resampled at ``times_s`` (default: every frame).
@@ -125,6 +165,8 @@ def read_manifest(path: str | Path) -> Manifest:
                 f"(expected {', '.join(REQUIRED)})", bad_input=True,
             )
         fields = {k: data[k] for k in REQUIRED}
+        live = {k: np.asarray(data[k], dtype=np.float64) for k in LIVE_FIELDS
+                if k in data.files}
     joints = np.asarray(fields["joints"], dtype=np.float32)
     if joints.ndim != 4 or joints.shape[2:] != (16, 3) or joints.shape[0] < 1:
         raise RenderError(f"{path}: field 'joints' must have shape (T, N, 16, 3), got "
@@ -157,7 +199,22 @@ def read_manifest(path: str | Path) -> Manifest:
                           bad_input=True) from exc
     if not isinstance(meta, dict):
         raise RenderError(f"{path}: field 'meta' is not a JSON object", bad_input=True)
-    return Manifest(path=path, fps=fps, joints=joints, meta=meta, **arrays, **strings)
+    if live and len(live) != len(LIVE_FIELDS):
+        raise RenderError(f"{path}: a live recording needs both {' and '.join(LIVE_FIELDS)}, "
+                          f"it has only {', '.join(live)}", bad_input=True)
+    for k, width in (("participant_eye", 3), ("participant_quat", 4)):
+        if k in live:
+            if live[k].shape != (T, width):
+                raise RenderError(f"{path}: field '{k}' must have shape ({T}, {width}), got "
+                                  f"{live[k].shape}", bad_input=True)
+            if not np.all(np.isfinite(live[k])):
+                raise RenderError(f"{path}: field '{k}' contains NaN or infinite values",
+                                  bad_input=True)
+    if "participant_quat" in live and np.any(np.linalg.norm(live["participant_quat"], axis=1)
+                                             < 0.5):
+        raise RenderError(f"{path}: field 'participant_quat' holds quaternions far from unit "
+                          "length", bad_input=True)
+    return Manifest(path=path, fps=fps, joints=joints, meta=meta, **arrays, **strings, **live)
 
 
 def write_manifest(

@@ -4,7 +4,9 @@ One stimulus per manifest ``<exp>/trials/<scenario>__<condition>[__<participant>
 participant part when ``counterbalancing.per_participant_stimuli``). Each is rendered from the
 participant's viewpoint (position, eye height and look-at point recorded in the manifest, else
 the layout's; vertical field of view ``study.render.fov_deg``) to
-``<exp>/stimuli/<stimulus>.mp4`` with a poster ``<stimulus>.png`` (the middle frame). Trials run
+``<exp>/stimuli/<stimulus>.mp4`` with a poster ``<stimulus>.png`` (the middle frame). A live
+recording (``evakit serve``, :func:`plan_recorded`) is seen from the participant's recorded eye,
+frame by frame. Trials run
 in parallel processes (joblib/loky), each of which selects its own OpenGL backend.
 """
 
@@ -95,6 +97,32 @@ def plan_trials(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
     return jobs
 
 
+def plan_recorded(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
+    """A stimulus per live recording in ``<exp>/trials/`` (``evakit serve``), seen from the
+    participant's recorded eye; sorted by file name.
+
+    A recording is a ``<scenario>__<condition>__<participant>.npz`` of the study's ids that
+    holds a participant pose track.
+    """
+    exp = Path(experiment_dir)
+    jobs = []
+    for path in sorted((exp / "trials").glob("*__*__*.npz")):
+        parts = path.stem.split("__")
+        if len(parts) != 3 or parts[0] not in study.scenario_ids \
+                or parts[1] not in study.condition_ids:
+            continue
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                live = "participant_eye" in data.files
+        except (OSError, ValueError) as exc:
+            raise RenderError(f"{path}: not a readable .npz trial manifest ({exc})",
+                              bad_input=True) from exc
+        if live:
+            jobs.append(TrialJob(path.stem, parts[0], parts[1], parts[2], path,
+                                 study.layout_path(parts[0])))
+    return jobs
+
+
 def ensure_manifests(
     study: Study, jobs: list[TrialJob], experiment_dir: str | Path, *, simulate: bool
 ) -> list[Path]:
@@ -170,7 +198,8 @@ def render_trial(job: TrialJob, out_dir: str | Path, options: RenderOptions) -> 
     out = Path(out_dir)
     mp4, png = out / f"{job.stimulus}.mp4", out / f"{job.stimulus}.png"
     with SceneRenderer(man.tracks(times), cam, options.width, options.height, layout=layout,
-                       shadows=options.shadows, frames=n) as r:
+                       shadows=options.shadows, frames=n,
+                       camera_poses=man.camera_poses(times)) as r:
         frames = write_mp4(r.frames(), mp4, fps=options.fps, poster=png, poster_frame=n // 2)
     return {
         "stimulus": job.stimulus, "scenario": job.scenario, "condition": job.condition,

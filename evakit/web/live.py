@@ -86,6 +86,8 @@ class LiveTrial:
         Default: the layout's.
     seed : int, optional
         Default: the offline trial's seed for this scenario and participant.
+    emotions : sequence of str, optional
+        Force the agents' desired emotions (see :func:`evakit.sim.trial.prepare_trial`).
     """
 
     def __init__(
@@ -101,6 +103,7 @@ class LiveTrial:
         rate_hz: float = LIVE_RATE_HZ,
         duration_s: float | None = None,
         seed: int | None = None,
+        emotions=None,
     ) -> None:
         self.study, self.layout = study, layout
         self.scenario, self.condition, self.participant = scenario_id, condition_id, participant
@@ -108,7 +111,7 @@ class LiveTrial:
         self.setup: TrialSetup = prepare_trial(
             study, scenario_id, condition_id, library_dir=library_dir, gea_path=gea_path,
             fps=rate_hz, duration_s=duration_s, seed=seed, participant=participant,
-            live_participant_radius=pv.radius,
+            live_participant_radius=pv.radius, emotions=emotions,
         )
         self.rate_hz = float(self.setup.fps)
         self.frames = self.setup.frames
