@@ -9,9 +9,13 @@ keep their glow in ``emissiveFactor``.
 
 from __future__ import annotations
 
+from functools import lru_cache
+from pathlib import Path
+
 import trimesh
 
-from evakit.config.schema import Layout
+from evakit.config.load import load_layout
+from evakit.config.schema import Layout, Study
 from evakit.render.environment import environment_items
 from evakit.render.geometry import srgb_to_linear
 
@@ -37,3 +41,20 @@ def environment_scene(layout: Layout) -> trimesh.Scene:
 def environment_glb(layout: Layout) -> bytes:
     """The scenery of ``layout`` as a binary glTF (``.glb``) file's bytes."""
     return environment_scene(layout).export(file_type="glb")
+
+
+@lru_cache(maxsize=32)
+def _cached(layout_path: str, mtime_ns: int) -> bytes:
+    return environment_glb(load_layout(layout_path))
+
+
+def layout_glb(layout_path: str | Path) -> bytes:
+    """:func:`environment_glb` of a layout file, cached until the file changes."""
+    path = Path(layout_path)
+    return _cached(str(path), path.stat().st_mtime_ns)
+
+
+def warm_scenes(study: Study) -> None:
+    """Export every scenario's scenery now (a server does it before it takes requests)."""
+    for s in study.scenario_ids:
+        layout_glb(study.layout_path(s))

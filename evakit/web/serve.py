@@ -56,7 +56,10 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             f"--host {host} is reachable from other machines: give --token (or let evakit "
             "serve make one; see --help)"
         )
+    from evakit.web.scene import warm_scenes
+
     app = create_app(settings)
+    warm_scenes(settings.study)
     sock = bind(host, port)
     try:
         config = uvicorn.Config(app, log_level=log_level, ws_max_size=64 * 1024,
@@ -83,7 +86,10 @@ def serving(settings: ServerSettings, host: str = "127.0.0.1", port: int = 0,
     """
     import uvicorn
 
+    from evakit.web.scene import warm_scenes
+
     app = create_app(settings)
+    warm_scenes(settings.study)
     sock = bind(host, port)
     config = uvicorn.Config(app, log_level="warning", ws_max_size=64 * 1024,
                             ws_ping_interval=None, lifespan="off")

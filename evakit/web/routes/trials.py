@@ -20,7 +20,6 @@ from __future__ import annotations
 import asyncio
 import html
 import re
-from functools import lru_cache
 from pathlib import Path
 
 from starlette.responses import HTMLResponse, Response
@@ -86,13 +85,6 @@ def check_participant(settings: ServerSettings, scenario: str, condition: str,
     return None
 
 
-@lru_cache(maxsize=16)
-def _scene_bytes(layout_path: str, mtime: float) -> bytes:
-    from evakit.web.scene import environment_glb
-
-    return environment_glb(load_layout(layout_path))
-
-
 def routes(settings: ServerSettings) -> list:
     """The trial routes for ``settings``."""
     study = settings.study
@@ -151,8 +143,9 @@ def routes(settings: ServerSettings) -> list:
         if s not in study.scenario_ids:
             return Response(check_trial(settings, s, study.condition_ids[0]), 404,
                             media_type="text/plain")
-        path = Path(study.layout_path(s))
-        data = await asyncio.to_thread(_scene_bytes, str(path), path.stat().st_mtime)
+        from evakit.web.scene import layout_glb
+
+        data = await asyncio.to_thread(layout_glb, study.layout_path(s))
         return Response(data, media_type="model/gltf-binary",
                         headers={"cache-control": "no-cache"})
 

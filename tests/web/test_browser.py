@@ -1,0 +1,136 @@
+"""A real browser: Debian's headless Chromium (software WebGL) runs a live trial.
+
+Needs the Debian packages ``chromium`` and ``chromium-driver`` (``.ci/run`` installs them) and
+three.js from ``npm ci`` (``scripts/setup.sh``); skipped with the reason when one is missing.
+Selenium gets the driver's path, so its selenium-manager never looks for (or downloads) one.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evakit.sim.trial import load_trial
+from evakit.web.app import ServerSettings
+from evakit.web.serve import serving
+
+CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
+THREE = Path(__file__).resolve().parents[2] / "node_modules" / "three" / "build"
+W, H = 640, 360
+
+pytestmark = [
+    pytest.mark.skipif(not (CHROMIUM.exists() and CHROMEDRIVER.exists()),
+                       reason="Debian's chromium and chromium-driver are not installed "
+                              "(apt-get install chromium chromium-driver)"),
+    pytest.mark.skipif(not (THREE / "three.module.js").exists(),
+                       reason="three.js is not installed (scripts/setup.sh runs npm ci)"),
+]
+
+
+def chromium(width: int = W, height: int = H):
+    """Headless Chromium with SwiftShader WebGL, its viewport exactly ``width x height``."""
+    os.environ["SE_OFFLINE"] = "true"  # selenium-manager: never download anything
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = str(CHROMIUM)
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                "--ignore-gpu-blocklist", f"--window-size={width},{height}",
+                "--disable-background-timer-throttling", "--mute-audio"):
+        opts.add_argument(arg)
+    driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=opts)
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+        "width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+    return driver
+
+
+def wait_for(driver, script: str, timeout_s: float = 60.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = driver.execute_script(script)
+        if value:
+            return value
+        time.sleep(0.2)
+    state = driver.execute_script("return window.evaViewer && evaViewer.summary()")
+    raise AssertionError(f"timed out waiting for: {script}; viewer state {state}")
+
+
+def screenshot(driver) -> np.ndarray:
+    import imageio.v3 as iio
+
+    return iio.imread(io.BytesIO(driver.get_screenshot_as_png()))[..., :3].astype(int)
+
+
+def test_a_live_trial_in_headless_chromium(study, exp, tmp_path):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    settings = ServerSettings(study=study, experiment_dir=exp, duration_s=30.0)
+    with serving(settings) as url:
+        driver = chromium()
+        try:
+            driver.get(f"{url}/trial/crossing/eva-g?participant=P21")
+            wait_for(driver, "return evaViewer.state.status === 'live' && "
+                             "evaViewer.state.framesReceived > 10")
+            start = driver.execute_script("return evaViewer.summary()")
+            canvas = driver.find_element("tag name", "canvas")
+            # drive the camera: walk forward (W) for about 2 s, then look left by dragging
+            ActionChains(driver).key_down("w").pause(2.0).key_up("w").perform()
+            ActionChains(driver).move_to_element(canvas).click_and_hold() \
+                .move_by_offset(-60, 0).move_by_offset(-60, 0).release().perform()
+            time.sleep(1.0)
+            moved = driver.execute_script("return evaViewer.summary()")
+            # agents drawn: pixels at their projected bodies differ from the same view without
+            driver.execute_script("evaViewer.freeze(true)")
+            time.sleep(0.5)
+            points = driver.execute_script("return evaViewer.project()")
+            with_agents = screenshot(driver)
+            driver.execute_script("evaViewer.setAgentsVisible(false)")
+            time.sleep(0.5)
+            without = screenshot(driver)
+            driver.execute_script("evaViewer.setAgentsVisible(true); evaViewer.freeze(false)")
+            (tmp_path / "shot.png").write_bytes(driver.get_screenshot_as_png())
+            driver.execute_script("evaViewer.end()")
+            end = wait_for(driver, "return evaViewer.state.end")
+        finally:
+            driver.quit()
+    # the desktop controls moved and turned the participant, inside the tracking area
+    assert np.hypot(moved["pos"][0] - start["pos"][0], moved["pos"][2] - start["pos"][2]) > 0.5
+    assert abs(moved["yaw"] - start["yaw"]) > 0.2
+    seen = drawn = 0
+    for agent in points:
+        inside = [p for p in agent if 0 <= p["x"] < W and 0 <= p["y"] < H and -1 < p["z"] < 1]
+        if not inside:
+            continue
+        seen += 1
+        diff = [np.abs(with_agents[int(p["y"]), int(p["x"])] - without[int(p["y"]),
+                                                                       int(p["x"])]).max()
+                for p in inside]
+        drawn += max(diff) > 20
+    assert seen >= 2, f"too few agents in view: {points}"
+    assert drawn >= max(2, seen - 1)
+    # the poses reached the server and the recording holds them
+    assert end["poses"]["accepted"] > 30 and sum(end["poses"]["dropped"].values()) == 0
+    trial = load_trial(exp / "trials" / end["recording"])
+    assert trial.is_live and end["recording"] == "crossing__eva-g__P21.npz"
+    assert len(trial.pose_log) == end["poses"]["accepted"]
+    walked = np.hypot(*(trial.participant_eye[-1, [0, 2]] - trial.participant_eye[0, [0, 2]]))
+    assert walked > 0.5
+    area = study_area(study)
+    assert np.all((trial.participant_eye[:, 0] >= area.x[0] - 1e-4)
+                  & (trial.participant_eye[:, 0] <= area.x[1] + 1e-4))
+    if os.environ.get("EVAKIT_KEEP_SHOTS"):
+        shutil.copy(tmp_path / "shot.png", os.environ["EVAKIT_KEEP_SHOTS"])
+
+
+def study_area(study):
+    from evakit.config import load_layout
+
+    return load_layout(study.layout_path("crossing")).participant.tracking_region()
