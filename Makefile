@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 
 .PHONY: setup demo test lint bench clean
 
-$(VENV)/.evakit-ready: pyproject.toml uv.lock scripts/setup.sh
+$(VENV)/.evakit-ready: pyproject.toml uv.lock scripts/setup.sh package-lock.json
 	@bash scripts/setup.sh
 
 setup: $(VENV)/.evakit-ready

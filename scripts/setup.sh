@@ -48,3 +48,26 @@ fi
 "$UV" sync --frozen --quiet --compile-bytecode
 .venv/bin/python -m compileall -q -j 0 evakit >/dev/null
 touch .venv/.evakit-ready
+
+# 4. the live viewer's JavaScript (three.js for `evakit serve`), exactly as package-lock.json
+#    pins it: `npm ci`, again only when the lock file changed. node and npm come from Debian's
+#    packages when missing.
+if [ -f package-lock.json ]; then
+  if ! command -v npm >/dev/null 2>&1; then
+    say "npm not found (the live viewer installs three.js with npm ci); installing nodejs and npm with apt-get"
+    NPM_SUDO=""
+    if [ "$(id -u)" -ne 0 ]; then
+      if command -v sudo >/dev/null 2>&1; then NPM_SUDO="sudo"; else
+        say "not root and no sudo: install the Debian packages nodejs and npm yourself"
+        exit 1
+      fi
+    fi
+    $NPM_SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $NPM_SUDO apt-get install -y -qq nodejs npm >/dev/null
+  fi
+  if ! cmp -s package-lock.json node_modules/.evakit-package-lock.json; then
+    say "installing the viewer's JavaScript libraries (npm ci, from package-lock.json)"
+    npm ci --no-audit --no-fund --prefer-offline --loglevel=error >/dev/null
+    cp package-lock.json node_modules/.evakit-package-lock.json
+  fi
+fi

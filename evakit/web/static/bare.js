@@ -9,7 +9,7 @@ const quality = qualityFrom(params);
 const renderer = makeRenderer(quality);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0x9ebfe6);
-const camera = new THREE.PerspectiveCamera(70, window.innerWidth / window.innerHeight, 0.05, 300);
+const camera = new THREE.PerspectiveCamera(Number(params.get('fov') || 70), window.innerWidth / window.innerHeight, 0.05, 300);
 const clock = frameClock();
 const agents = [];
 
