@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from evakit.config.schema import Study
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import ServeError
 
 LOOPBACK_HOSTS = ("localhost",)
@@ -87,8 +88,8 @@ def create_app(settings: ServerSettings):
     from evakit.web.auth import TokenMiddleware
     from evakit.web.routes import assets, trials
 
-    exp = Path(settings.experiment_dir)
-    missing = [p for p in (exp / "gaits" / "index.csv", exp / "gea.csv") if not p.is_file()]
+    exp = ExperimentDir(settings.experiment_dir)
+    missing = [p for p in (exp.gaits_index, exp.gea) if not p.is_file()]
     if missing:
         raise ServeError(
             f"{exp}: a live trial needs the gait library and its association "

@@ -207,7 +207,7 @@ class LiveTrial:
 
     def hello(self, scene_url: str) -> dict:
         """The ``hello`` message: what the viewer needs to draw this trial."""
-        from evakit.render.figure import figure_style
+        from evakit.render.mannequin import figure_style
 
         pv = self.layout.participant
         area = pv.tracking_region()

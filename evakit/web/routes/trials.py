@@ -20,15 +20,14 @@ from __future__ import annotations
 import asyncio
 import html
 import re
-from pathlib import Path
 
 from starlette.responses import HTMLResponse, Response
 from starlette.routing import Route, WebSocketRoute
 from starlette.websockets import WebSocket
 
 from evakit.config.load import load_layout
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import EvakitError
-from evakit.sim.trial import trial_path
 from evakit.web.app import ServerSettings
 from evakit.web.live import LiveTrial, run_session
 
@@ -76,7 +75,7 @@ def check_participant(settings: ServerSettings, scenario: str, condition: str,
     if not PARTICIPANT_ID.match(participant):
         return 400, (f"participant id '{participant}' must be 1-40 letters, digits, '_' or '-' "
                      "(starting with a letter or digit)")
-    path = trial_path(settings.experiment_dir, scenario, condition, participant)
+    path = ExperimentDir(settings.experiment_dir).trial(scenario, condition, participant)
     if path in settings.active:
         return 409, f"{path.name} is being recorded by another live session now"
     if path.exists() and not settings.force:
@@ -159,15 +158,15 @@ def routes(settings: ServerSettings) -> list:
             await ws.send_json({"type": "error", "status": refused[0], "message": refused[1]})
             await ws.close(code=4000 + refused[0])
             return
-        path = trial_path(settings.experiment_dir, s, c, participant)
+        path = ExperimentDir(settings.experiment_dir).trial(s, c, participant)
         settings.active.add(path)
         try:
-            exp = Path(settings.experiment_dir)
+            exp = ExperimentDir(settings.experiment_dir)
             try:
                 layout = load_layout(study.layout_path(s))
                 trial = await asyncio.to_thread(
-                    LiveTrial, study, layout, s, c, participant, library_dir=exp / "gaits",
-                    gea_path=exp / "gea.csv", rate_hz=settings.rate_hz,
+                    LiveTrial, study, layout, s, c, participant, library_dir=exp.gaits,
+                    gea_path=exp.gea, rate_hz=settings.rate_hz,
                     duration_s=settings.duration_s,
                 )
             except EvakitError as exc:
