@@ -1,0 +1,213 @@
+"""The live engine (``evakit serve``): step time, pose-in to agents-out latency, 4 sessions.
+
+- **step**: one live step of a paper-sized trial (crossing, EVA-G, 8 agents, 90 Hz) with the
+  participant walking (gaze target + moving RVO2 obstacle), p99 over a 30 s trial, against the
+  offline step of the same trial with the fixed eye (``evakit simulate trial``'s engine) in the
+  same process. Target: p99 <= 2 ms.
+- **latency**: a client on loopback sends poses at 90 Hz and times each pose until the first
+  agent frame that used it arrives (the frame echoes the pose's client time), p95, against a
+  bare WebSocket echo server (websockets, same machine) answering the same messages at once.
+  Target: p95 <= 15 ms (a 90 Hz engine adds up to one 11.1 ms step period by design).
+- **4 sessions**: four live trials at once on one server, each client at 90 Hz; the server's
+  own count of late steps (a step starting more than one period after its time) and its worst
+  lateness, against one session alone. Target: no late step.
+
+Usage: ``python benchmarks/bench_live.py [--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import math
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from live_support import CONFIG, make_experiment, served
+
+RATE = 90.0
+
+
+def step_times(seconds: float) -> tuple[np.ndarray, np.ndarray]:
+    """(live step ms, offline step ms) for the same crossing EVA-G trial."""
+    from evakit.config import load_layout, load_study
+    from evakit.sim.trial import prepare_trial
+    from evakit.web.live import LiveTrial
+    from evakit.web.protocol import Pose
+
+    study = load_study(CONFIG)
+    with tempfile.TemporaryDirectory() as tmp:
+        exp = make_experiment(Path(tmp))
+        layout = load_layout(study.layout_path("crossing"))
+        live = LiveTrial(study, layout, "crossing", "eva-g", "B01", library_dir=exp / "gaits",
+                         gea_path=exp / "gea.csv", rate_hz=RATE, duration_s=seconds)
+        offline = prepare_trial(study, "crossing", "eva-g", library_dir=exp / "gaits",
+                                gea_path=exp / "gea.csv", fps=RATE, duration_s=seconds,
+                                participant="B01")
+        x, z = layout.participant.position
+        off = []
+        for f in range(live.frames):
+            a = 2 * math.pi * f / (8 * RATE)
+            eye = np.array([x + math.cos(a), 1.65, z + math.sin(a)])
+            live.submit(Pose(f, eye, np.array([0, 0, 0, 1.0])), now=f / RATE)
+            live.step()
+            t = time.perf_counter()
+            offline.advance()
+            off.append((time.perf_counter() - t) * 1e3)
+    return np.array(live.stats.step_ms), np.array(off)
+
+
+def pose(ms: float, x: float, z: float) -> bytes:
+    return struct.pack("<8d", ms, x, 1.65, z, 0.0, 0.0, 0.0, 1.0)
+
+
+async def live_client(url: str, participant: str, seconds: float) -> dict:
+    """Send poses at 90 Hz for the trial; latency of every pose to its first frame (ms)."""
+    import websockets
+
+    ws_url = url.replace("http://", "ws://") + f"/ws/trial/crossing/eva-g?participant={participant}"
+    latencies, sent = [], {}
+    async with websockets.connect(ws_url, max_size=2**20) as ws:
+        hello = json.loads(await ws.recv())
+        x, z = hello["start"]["position"]
+        seen = set()
+
+        async def sender():
+            k = 0
+            t0 = time.perf_counter()
+            while True:
+                due = t0 + k / RATE
+                await asyncio.sleep(max(0.0, due - time.perf_counter()))
+                ms = time.perf_counter() * 1e3
+                sent[ms] = ms
+                try:
+                    await ws.send(pose(ms, x + 0.3 * math.sin(k / 90), z))
+                except websockets.ConnectionClosed:
+                    return
+                k += 1
+
+        task = asyncio.create_task(sender())
+        end = None
+        try:
+            async for msg in ws:
+                if isinstance(msg, str):
+                    end = json.loads(msg)
+                    break
+                echo = struct.unpack_from("<d", msg, 16)[0]
+                if echo in sent and echo not in seen:
+                    seen.add(echo)
+                    latencies.append(time.perf_counter() * 1e3 - echo)
+        finally:
+            task.cancel()
+    return {"latency_ms": latencies, "end": end}
+
+
+ECHO_SERVER = """
+import asyncio, sys, websockets
+async def echo(ws):
+    async for m in ws:
+        await ws.send(m + bytes(1632))
+async def main():
+    async with websockets.serve(echo, "127.0.0.1", 0) as s:
+        print(s.sockets[0].getsockname()[1], flush=True)
+        await asyncio.Future()
+asyncio.run(main())
+"""
+
+
+async def echo_latencies(port: int, seconds: float) -> list[float]:
+    import websockets
+
+    out = []
+    async with websockets.connect(f"ws://127.0.0.1:{port}") as ws:
+        t0 = time.perf_counter()
+        for k in range(int(seconds * RATE)):
+            await asyncio.sleep(max(0.0, t0 + k / RATE - time.perf_counter()))
+            t = time.perf_counter()
+            await ws.send(pose(t * 1e3, 7, 7))
+            await ws.recv()
+            out.append((time.perf_counter() - t) * 1e3)
+    return out
+
+
+def live_meta(exp: Path, participant: str) -> dict:
+    """The ``meta.live`` of a participant's recording (the server's own step timings)."""
+    from evakit.sim.trial import load_trial
+
+    return load_trial(exp / "trials" / f"crossing__eva-g__{participant}.npz").meta["live"]
+
+
+def run(quick: bool = False) -> list[dict]:
+    seconds = 10.0 if quick else 30.0
+    live_ms, offline_ms = step_times(seconds)
+    rows = [{
+        "benchmark": f"live step p99, 8 agents, 90 Hz ({len(live_ms)} steps; p50 "
+                     f"{np.median(live_ms):.2f} ms)",
+        "subject": "live step: pose in + EVA step + moving RVO2 obstacle + frame out",
+        "baseline": "offline step, fixed eye (same trial, same process)",
+        "subject_median_s": float(np.percentile(live_ms, 99)) / 1e3,
+        "baseline_median_s": float(np.percentile(offline_ms, 99)) / 1e3,
+        "ratio": float(np.percentile(live_ms, 99) / np.percentile(offline_ms, 99)),
+    }]
+    session_s = 8.0 if quick else 20.0
+    echo = subprocess.Popen([sys.executable, "-c", ECHO_SERVER], stdout=subprocess.PIPE,
+                            text=True)
+    try:
+        port = int(echo.stdout.readline())
+        base = asyncio.run(echo_latencies(port, session_s / 2))
+    finally:
+        echo.terminate()
+        echo.wait(timeout=10)
+    with served(session_s) as (url, exp):
+        one = asyncio.run(live_client(url, "L01", session_s))
+        alone = live_meta(exp, "L01")
+
+        async def four():
+            return await asyncio.gather(*(live_client(url, f"M{k}", session_s)
+                                          for k in range(4)))
+
+        many = asyncio.run(four())
+        four_live = [live_meta(exp, f"M{k}") for k in range(4)]
+    lat = np.array(one["latency_ms"])
+    rows.append({
+        "benchmark": f"pose in -> agents out p95, loopback, 90 Hz ({len(lat)} poses; p50 "
+                     f"{np.median(lat):.1f} ms)",
+        "subject": "evakit serve (subprocess): pose -> next 90 Hz step -> frame",
+        "baseline": "bare websockets echo of the same messages (subprocess)",
+        "subject_median_s": float(np.percentile(lat, 95)) / 1e3,
+        "baseline_median_s": float(np.percentile(base, 95)) / 1e3,
+        "ratio": float(np.percentile(lat, 95) / np.percentile(base, 95)),
+    })
+    late = sum(m["late_steps"] for m in four_live)
+    worst = max(m["max_lateness_ms"] for m in four_live)
+    lat4 = np.concatenate([r["latency_ms"] for r in many])
+    rows.append({
+        "benchmark": f"4 live sessions at once: {late} late steps of "
+                     f"{sum(m['steps'] for m in four_live)} (1 alone: {alone['late_steps']}); "
+                     f"pose->frame p95 {np.percentile(lat4, 95):.1f} ms",
+        "subject": "worst step lateness, 4 sessions",
+        "baseline": "worst step lateness, 1 session",
+        "subject_median_s": worst / 1e3,
+        "baseline_median_s": alone["max_lateness_ms"] / 1e3,
+        "ratio": worst / max(alone["max_lateness_ms"], 1e-6),
+    })
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    from run_all import print_table
+
+    print_table(run(args.quick))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,120 @@
+"""The live viewer's frame rate in headless Chromium's software WebGL (SwiftShader).
+
+``requestAnimationFrame`` timestamps over a few seconds, after a warm-up, for the viewer of a
+running live trial (crossing, EVA-G: scenery + 8 streamed agents, the server stepping in its
+own process) against a bare three.js page drawing the same scenery file and 8 agents of 16
+capsules with nothing else (``/bench/bare/crossing``), loaded alternately in the same browser
+(ABBA: the machine is shared and noisy). Debian's ``chromium`` + ``chromium-driver`` only.
+
+Targets: the viewer within 20 % of the bare page, and >= 25 fps at 1280x720 in its default
+quality. Usage: ``python benchmarks/bench_viewer.py [--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from pathlib import Path
+
+from live_support import served
+
+CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+
+
+def browser(width: int, height: int):
+    """Headless Chromium with SwiftShader, a viewport of exactly ``width x height``."""
+    os.environ["SE_OFFLINE"] = "true"  # selenium-manager must never download anything
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = CHROMIUM
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                "--ignore-gpu-blocklist", f"--window-size={width},{height}",
+                "--disable-background-timer-throttling", "--mute-audio"):
+        opts.add_argument(arg)
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+        "width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+    return driver
+
+
+def page_fps(driver, url: str, seconds: float, warmup_frames: int = 20) -> float:
+    """Frames per second of the page at ``url`` over ``seconds`` after ``warmup_frames``."""
+    driver.get(url)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        n = driver.execute_script("return window.evaViewer ? evaViewer.clock.times.length : 0")
+        if n >= warmup_frames:
+            break
+        time.sleep(0.2)
+    else:
+        raise RuntimeError(f"{url}: fewer than {warmup_frames} frames in 120 s")
+    start = driver.execute_script("return performance.now()")
+    time.sleep(seconds)
+    times = driver.execute_script(
+        "return evaViewer.clock.times.filter(t => t >= arguments[0])", start)
+    if len(times) < 2:
+        return 0.0
+    return (len(times) - 1) * 1000.0 / (times[-1] - times[0])
+
+
+def measure(url: str, width: int, height: int, quality: str, rounds: int, seconds: float):
+    """(viewer fps list, bare fps list), ABBA order."""
+    driver = browser(width, height)
+    viewer, bare = [], []
+    k = 0
+    try:
+        bare_url = (f"{url}/bench/bare/crossing?quality={quality}&fov=100&x=7&z=7&lx=-4&lz=-4")
+        for r in range(rounds):
+            order = ("viewer", "bare") if r % 2 == 0 else ("bare", "viewer")
+            for which in order:
+                if which == "bare":
+                    bare.append(page_fps(driver, bare_url, seconds))
+                else:
+                    k += 1
+                    trial = f"{url}/trial/crossing/eva-g?participant=V{width}{quality}{k}" \
+                            f"&quality={quality}"
+                    viewer.append(page_fps(driver, trial, seconds))
+    finally:
+        driver.quit()
+    return viewer, bare
+
+
+def run(quick: bool = False) -> list[dict]:
+    if not (Path(CHROMIUM).exists() and Path(CHROMEDRIVER).exists()):
+        raise RuntimeError("needs Debian's chromium and chromium-driver")
+    rounds, seconds = (2, 4.0) if quick else (4, 6.0)
+    rows = []
+    with served(600.0) as (url, _):
+        for width, height, quality in ((1280, 720, "default"), (640, 360, "default"),
+                                       (1280, 720, "high")):
+            viewer, bare = measure(url, width, height, quality, rounds, seconds)
+            v, b = statistics.median(viewer), statistics.median(bare)
+            rows.append({
+                "benchmark": f"viewer fps {width}x{height} {quality}: {v:.1f} fps vs bare "
+                             f"{b:.1f} fps (ABBA x{rounds // 2}; viewer "
+                             f"{', '.join(f'{x:.1f}' for x in viewer)})",
+                "subject": "live viewer (scenery + 8 streamed agents), frame time",
+                "baseline": "bare three.js page, same meshes, frame time",
+                "subject_median_s": 1.0 / v if v else None,
+                "baseline_median_s": 1.0 / b if b else None,
+                "ratio": (b / v) if v else None,
+            })
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    from run_all import print_table
+
+    print_table(run(args.quick))
+
+
+if __name__ == "__main__":
+    main()
