@@ -105,6 +105,8 @@ def test_agents_never_overlap_the_participant_disc(circled):
     assert gap.min() >= r - 1e-4
     # some agents came close: the test would catch an engine that ignores the participant
     assert gap.min() < r + 0.5
+    # and RVO2 kept them out on its own: the after-step push (a last resort) was never needed
+    assert live.setup.engine.participant_pushes == 0 == trial.meta["live"]["participant_pushes"]
 
 
 def test_a_live_trial_records_its_pose_track(circled):

@@ -124,3 +124,22 @@ def test_render_trials_recorded_sees_what_the_participant_saw(study, exp):
     # same first view; the participant who turned round ends up seeing something else
     assert first < 3
     assert last > 5 * first + 5
+
+
+def test_render_trials_recorded_on_the_command_line(study, exp):
+    from click.testing import CliRunner
+
+    from evakit._cli.root import cli
+
+    config = str(study.source)
+    runner = CliRunner()
+    r = runner.invoke(cli, ["render", "trials", config, "-e", str(exp), "--recorded"])
+    assert r.exit_code == 2 and "no live recording" in r.output
+    record(study, exp, participant="P16", frames=6)
+    r = runner.invoke(cli, ["render", "trials", config, "-e", str(exp), "--recorded",
+                            "--width", "32", "--height", "32", "--duration", "0.1",
+                            "--no-shadows", "--no-progress"])
+    assert r.exit_code == 0, r.output
+    assert (exp / "stimuli" / "garden__eva-g__P16.mp4").is_file()
+    rows = (exp / "stimuli" / "stimuli.csv").read_text().splitlines()
+    assert rows[1].startswith("garden__eva-g__P16,garden,eva-g,P16,")
