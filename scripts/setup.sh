@@ -47,7 +47,6 @@ fi
 #    evakit itself is an editable install (its sources stay here), so compile it too.
 "$UV" sync --frozen --quiet --compile-bytecode
 .venv/bin/python -m compileall -q -j 0 evakit >/dev/null
-touch .venv/.evakit-ready
 
 # 4. the live viewer's JavaScript (three.js for `evakit serve`), exactly as package-lock.json
 #    pins it: `npm ci`, again only when the lock file changed. node and npm come from Debian's
@@ -71,3 +70,5 @@ if [ -f package-lock.json ]; then
     cp package-lock.json node_modules/.evakit-package-lock.json
   fi
 fi
+
+touch .venv/.evakit-ready
