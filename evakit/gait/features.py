@@ -20,6 +20,7 @@ Two variants (``docs/features.md`` sets each change beside the paper's definitio
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -343,30 +344,35 @@ def invariant_feature_matrix(
     n = len(gaits)
     out = np.empty((n, len(FEATURES)))
     n_post = len(POSTURE_FRAME_FEATURES)
+    col = len(POSTURE_FEATURES)
+    cycles = []  # each gait's landmarked cycle samples, in leg lengths
+    resampled = _resampled_all(gaits)
     for i, (gait, start, end) in enumerate(zip(gaits, starts, ends, strict=True)):
         fps = float(gait.fps)
-        p = _resampled(np.asarray(gait.positions, dtype=np.float64), fps)
+        p = resampled[i]
         grid = np.arange(p.shape[0]) / RESAMPLE_HZ
         cyc = (grid >= start / fps - 1e-9) & (grid < end / fps - 1e-9)
         if cyc.sum() < 2:
             raise GaitError(f"gait '{gait.gait_id}': its walk cycle is too short to measure")
         leg = leg_length(gait.positions)
-        q = _landmarks(p[cyc], leg)
-        per_frame = _posture_per_frame(q)
-        per_frame[:, 0] /= leg**3
-        per_frame[:, 1:3] /= leg**2
-        per_frame[:, 3:7] /= leg
-        out[i, :n_post] = per_frame.mean(axis=0)
-        out[i, n_post] = np.max(np.linalg.norm(q[:, L_FOOT] - q[:, R_FOOT], axis=1)) / leg
-        joints = p[:, [j for _, j in MOVEMENT_JOINTS]]
+        cycles.append(_landmarks(p[cyc], leg) / leg)
+        deriv = p[:, [j for _, j in MOVEMENT_JOINTS]]
         mags = []
-        deriv = joints
         for _ in range(3):
             deriv = np.gradient(deriv, 1.0 / RESAMPLE_HZ, axis=0)
             mags.append(np.linalg.norm(deriv[cyc], axis=-1).mean(axis=0))
-        col = len(POSTURE_FEATURES)
         out[i, col : col + 15] = np.stack(mags, axis=-1).reshape(15)
         out[i, col + 15] = (end - start) / fps
+    # posture of all gaits' cycles in one pass (lengths already in leg lengths)
+    owner = np.repeat(np.arange(n), [len(q) for q in cycles])
+    flat = np.concatenate(cycles)
+    per_frame = _posture_per_frame(flat)
+    sums = np.zeros((n, per_frame.shape[1]))
+    np.add.at(sums, owner, per_frame)
+    out[:, :n_post] = sums / np.bincount(owner, minlength=n)[:, None]
+    stride = np.full(n, -np.inf)
+    np.maximum.at(stride, owner, np.linalg.norm(flat[:, L_FOOT] - flat[:, R_FOOT], axis=-1))
+    out[:, n_post] = stride
     return out
 
 
@@ -390,14 +396,38 @@ def _landmarks(q: np.ndarray, leg: float) -> np.ndarray:
     return q
 
 
+def _resampled_all(gaits: Sequence[Gait]) -> list[np.ndarray]:
+    """:func:`_resampled` of every gait; gaits of equal rate and length go through the filter
+    and the spline together (one call per group instead of one per gait)."""
+    groups: dict[tuple[float, int], list[int]] = {}
+    for i, g in enumerate(gaits):
+        groups.setdefault((float(g.fps), g.frames), []).append(i)
+    out: list[np.ndarray] = [np.empty(0)] * len(gaits)
+    for (fps, _), members in groups.items():
+        stack = np.stack([np.asarray(gaits[i].positions, dtype=np.float64) for i in members], 1)
+        res = _resampled(stack, fps)
+        for k, i in enumerate(members):
+            out[i] = res[:, k]
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def _butter(fps: float) -> np.ndarray:
+    """Second-order sections of the 4th-order Butterworth low-pass at :data:`CUTOFF_HZ`."""
+    from scipy.signal import butter
+
+    return butter(4, CUTOFF_HZ, fs=fps, output="sos")
+
+
 def _resampled(p: np.ndarray, fps: float) -> np.ndarray:
-    """``p`` low-pass filtered at its own rate and resampled to :data:`RESAMPLE_HZ`."""
+    """``p`` (frames first) low-pass filtered at its own rate and resampled to
+    :data:`RESAMPLE_HZ`."""
     from scipy.interpolate import CubicSpline
-    from scipy.signal import butter, sosfiltfilt
+    from scipy.signal import sosfiltfilt
 
     T = p.shape[0]
     if 0.95 * 0.5 * fps > CUTOFF_HZ and T > 1:
-        sos = butter(4, CUTOFF_HZ, fs=fps, output="sos")
+        sos = _butter(fps)
         p = sosfiltfilt(sos, p, axis=0, padlen=min(3 * (2 * len(sos) + 1), T - 1))
     if T < 2:
         return p
