@@ -360,6 +360,13 @@ def predict_command(
         raise GeaError("no gaits to predict", bad_input=True)
     from evakit.contracts.csv_out import write_frame
 
+    for g in loaded:
+        m = g.meta
+        if m.get("source") == "bvh":
+            how = "detected" if m.get("skeleton_detected") else "given"
+            notes = [f"skeleton {m['skeleton']} ({how})", f"speed {m['speed_mps']:.2f} m/s"]
+            notes += [m[k] for k in ("trimmed", "walk_flags") if m.get(k)]
+            click.echo(f"{m['file']}: {'; '.join(notes)}", err=True)
     table = predict_gaits(model, loaded)
     click.echo(write_frame(table, None, index=False, float_format="%.3f"), nl=False)
     for row in table.itertuples(index=False):

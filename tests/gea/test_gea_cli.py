@@ -192,6 +192,9 @@ def test_predict_bvh_with_skeleton_and_domain_warning(flow, tmp_path, study_dir,
     assert r.exit_code == 0, r.output
     row = pd.read_csv(__import__("io").StringIO(r.stdout)).iloc[0]
     assert row["gait"] == "walk" and row["domain"] in ("in", "out")
+    assert "walk.bvh: skeleton evakit (given)" in r.stderr
+    r = run("gea", "predict", "--model", model, path)
+    assert r.exit_code == 0 and "walk.bvh: skeleton evakit (detected)" in r.stderr
     r = run("gea", "predict", "--model", model, path, "--skeleton", "vicon")
     assert r.exit_code == 2 and "unknown skeleton preset 'vicon'" in r.output
     # arms stretched far out: the hands-neck area leaves the training range -> a warning
