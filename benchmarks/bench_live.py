@@ -144,11 +144,14 @@ def live_meta(exp: Path, participant: str) -> dict:
 
 
 def run(quick: bool = False) -> list[dict]:
+    import os
+
+    load = os.getloadavg()[0]
     seconds = 10.0 if quick else 30.0
     live_ms, offline_ms = step_times(seconds)
     rows = [{
         "benchmark": f"live step p99, 8 agents, 90 Hz ({len(live_ms)} steps; p50 "
-                     f"{np.median(live_ms):.2f} ms)",
+                     f"{np.median(live_ms):.2f} ms; load average {load:.1f})",
         "subject": "live step: pose in + EVA step + moving RVO2 obstacle + frame out",
         "baseline": "offline step, fixed eye (same trial, same process)",
         "subject_median_s": float(np.percentile(live_ms, 99)) / 1e3,
@@ -189,7 +192,8 @@ def run(quick: bool = False) -> list[dict]:
     lat4 = np.concatenate([r["latency_ms"] for r in many])
     rows.append({
         "benchmark": f"4 live sessions at once: {late} late steps of "
-                     f"{sum(m['steps'] for m in four_live)} (1 alone: {alone['late_steps']}); "
+                     f"{sum(m['steps'] for m in four_live)} (1 alone: {alone['late_steps']}), "
+                     f"{sum(m['unsent_frames'] for m in four_live)} frames not sent; "
                      f"pose->frame p95 {np.percentile(lat4, 95):.1f} ms",
         "subject": "worst step lateness, 4 sessions",
         "baseline": "worst step lateness, 1 session",

@@ -49,6 +49,8 @@ class LiveStats:
     late_steps: int = 0
     """Steps that started more than one period after their scheduled time."""
     max_lateness_ms: float = 0.0
+    unsent_frames: int = 0
+    """Frames recorded but not sent because the next step was due already (catching up)."""
     step_ms: list[float] = field(default_factory=list)
     """Wall time of every engine step (ms)."""
     pose_to_frame_ms: list[float] = field(default_factory=list)
@@ -62,6 +64,7 @@ class LiveStats:
         return {
             "steps": self.steps, "late_steps": self.late_steps,
             "max_lateness_ms": round(self.max_lateness_ms, 3),
+            "unsent_frames": self.unsent_frames,
             "step_ms_p50": pct(self.step_ms, 50), "step_ms_p99": pct(self.step_ms, 99),
             "pose_to_frame_ms_p50": pct(self.pose_to_frame_ms, 50),
             "pose_to_frame_ms_p95": pct(self.pose_to_frame_ms, 95),
@@ -282,8 +285,15 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
             if lateness > period:
                 live.stats.late_steps += 1
             live.stats.max_lateness_ms = max(live.stats.max_lateness_ms, lateness * 1e3)
+            frame = live.step()
+            if not live.done and time.perf_counter() >= start + live.stats.steps * period:
+                # behind schedule: the next step is due already, so this frame is recorded but
+                # not sent (a fresher one follows at once); the trial keeps wall-clock time
+                live.stats.unsent_frames += 1
+                await asyncio.sleep(0)  # let the other sessions run
+                continue
             try:
-                await ws.send_bytes(live.step())
+                await ws.send_bytes(frame)
             except Exception:  # noqa: BLE001 - the client went away
                 live.ended_by = live.ended_by or "closed"
                 closed = True

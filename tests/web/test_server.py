@@ -103,7 +103,8 @@ def test_a_live_session_steps_records_and_counts_bad_input(study, exp):
         hello, frames, end = run_trial(ws, good + bad)
     assert hello["type"] == "hello" and hello["frames"] == 45 and len(hello["agents"]) == 8
     assert "emotion" not in json.dumps(hello["agents"])  # the viewer must not cue emotions
-    assert [f["step"] for f in frames] == list(range(45))
+    steps = [f["step"] for f in frames]
+    assert steps == sorted(set(steps)) and steps[-1] == 44  # in order, up to the last
     assert frames[-1]["joints"].shape == (8, 16, 3)
     assert end["ended_by"] == "completed" and end["frames"] == 45
     assert end["poses"]["accepted"] == 10
@@ -117,6 +118,8 @@ def test_a_live_session_steps_records_and_counts_bad_input(study, exp):
     # the last good pose is the eye of the last frames
     np.testing.assert_allclose(trial.participant_eye[-1], [7.09, 1.6, 7.0], atol=1e-5)
     assert trial.meta["live"]["completed"] is True
+    # a frame is either sent or skipped while catching up (a busy machine), never lost
+    assert len(frames) + trial.meta["live"]["unsent_frames"] == 45
     assert trial.meta["participant"] == "P07"
 
 
