@@ -227,15 +227,44 @@ class Navigation(Model):
 
 
 class Gaze(Model):
-    """The gaze model (paper eqs. 6-11); angles in degrees, flexion positive = head down."""
+    """The gaze model (paper eqs. 6-11); angles in degrees, flexion positive = head down.
+
+    The paper gives only ``happy_flexion_deg`` and ``sad_flexion_deg``; the other keys are
+    evakit's limits. Each has a paper-faithful setting (no limit), documented in
+    ``docs/formulas.md``: ``max_distance_m: null`` (no distance gate), ``max_rotation_deg: 180``
+    (no rotation clamp), ``max_flexion_deg: 90`` and ``max_extension_deg: 90`` (no flexion
+    clamp), ``rate_deg_per_s: null`` (the head is at its target at once).
+    """
 
     happy_flexion_deg: float = -5.0
     sad_flexion_deg: float = 10.0
-    max_distance_m: float = Field(10.0, gt=0)
-    max_rotation_deg: float = Field(70.0, gt=0)
-    max_flexion_deg: float = Field(45.0, gt=0)
-    max_extension_deg: float = Field(40.0, gt=0)
-    rate_deg_per_s: float = Field(180.0, gt=0)
+    max_distance_m: float | None = Field(10.0, gt=0)
+    """Happy and angry agents look at the participant only within this horizontal distance
+    (m); ``null``: at any distance (the paper). Sad flexion (eqs. 10-11) ignores it."""
+    max_rotation_deg: float = Field(70.0, gt=0, le=180)
+    """Neck rotation clamp; 180: none (the paper)."""
+    max_flexion_deg: float = Field(45.0, gt=0, le=90)
+    max_extension_deg: float = Field(40.0, gt=0, le=90)
+    rate_deg_per_s: float | None = Field(360.0, gt=0)
+    """Fastest neck movement; ``null``: instantaneous (the paper)."""
+
+
+class ManipulationCheck(Model):
+    """Definitions of the manipulation check (``docs/simulation.md``), evakit's choices.
+
+    A *gaze opportunity* is an agent-frame in which the agent is within
+    ``opportunity_distance_m`` of the participant, within ``view_half_angle_deg`` of where the
+    participant looks and walks towards them (the participant within
+    ``approach_half_angle_deg`` of the agent's heading). The head is *on the participant* when
+    its yaw is within ``on_participant_deg`` of the direction to them.
+    """
+
+    opportunity_distance_m: float = Field(10.0, gt=0)
+    view_half_angle_deg: float = Field(50.0, gt=0, le=180)
+    approach_half_angle_deg: float = Field(90.0, gt=0, le=180)
+    on_participant_deg: float = Field(10.0, gt=0, le=180)
+    social_distance_m: float = Field(3.6, gt=0)
+    """Outer edge of Hall's social zone (3.6 m, about 12 ft)."""
 
 
 class RenderSettings(Model):
@@ -336,6 +365,7 @@ class Study(Model):
     gaits: GaitSettings = GaitSettings()
     navigation: Navigation = Navigation()
     gaze: Gaze = Gaze()
+    manipulation: ManipulationCheck = ManipulationCheck()
     render: RenderSettings = RenderSettings()
     analysis: Analysis = Analysis()
     simulation: Simulation = Simulation()
@@ -687,6 +717,9 @@ class Layout(Model):
     participant: ParticipantView
     surfaces: tuple[Surface, ...] = ()
     """Flat ground markings drawn under everything else, in order."""
+    walkable: tuple[str, ...] = ()
+    """Surface kinds that agents walk on (e.g. sidewalk, crosswalk); empty: all the ground.
+    Goals and route legs must lie on them (``evakit.sim.scenario.check_layout``)."""
     obstacles: tuple[Obstacle, ...] = ()
     props: tuple[Prop, ...] = ()
     spawn: tuple[Region, ...]
@@ -702,4 +735,12 @@ class Layout(Model):
     def _targets(self) -> Layout:
         if not self.goals and not self.routes:
             raise ValueError("a layout needs goals or routes for the agents to walk to")
+        kinds = {sf.kind for sf in self.surfaces}
+        for i, kind in enumerate(self.walkable):
+            if kind not in kinds:
+                raise KeyPathError(
+                    ("walkable", i),
+                    f"walkable surface kind '{kind}' is not the kind of any surface; expected "
+                    f"one of {', '.join(sorted(kinds)) or '(no surfaces)'}",
+                )
         return self

@@ -75,12 +75,19 @@ navigation:                 # RVO2 settings: not given in the paper; common pede
 
 gaze:                       # Section 4.4; limits and rate are evakit's (not in the paper)
   happy_flexion_deg: -5.0   # theta_happy (neck extension)
-  sad_flexion_deg: 10.0     # theta_sad (neck flexion)
-  max_distance_m: 10.0
-  max_rotation_deg: 70.0
-  max_flexion_deg: 45.0
-  max_extension_deg: 40.0
-  rate_deg_per_s: 180.0
+  sad_flexion_deg: 10.0     # theta_sad (neck flexion); applies at every distance (eqs. 10-11)
+  max_distance_m: 10.0      # happy/angry look only within 10 m (paper: null, no gate)
+  max_rotation_deg: 70.0    # neck rotation clamp (paper: 180, none)
+  max_flexion_deg: 45.0     # (paper: 90, none)
+  max_extension_deg: 40.0   # (paper: 90, none)
+  rate_deg_per_s: 360.0     # fastest head turn, as fast as the body turns (paper: null, at once)
+
+manipulation:               # manipulation check (docs/simulation.md); evakit's definitions
+  opportunity_distance_m: 10.0   # a gaze opportunity: agent within 10 m of the participant,
+  view_half_angle_deg: 50.0      # within 50 deg of where the participant looks,
+  approach_half_angle_deg: 90.0  # walking towards them (participant within 90 deg of heading)
+  on_participant_deg: 10.0       # head yaw within 10 deg of the participant: "on" them
+  social_distance_m: 3.6         # Hall's social distance (outer edge)
 
 render:                     # HTC Vive-like view; the demo renders smaller and shorter
   width: 1280

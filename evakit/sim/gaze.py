@@ -23,10 +23,17 @@ Targets per desired emotion (``p_i`` the agent's head, ``p_u`` the participant's
 - neutral: the gait's own head (``flex`` = the gait's, ``rot = 0``: a 16-point skeleton
   carries no axial head rotation).
 
-Rotation is clamped to ``[-max_rotation, max_rotation]`` and flexion to
-``[-max_extension, max_flexion]``. Gaze is active only while the participant is within
-``max_distance_m`` (horizontal); otherwise the head relaxes back to the gait's own. Both angles
-move toward their targets by at most ``rate_deg_per_s`` per second.
+evakit's limits beyond the paper (each a config key whose paper-faithful setting switches it
+off, see ``docs/formulas.md``): rotation is clamped to ``[-max_rotation, max_rotation]`` and
+flexion to ``[-max_extension, max_flexion]``; happy and angry agents look at the participant
+only while they are within ``max_distance_m`` (horizontal; ``inf``: always), otherwise their
+head relaxes back to the gait's own; both angles move toward their targets by at most
+``rate_deg_per_s`` per second (``inf``: at once). Sad flexion (eqs. 10-11) does not depend on
+the participant and applies at every distance.
+
+There is one implementation of eqs. 6-11 (:func:`gaze_targets`, rate-limited by
+:class:`GazeController`); the offline trials and a real-time engine with a moving participant
+call the same code, passing the participant's eye position at every step.
 
 The head joint is moved by rotating it about the neck joint: first a pitch by
 ``flex - gait_flex`` about the agent's lateral axis, then a yaw by ``rot`` about the vertical.
@@ -55,7 +62,12 @@ def emotion_codes(emotions) -> np.ndarray:
 
 @dataclass(frozen=True)
 class GazeSettings:
-    """Gaze parameters in radians (see :meth:`from_config`)."""
+    """Gaze parameters in radians (see :meth:`from_config`).
+
+    ``max_distance`` and ``rate`` may be ``inf`` (no distance gate, instantaneous head), and
+    ``max_rotation`` ``pi`` (no clamp): the paper's model without evakit's limits
+    (:meth:`paper`).
+    """
 
     happy_flexion: float = np.radians(-5.0)
     sad_flexion: float = np.radians(10.0)
@@ -63,19 +75,33 @@ class GazeSettings:
     max_rotation: float = np.radians(70.0)
     max_flexion: float = np.radians(45.0)
     max_extension: float = np.radians(40.0)
-    rate: float = np.radians(180.0)
+    rate: float = np.radians(360.0)
 
     @classmethod
     def from_config(cls, gaze) -> GazeSettings:
-        """From the study config's ``gaze`` section (:class:`evakit.config.schema.Gaze`)."""
+        """From the study config's ``gaze`` section (:class:`evakit.config.schema.Gaze`).
+
+        ``max_distance_m: null`` and ``rate_deg_per_s: null`` become ``inf``.
+        """
         return cls(
             happy_flexion=float(np.radians(gaze.happy_flexion_deg)),
             sad_flexion=float(np.radians(gaze.sad_flexion_deg)),
-            max_distance=float(gaze.max_distance_m),
+            max_distance=np.inf if gaze.max_distance_m is None else float(gaze.max_distance_m),
             max_rotation=float(np.radians(gaze.max_rotation_deg)),
             max_flexion=float(np.radians(gaze.max_flexion_deg)),
             max_extension=float(np.radians(gaze.max_extension_deg)),
-            rate=float(np.radians(gaze.rate_deg_per_s)),
+            rate=np.inf if gaze.rate_deg_per_s is None else float(np.radians(gaze.rate_deg_per_s)),
+        )
+
+    @classmethod
+    def paper(cls) -> GazeSettings:
+        """The paper's eqs. 6-11 as written: no distance gate, no clamps, no rate limit."""
+        return cls(
+            max_distance=np.inf,
+            max_rotation=np.pi,
+            max_flexion=np.pi / 2,
+            max_extension=np.pi / 2,
+            rate=np.inf,
         )
 
 
@@ -112,8 +138,8 @@ def gaze_targets(codes, eye, heading, participant_eye, own_flexion, settings: Ga
     flex, rot : ndarray, shape (N,)
         Target flexion and rotation (rad), clamped to the neck's limits.
     active : bool ndarray, shape (N,)
-        Agents whose gaze follows their emotion this frame (non-neutral and within
-        ``max_distance``); the others' targets are the gait's own head.
+        Agents whose gaze follows their emotion this frame: sad agents always, happy and
+        angry agents within ``max_distance``; the others' targets are the gait's own head.
     """
     codes = np.asarray(codes)
     d = np.asarray(participant_eye, dtype=np.float64)[None, :] - np.asarray(eye, dtype=np.float64)
@@ -132,7 +158,7 @@ def gaze_targets(codes, eye, heading, participant_eye, own_flexion, settings: Ga
     )
     rot = np.clip(rot, -settings.max_rotation, settings.max_rotation)
     flex = np.clip(flex, -settings.max_extension, settings.max_flexion)
-    active = (codes != NEUTRAL) & (horiz <= settings.max_distance)
+    active = (codes == SAD) | (looks & (horiz <= settings.max_distance))
     flex = np.where(active, flex, own_flexion)
     rot = np.where(active, rot, 0.0)
     return flex, rot, active
@@ -186,7 +212,7 @@ class GazeController:
         self.flexion = own
         if not self.enabled:
             return local
-        # Only agents that may gaze (non-neutral, near) or are still relaxing are computed.
+        # Only agents that may gaze (sad; happy/angry near) or are still relaxing are computed.
         c, s = np.cos(heading), np.sin(heading)
         hx, hz = local[:, HEAD, 0], local[:, HEAD, 2]
         ex = hx * c + hz * s + position[:, 0]
@@ -194,7 +220,13 @@ class GazeController:
         near = (
             np.hypot(participant_eye[0] - ex, participant_eye[2] - ez) <= self.settings.max_distance
         )
-        busy = (near & (self.codes != NEUTRAL)) | (self.flex_offset != 0) | (self.rotation != 0)
+        looks = (self.codes == HAPPY) | (self.codes == ANGRY)
+        busy = (
+            (near & looks)
+            | (self.codes == SAD)
+            | (self.flex_offset != 0)
+            | (self.rotation != 0)
+        )
         idx = np.flatnonzero(busy)
         if idx.size == 0:
             return local
@@ -203,7 +235,7 @@ class GazeController:
         flex, rot, _ = gaze_targets(
             self.codes[idx], eye, heading[idx], participant_eye, own_k, self.settings
         )
-        step = self.settings.rate * dt
+        step = self.settings.rate * dt if np.isfinite(self.settings.rate) else np.inf
         off = self.flex_offset[idx]
         off += np.clip(flex - own_k - off, -step, step)
         rt = self.rotation[idx]

@@ -172,6 +172,39 @@ def navigation_polygons(layout: Layout, participant_radius: float = PARTICIPANT_
     ]
 
 
+WALK_STEP_M = 0.25
+"""Spacing (m) of the points at which route legs are checked against the walkable surfaces."""
+
+
+def on_walkable(layout: Layout, points, tolerance: float = 0.05) -> np.ndarray:
+    """Which points (``(m, 2)``) lie on the layout's walkable ground.
+
+    With ``layout.walkable`` empty that is the whole extent; otherwise the union of the
+    surfaces of those kinds, widened by ``tolerance`` metres (points on an edge count).
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    ex = layout.extent
+    inside = (
+        (pts[:, 0] >= min(ex.x) - tolerance)
+        & (pts[:, 0] <= max(ex.x) + tolerance)
+        & (pts[:, 1] >= min(ex.z) - tolerance)
+        & (pts[:, 1] <= max(ex.z) + tolerance)
+    )
+    if not layout.walkable:
+        return inside
+    polys = [
+        np.asarray(sf.polygon, dtype=np.float64)
+        for sf in layout.surfaces
+        if sf.kind in layout.walkable
+    ]
+    on = _inside_any(pts, polys)
+    if tolerance > 0 and not on.all():
+        rest = np.flatnonzero(~on)
+        c, d = _edges(polys)
+        on[rest] = _point_segment_distance(pts[rest], c, d).min(axis=1) <= tolerance
+    return on & inside
+
+
 def _where(layout: Layout) -> str:
     return str(layout.source) if layout.source is not None else f"layout '{layout.id}'"
 
@@ -222,10 +255,30 @@ def check_layout(layout: Layout, agent_radius: float) -> None:
                 f"{where}: goals[{k}] {list(g)} is {clear:.2f} m from an obstacle or the "
                 f"participant; expected at least the agent radius {agent_radius} m"
             )
+    if layout.walkable and layout.goals:
+        off = np.flatnonzero(~on_walkable(layout, np.asarray(layout.goals, dtype=np.float64)))
+        if off.size:
+            k = int(off[0])
+            raise ConfigError(
+                f"{where}: goals[{k}] {list(layout.goals[k])} is not on a walkable surface; "
+                f"expected a point on a surface of kind {', '.join(layout.walkable)}"
+            )
     for r, route in enumerate(layout.routes):
         pts = np.asarray(route, dtype=np.float64)
         if len(pts) < 2:
             raise ConfigError(f"{where}: routes[{r}] needs at least 2 waypoints, got {len(pts)}")
+        if layout.walkable:
+            for k in range(len(pts)):
+                a, b = pts[k], pts[(k + 1) % len(pts)]
+                steps = max(2, int(np.ceil(np.hypot(*(b - a)) / WALK_STEP_M)) + 1)
+                line = a + np.linspace(0.0, 1.0, steps)[:, None] * (b - a)
+                off = np.flatnonzero(~on_walkable(layout, line))
+                if off.size:
+                    raise ConfigError(
+                        f"{where}: routes[{r}] leg {k} ({a.tolist()} -> {b.tolist()}) leaves "
+                        f"the walkable surfaces ({', '.join(layout.walkable)}) at "
+                        f"{np.round(line[off[0]], 2).tolist()}"
+                    )
         for k, p in enumerate(pts):
             if not in_extent(p):
                 raise ConfigError(f"{where}: routes[{r}][{k}] {p.tolist()} lies outside the extent")

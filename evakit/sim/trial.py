@@ -49,6 +49,7 @@ from evakit.sim.crowd import steering_for_layout
 from evakit.sim.engine import EvaEngine
 from evakit.sim.gaits import assign_gaits, read_gea_table
 from evakit.sim.gaze import GazeController, GazeSettings, emotion_codes
+from evakit.sim.manipulation import CheckSettings, manipulation_check, rows_for_meta
 from evakit.sim.playback import GaitPlayer, make_loop
 from evakit.sim.rvo import RVOCrowd
 from evakit.sim.scenario import check_layout, navigation_polygons, sample_spawn
@@ -362,6 +363,8 @@ class TrialSetup:
         The manifest's ``meta`` (``targets_reached`` is added when the trial is recorded).
     emotion, gender, gait_id, agent : ndarray of str
     agent_radius : float
+    check : CheckSettings
+        The study's manipulation check (``meta.manipulation`` of the recorded trial).
     """
 
     engine: EvaEngine
@@ -374,6 +377,7 @@ class TrialSetup:
     gait_id: np.ndarray
     agent: np.ndarray
     agent_radius: float
+    check: CheckSettings = field(default_factory=CheckSettings)
 
     @property
     def num_agents(self) -> int:
@@ -433,12 +437,14 @@ class TrialRecorder:
         """The frames recorded so far as a :class:`Trial`.
 
         ``meta`` entries are added to the setup's; ``live`` are the pose-track arrays of a
-        live trial (``participant_eye``, ``participant_quat``, ``pose_log``).
+        live trial (``participant_eye``, ``participant_quat``, ``pose_log``). ``meta`` gets the
+        manipulation check (``meta.manipulation``, :mod:`evakit.sim.manipulation`; for a live
+        trial with the participant's recorded position and view).
         """
         setup, f = self.setup, self.count
         full = {**setup.meta, "targets_reached": setup.engine.steering.reached.tolist()}
         full.update(meta or {})
-        return Trial(
+        trial = Trial(
             fps=setup.fps,
             root_xz=self.root[:f],
             heading=self.heading[:f],
@@ -453,6 +459,9 @@ class TrialRecorder:
             meta=full,
             **live,
         )
+        if f:
+            full["manipulation"] = rows_for_meta(manipulation_check(trial, setup.check))
+        return trial
 
 
 def prepare_trial(
@@ -632,6 +641,7 @@ def prepare_trial(
         gait_id=np.array(assignment.gait_id),
         agent=np.array([f"id{a + 1:02d}" for a in range(n)]),
         agent_radius=float(nav.agent_radius),
+        check=CheckSettings.from_config(study.manipulation),
     )
 
 

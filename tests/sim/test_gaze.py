@@ -22,7 +22,7 @@ from evakit.sim.gaze import (
     rotate_head,
 )
 
-S = GazeSettings()  # the paper's -5 / +10 deg, limits 70 / 45 / 40 deg, 10 m, 180 deg/s
+S = GazeSettings()  # the paper's -5 / +10 deg, evakit's limits 70 / 45 / 40 deg, 10 m, 360 deg/s
 EYE = np.array([[0.0, 1.7, 0.0]])
 
 
@@ -95,14 +95,45 @@ def test_sad_looks_down_without_rotation():
         assert (f, r, a) == (pytest.approx(10.0), 0.0, True)
 
 
-def test_neutral_keeps_its_gait_head_and_distance_gates_gaze():
+def test_neutral_keeps_its_gait_head_and_distance_gates_only_looking():
     f, r, a = targets(NEUTRAL, [3.0, 1.7, 4.0], own=0.2)
     assert (f, r, a) == (pytest.approx(np.degrees(0.2)), 0.0, False)
-    for code in (HAPPY, ANGRY, SAD):  # participant 10.5 m away (> max_distance 10 m)
+    for code in (HAPPY, ANGRY):  # participant 10.5 m away (> max_distance 10 m)
         f, r, a = targets(code, [0.0, 1.7, 10.5], own=0.2)
         assert (f, r, a) == (pytest.approx(np.degrees(0.2)), 0.0, False)
     _, _, a = targets(HAPPY, [0.0, 1.7, 9.9])
     assert a
+    # eqs. 10-11 do not depend on the participant: sad flexion at 10.5 m and at 20 m
+    for far in (10.5, 20.0):
+        assert targets(SAD, [0.0, 1.7, far], own=0.2) == (pytest.approx(10.0), 0.0, True)
+
+
+def test_paper_settings_have_no_gate_clamp_or_rate():
+    # GazeSettings.paper(): the paper's equations alone
+    p = GazeSettings.paper()
+    codes, eye, part = np.array([HAPPY]), EYE, np.array([-1.0, 1.7, -4.0])
+    f, r, a = gaze_targets(codes, eye, np.zeros(1), part, np.zeros(1), p)
+    # behind-right, 4.1 m: atan2(-1, -4) = -165.96 deg, unclamped
+    assert np.degrees(r[0]) == pytest.approx(np.degrees(np.arctan2(-1.0, -4.0))) and a[0]
+    f, r, a = gaze_targets(codes, eye, np.zeros(1), np.array([0.0, 1.7, 60.0]), np.zeros(1), p)
+    assert a[0] and r[0] == pytest.approx(0.0)  # no distance gate
+    ctl = GazeController(codes, p)
+    ctl.update(local_pose(pitch_deg=4.0), np.zeros(1), np.zeros((1, 2)), np.array([3.0, 1.7, 4.0]),
+               1 / 30)
+    # no rate limit: at the target (atan2(3, 4) = 36.87 deg) after one update
+    assert np.degrees(ctl.rotation[0]) == pytest.approx(36.869898, abs=0.5)
+    assert np.degrees(ctl.flexion[0]) == pytest.approx(-5.0)
+
+
+def test_sad_agent_far_away_gets_its_flexion_in_the_controller():
+    # a sad gait drooping 20 deg, participant 20 m away: EVA-G sets theta_sad = 10, EVA-O keeps 20
+    on, off = GazeController(np.array([SAD]), S), GazeController(np.array([SAD]), S, enabled=False)
+    part = np.array([0.0, 1.7, 20.0])
+    for _ in range(10):
+        on.update(local_pose(pitch_deg=20.0), np.zeros(1), np.zeros((1, 2)), part, 1 / 30)
+        off.update(local_pose(pitch_deg=20.0), np.zeros(1), np.zeros((1, 2)), part, 1 / 30)
+    assert np.degrees(on.flexion[0]) == pytest.approx(10.0, abs=1e-4)
+    assert np.degrees(off.flexion[0]) == pytest.approx(20.0, abs=1e-4)
 
 
 def local_pose(n=1, pitch_deg=0.0):
@@ -132,7 +163,7 @@ def test_rotate_head_about_neck():
 def test_controller_rate_limit_and_steady_state():
     # happy agent facing +Z, participant at (3, 1.7+, 4): rotation ramps 6 deg a step (180/30)
     codes = np.array([HAPPY, SAD, NEUTRAL])
-    ctl = GazeController(codes, S)
+    ctl = GazeController(codes, GazeSettings(rate=np.radians(180.0)))
     own = 8.0
     part = np.array([3.0, 1.7, 4.0])
     heading = np.zeros(3)
@@ -181,6 +212,10 @@ def test_settings_from_config(eva_study):
     assert np.degrees(s.happy_flexion) == pytest.approx(-5.0)
     assert np.degrees(s.sad_flexion) == pytest.approx(10.0)
     assert s.max_distance == 10.0
+    paper = GazeSettings.from_config(
+        eva_study.gaze.model_copy(update={"max_distance_m": None, "rate_deg_per_s": None})
+    )
+    assert paper.max_distance == np.inf and paper.rate == np.inf
 
 
 def test_far_agents_are_left_untouched_near_ones_gaze():

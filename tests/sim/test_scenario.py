@@ -14,6 +14,7 @@ from evakit.sim.scenario import (
     is_simple,
     layout_polygons,
     navigation_polygons,
+    on_walkable,
     points_in_polygon,
     regular_polygon,
     rvo_polygon,
@@ -87,6 +88,37 @@ def test_check_layout_accepts_the_minimal_one():
 def test_check_layout_errors_name_the_key(kw, message):
     with pytest.raises(ConfigError, match=message):
         check_layout(minimal_layout(**kw), 0.3)
+
+
+WALK = [  # a sidewalk along z = -9 ... -7 and a crossing strip up the middle, |x| < 1
+    {"kind": "sidewalk", "polygon": [[-10, -9.5], [10, -9.5], [10, -7], [-10, -7]]},
+    {"kind": "crosswalk", "polygon": [[-1, -7], [1, -7], [1, 9], [-1, 9]]},
+]
+
+
+def test_walkable_surfaces_hold_goals_and_route_legs():
+    ok = minimal_layout(
+        surfaces=WALK, walkable=["sidewalk", "crosswalk"], obstacles=[], goals=[],
+        routes=[[[-6, -8], [0, -8], [0, 5], [0.5, 5], [0.5, -8]]],
+    )
+    check_layout(ok, 0.3)
+    assert on_walkable(ok, [[0, 3], [5, -8], [5, 3], [1.04, 3]]).tolist() == [
+        True, True, False, True  # on the edge within the 5 cm tolerance
+    ]
+    # a leg from the sidewalk across the lawn
+    bad = ok.model_copy(update={"routes": (((-6.0, -8.0), (5.0, 3.0)),)})
+    with pytest.raises(ConfigError, match=r"routes\[0\] leg 0 .*leaves the walkable surfaces"):
+        check_layout(bad, 0.3)
+    goals = ok.model_copy(update={"routes": (), "goals": ((0.0, 3.0), (5.0, 3.0))})
+    with pytest.raises(ConfigError, match=r"goals\[1\] \[5.0, 3.0\] is not on a walkable"):
+        check_layout(goals, 0.3)
+    # without 'walkable' all the ground is
+    assert on_walkable(minimal_layout(), [[5, 3], [11, 0]]).tolist() == [True, False]
+
+
+def test_walkable_kinds_must_name_surfaces():
+    with pytest.raises(ValueError, match="walkable surface kind 'road' is not the kind"):
+        minimal_layout(surfaces=WALK, walkable=["road"])
 
 
 @pytest.mark.parametrize("scenario", ["crossing", "garden", "parking", "scifi"])

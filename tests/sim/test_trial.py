@@ -35,7 +35,7 @@ def test_manifest_layout(eva_study, library, tmp_path):
     assert set(a["gender"]) == {"male", "female"}
     meta = json.loads(str(a["meta"]))
     assert meta["scenario"] == "crossing" and meta["condition"] == "eva-g"
-    assert meta["participant_position"] == [7.0, 7.0] and meta["participant_eye_height"] == 1.65
+    assert meta["participant_position"] == [6.8, 6.8] and meta["participant_eye_height"] == 1.65
     assert meta["participant_look_at"] == [-4.0, -4.0] and meta["study"] == "eva2019"
     assert meta["participant"] == "" and meta["seed"] == default_seed(eva_study, "crossing")
     # joints sit on the agents: root joint within the gait's sway of root_xz
@@ -88,7 +88,8 @@ def test_eva_o_and_eva_g_share_agents_and_differ_in_gaze(eva_study, library):
     assert np.array_equal(o.root_xz, g.root_xz)  # gaze does not change navigation
     assert np.all(o.neck_rotation_deg == 0)
     # in EVA-G every agent whose emotion gazes does so within 10 m of the participant
-    eye = np.array([1.8, 1.65, -6.2])
+    (px, pz), ph = g.meta["participant_position"], g.meta["participant_eye_height"]
+    eye = np.array([px, ph, pz])
     head = g.joints[:, :, 3]
     dist = np.hypot(head[..., 0] - eye[0], head[..., 2] - eye[2])
     checked = 0

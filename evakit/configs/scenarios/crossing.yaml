@@ -11,15 +11,18 @@ name: Crossing
 description: City intersection with buildings on four corners; pedestrians cross on zebras.
 extent: {x: [-30, 30], z: [-30, 30]}
 ground_color: [0.30, 0.30, 0.32]          # asphalt
+walkable: [sidewalk, crosswalk]            # agents keep off the roads outside the crossing
 sky_color: [0.62, 0.75, 0.90]
 duration_s: 30
 
 participant:
-  position: [7.0, 7.0]
+  position: [6.8, 6.8]
   eye_height: 1.65
   look_at: [-4.0, -4.0]
 
 surfaces:                                  # flat markings (drawn only; agents ignore them)
+  # the junction is a scramble crossing: all traffic stops and pedestrians cross every way
+  - {kind: crosswalk, color: [0.40, 0.40, 0.42], polygon: [[-6.2, -6.2], [6.2, -6.2], [6.2, 6.2], [-6.2, 6.2]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[3.5, 3.5], [30, 3.5], [30, 30], [3.5, 30]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[-30, 3.5], [-3.5, 3.5], [-3.5, 30], [-30, 30]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[-30, -30], [-3.5, -30], [-3.5, -3.5], [-30, -3.5]]}
@@ -61,7 +64,7 @@ props:
   - {kind: lamp, position: [-12, 3.8], height: 5}
   - {kind: lamp, position: [12, -3.8], height: 5}
   - {kind: lamp, position: [-12, -3.8], height: 5}
-  - {kind: sign, position: [3.75, 3.75], height: 3, radius: 0.3, color: [0.15, 0.55, 0.20]}
+  - {kind: sign, position: [7.8, 3.75], height: 3, radius: 0.3, color: [0.15, 0.55, 0.20]}
   - {kind: sign, position: [-3.75, 3.75], height: 3, radius: 0.3, color: [0.15, 0.55, 0.20]}
   - {kind: sign, position: [-3.75, -3.75], height: 3, radius: 0.3, color: [0.15, 0.55, 0.20]}
   - {kind: sign, position: [3.75, -3.75], height: 3, radius: 0.3, color: [0.15, 0.55, 0.20]}
@@ -70,17 +73,15 @@ props:
   - {kind: tree, position: [-14, 7.4], height: 4, radius: 0.8}
   - {kind: tree, position: [14, -7.4], height: 4, radius: 0.8}
 
-spawn:                                     # the corners next to the participant's zebras
-  - {x: [4.0, 6.2], z: [4.0, 6.2]}
-  - {x: [-7.5, -4.0], z: [4.0, 7.5]}
-  - {x: [4.0, 7.5], z: [-7.5, -4.0]}
+spawn:
+  - {x: [-0.5, 3.0], z: [-0.5, 3.0]}
 
-routes:                                    # agent k walks route k % 4 (two agents each)
-  # round the junction anticlockwise on the inner lane of the zebras
-  - [[4.6, 4.6], [-4.6, 4.6], [-4.6, -4.6], [4.6, -4.6]]
-  # round the junction clockwise on the outer lane
-  - [[5.6, 5.6], [5.6, -5.6], [-5.6, -5.6], [-5.6, 5.6]]
-  # across the north arm, along the west street's north sidewalk and back
-  - [[4.6, 4.6], [-4.6, 4.6], [-15, 4.6], [-15, 5.8], [-5.8, 5.8], [5.6, 5.6]]
-  # across the east arm, along the south street's east sidewalk and back
-  - [[4.6, 4.6], [4.6, -4.6], [4.6, -15], [5.8, -15], [5.8, -5.8], [5.6, 5.6]]
+routes:
+  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  - [[4.1, -0.7], [3.8, 5.1], [-0.1, 2.8], [5.6, 3.5]]
+  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  - [[-0.7, 4.1], [5.0, 3.8], [2.8, -0.1], [3.5, 5.6]]
+  # bow-tie r 7.5/3.5 m, -20/+20 deg: ideal opportunity share 57%
+  - [[3.6, 0.0], [3.6, 5.3], [0.0, 3.6], [5.3, 3.6]]
+  # bow-tie r 7.5/3.5 m, +35/+0 deg: ideal opportunity share 56%
+  - [[-0.6, 5.5], [4.3, 4.3], [1.5, 1.5], [3.4, 6.2]]

@@ -13,7 +13,7 @@ sky_color: [0.60, 0.76, 0.92]
 duration_s: 30
 
 participant:
-  position: [1.8, -6.2]
+  position: [0.0, -9.5]
   eye_height: 1.65
   look_at: [0.0, 0.0]
 
@@ -48,7 +48,7 @@ obstacles:
   - {kind: wall, height: 1.3, color: [0.16, 0.38, 0.16], polygon: [[11.3, 1], [12, 1], [12, 11.3], [11.3, 11.3]]}
 
 props:
-  - {kind: bench, position: [-2.0, -6.5], height: 0.45, radius: 0.5, color: [0.45, 0.30, 0.18]}
+  - {kind: bench, position: [-2.4, -10.6], height: 0.45, radius: 0.5, color: [0.45, 0.30, 0.18]}
   - {kind: bench, position: [2.0, 6.5], height: 0.45, radius: 0.5, color: [0.45, 0.30, 0.18]}
   - {kind: bench, position: [6.5, -2.0], height: 0.45, radius: 0.5, color: [0.45, 0.30, 0.18]}
   - {kind: bench, position: [-6.5, 2.0], height: 0.45, radius: 0.5, color: [0.45, 0.30, 0.18]}
@@ -59,24 +59,17 @@ props:
   - {kind: bush, position: [4.0, -10.3], height: 0.9, radius: 0.6}
   - {kind: bush, position: [-4.0, -10.3], height: 0.9, radius: 0.6}
   - {kind: lamp, position: [1.5, 3.0], height: 3.5}
-  - {kind: lamp, position: [-1.5, -3.0], height: 3.5}
+  - {kind: lamp, position: [-1.5, 3.0], height: 3.5}
 
 spawn:
-  - {x: [-4.5, 4.5], z: [-4.5, -2.4]}
-  - {x: [-4.5, 4.5], z: [2.4, 4.5]}
-  - {x: [-4.5, -2.4], z: [-2.4, 2.4]}
-  - {x: [2.4, 4.5], z: [-2.4, 2.4]}
+  - {x: [-4.5, 4.5], z: [-6.8, -3.0]}
 
-goals:                                     # points on the paths; a new one when reached
-  - [0.0, -7.0]
-  - [0.0, 9.5]
-  - [9.5, 0.0]
-  - [-9.5, 0.0]
-  - [3.54, 3.54]
-  - [-3.54, 3.54]
-  - [-3.54, -3.54]
-  - [3.54, -3.54]
-  - [4.0, 0.0]
-  - [-4.0, 0.0]
-  - [0.0, 4.0]
-  - [0.0, -4.0]
+routes:
+  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  - [[3.4, -2.2], [-0.9, -6.1], [-2.1, -1.8], [1.5, -6.3]]
+  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  - [[-3.4, -2.2], [0.9, -6.1], [2.1, -1.8], [-1.5, -6.3]]
+  # bow-tie r 7.0/3.5 m, +20/-20 deg: ideal opportunity share 58%
+  - [[2.4, -2.9], [-1.2, -6.2], [-2.4, -2.9], [1.2, -6.2]]
+  # bow-tie r 7.0/3.5 m, -35/+0 deg: ideal opportunity share 57%
+  - [[-4.0, -3.8], [0.0, -6.0], [0.0, -2.5], [-2.0, -6.6]]

@@ -14,7 +14,7 @@ sky_color: [0.64, 0.76, 0.90]
 duration_s: 30
 
 participant:
-  position: [0.0, 13.4]
+  position: [0.0, 12.8]
   eye_height: 1.65
   look_at: [0.0, 0.0]
 
@@ -35,9 +35,6 @@ obstacles:
   - {kind: car, height: 1.5, color: [0.80, 0.80, 0.82], polygon: [[-17.35, 3.6], [-15.45, 3.6], [-15.45, 8.1], [-17.35, 8.1]]}
   - {kind: car, height: 1.6, color: [0.15, 0.18, 0.35], polygon: [[-12.15, 3.6], [-10.25, 3.6], [-10.25, 8.1], [-12.15, 8.1]]}
   - {kind: car, height: 1.5, color: [0.20, 0.20, 0.22], polygon: [[-9.55, 3.6], [-7.65, 3.6], [-7.65, 8.1], [-9.55, 8.1]]}
-  - {kind: car, height: 1.5, color: [0.85, 0.70, 0.20], polygon: [[-4.35, 3.6], [-2.45, 3.6], [-2.45, 8.1], [-4.35, 8.1]]}
-  - {kind: car, height: 1.5, color: [0.30, 0.45, 0.30], polygon: [[2.45, 3.6], [4.35, 3.6], [4.35, 8.1], [2.45, 8.1]]}
-  - {kind: car, height: 1.7, color: [0.75, 0.75, 0.78], polygon: [[5.05, 3.6], [6.95, 3.6], [6.95, 8.1], [5.05, 8.1]]}
   - {kind: car, height: 1.5, color: [0.55, 0.10, 0.10], polygon: [[10.25, 3.6], [12.15, 3.6], [12.15, 8.1], [10.25, 8.1]]}
   - {kind: car, height: 1.5, color: [0.12, 0.30, 0.55], polygon: [[15.45, 3.6], [17.35, 3.6], [17.35, 8.1], [15.45, 8.1]]}
   - {kind: car, height: 1.5, color: [0.90, 0.90, 0.90], polygon: [[18.05, 3.6], [19.95, 3.6], [19.95, 8.1], [18.05, 8.1]]}
@@ -53,8 +50,8 @@ obstacles:
   - {kind: car, height: 1.5, color: [0.50, 0.08, 0.12], polygon: [[15.45, -8.1], [17.35, -8.1], [17.35, -3.6], [15.45, -3.6]]}
 
 props:
-  - {kind: lamp, position: [-10.8, 11.2], height: 6}
-  - {kind: lamp, position: [10.8, 11.2], height: 6}
+  - {kind: lamp, position: [-10.8, 13.7], height: 6}
+  - {kind: lamp, position: [10.8, 13.7], height: 6}
   - {kind: lamp, position: [-21.5, -0.25], height: 7}
   - {kind: lamp, position: [21.5, -0.25], height: 7}
   - {kind: sign, position: [-6.0, 13.9], height: 3.2, radius: 1.2, color: [0.80, 0.20, 0.15]}
@@ -62,18 +59,15 @@ props:
   - {kind: sign, position: [-18.5, 13.9], height: 3.0, radius: 1.0, color: [0.85, 0.65, 0.15]}
   - {kind: sign, position: [18.5, 13.9], height: 3.4, radius: 1.0, color: [0.20, 0.60, 0.35]}
 
-spawn:                                     # near the stores, so shoppers pass close early
-  - {x: [-14, -2], z: [11.6, 12.6]}
-  - {x: [2, 14], z: [11.6, 12.6]}
-  - {x: [-14, 14], z: [8.7, 10.8]}
-  - {x: [-8, 14], z: [-1.5, 1.5]}
+spawn:
+  - {x: [-5.0, 5.0], z: [5.0, 9.5]}
 
-routes:                                    # agent k walks route k % 4 (two agents each)
-  # along the sidewalk, back along the aisle in front of the stores
-  - [[-16, 12.0], [16, 12.0], [16, 9.2], [-16, 9.2]]
-  # through the walkway to the far side of the lot and back
-  - [[-1.0, 12.0], [-1.0, -12.0], [1.0, -12.0], [1.0, 12.0]]
-  # round the north row of cars
-  - [[-21.5, 0.6], [21.5, 0.6], [21.5, 10.0], [-21.5, 10.0]]
-  # from the middle aisle up the walkway to the stores, back through an empty bay
-  - [[13.8, -1.0], [1.6, -1.0], [1.6, 10.6], [13.8, 10.6]]
+routes:
+  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  - [[3.4, 5.5], [-0.9, 9.4], [-2.1, 5.1], [1.5, 9.6]]
+  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  - [[-3.4, 5.5], [0.9, 9.4], [2.1, 5.1], [-1.5, 9.6]]
+  # bow-tie r 7.5/3.5 m, -20/+20 deg: ideal opportunity share 57%
+  - [[2.6, 5.8], [-1.2, 9.5], [-2.6, 5.8], [1.2, 9.5]]
+  # bow-tie r 8.0/3.5 m, +35/-5 deg: ideal opportunity share 56%
+  - [[-4.6, 6.2], [0.3, 9.3], [0.7, 4.8], [-2.0, 9.9]]

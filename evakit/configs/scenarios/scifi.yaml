@@ -12,9 +12,9 @@ sky_color: [0.05, 0.06, 0.12]             # space, seen over the walls
 duration_s: 30
 
 participant:
-  position: [0.0, -5.2]
+  position: [0.0, -8.5]
   eye_height: 1.65
-  look_at: [0.0, 3.0]
+  look_at: [0.0, 1.0]
 
 surfaces:
   - {kind: marking, color: [0.30, 0.60, 0.75], polygon: [[-0.6, -9.6], [0.6, -9.6], [0.6, -2.6], [-0.6, -2.6]]}
@@ -42,7 +42,7 @@ obstacles:
   # consoles by the north wall and at the hub
   - {kind: console, height: 1.1, color: [0.20, 0.24, 0.32], polygon: [[-5.0, 8.2], [-2.0, 8.2], [-2.0, 9.0], [-5.0, 9.0]]}
   - {kind: console, height: 1.1, color: [0.20, 0.24, 0.32], polygon: [[2.0, 8.2], [5.0, 8.2], [5.0, 9.0], [2.0, 9.0]]}
-  - {kind: console, height: 1.0, color: [0.20, 0.24, 0.32], polygon: [[4.0, -3.2], [5.2, -3.2], [5.2, -2.0], [4.0, -2.0]]}
+  - {kind: console, height: 1.0, color: [0.20, 0.24, 0.32], polygon: [[-0.6, 5.8], [0.6, 5.8], [0.6, 7.0], [-0.6, 7.0]]}
 
 props:
   - {kind: light, position: [-6.0, 8.9], height: 3.4, radius: 0.12}
@@ -55,19 +55,14 @@ props:
   - {kind: plant, position: [3.0, -8.9], height: 1.0, radius: 0.35, color: [0.20, 0.55, 0.35]}
 
 spawn:
-  - {x: [-5.5, -2.5], z: [-5.0, 6.0]}
-  - {x: [2.5, 5.5], z: [-1.0, 6.0]}
-  - {x: [-2.0, 2.0], z: [4.0, 7.0]}
+  - {x: [-4.5, 4.5], z: [-5.6, -1.8]}
 
-goals:
-  - [-5.5, 6.5]
-  - [5.5, 6.5]
-  - [-5.0, 0.0]
-  - [5.5, 0.5]
-  - [-5.0, -5.5]
-  - [5.5, -5.5]
-  - [0.0, 6.5]
-  - [-2.5, -3.5]
-  - [2.5, -4.5]
-  - [-3.0, 3.0]
-  - [3.0, 3.5]
+routes:                                    # agent k walks route k % 4
+  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  - [[-3.4, -1.2], [0.9, -5.1], [2.1, -0.8], [-1.5, -5.3]]
+  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  - [[3.4, -1.2], [-0.9, -5.1], [-2.1, -0.8], [1.5, -5.3]]
+  # bow-tie r 7.0/3.5 m, -20/+20 deg: ideal opportunity share 58%
+  - [[-2.4, -1.9], [1.2, -5.2], [2.4, -1.9], [-1.2, -5.2]]
+  # bow-tie r 7.0/3.5 m, +35/+0 deg: ideal opportunity share 57%
+  - [[4.0, -2.8], [0.0, -5.0], [0.0, -1.5], [2.0, -5.6]]
