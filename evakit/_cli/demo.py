@@ -31,8 +31,8 @@ class DemoSettings:
     report_dir: Path | None = None
     participants: int | None = None
     gaits: int | None = None
-    width: int = 320
-    height: int = 240
+    width: int = 640
+    height: int = 360
     fps: float = 15.0
     duration: float | None = 4.0
     """Seconds of each rendered stimulus; None renders the whole trial."""
@@ -220,8 +220,9 @@ def _pep_accuracy(pep_dir: Path) -> float | None:
               help="Gaits in the synthetic library [default: the config's (342)].")
 @click.option("--full-size", is_flag=True,
               help="Render stimuli at the config's size, frame rate and trial length.")
-@click.option("--width", type=click.IntRange(min=16), default=320, show_default=True)
-@click.option("--height", type=click.IntRange(min=16), default=240, show_default=True)
+@click.option("--width", type=click.IntRange(min=16), default=640, show_default=True,
+              help="Stimulus width (16:9 with --height keeps the config's field of view).")
+@click.option("--height", type=click.IntRange(min=16), default=360, show_default=True)
 @click.option("--fps", type=click.FloatRange(min=1), default=15.0, show_default=True)
 @click.option("--duration", type=click.FloatRange(min=0.1), default=4.0, show_default=True,
               help="Seconds of each rendered stimulus.")

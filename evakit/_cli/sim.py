@@ -85,9 +85,13 @@ def trial_command(
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
+    from evakit.sim.manipulation import POOLED, CheckSettings, manipulation_check
+    from evakit.sim.manipulation_csv import update_manipulation_csv
     from evakit.sim.trial import simulate_trial
 
     study = load_study(config)
+    check = CheckSettings.from_config(study.manipulation)
+    checked = []
     exp = ExperimentDir.for_study(study.name, experiment_dir)
     library = exp.gaits if library is None else library
     gea = exp.gea if gea is None else gea
@@ -127,6 +131,19 @@ def trial_command(
             f"{path}: {s} x {c}{' (' + p + ')' if p else ''}, {trial.num_agents} agents, "
             f"{trial.num_frames} frames at {trial.fps:g} fps, seed {trial.meta['seed']}; {emotions}"
         )
+        rows = manipulation_check(trial, check)
+        pooled = [r for r in rows if r.emotion == POOLED]
+        if pooled:
+            r = pooled[0]
+            on = "-" if r.opportunity_frames == 0 else f"{r.on_participant_share:.0%}"
+            click.echo(
+                f"  {POOLED}: gaze opportunities {r.opportunity_share:.0%} of agent-frames, "
+                f"head on the participant in {on} of them"
+            )
+        if output is None or all_trials:
+            checked += rows
+    if checked:
+        click.echo(f"{update_manipulation_csv(exp.manipulation, checked)}: manipulation check")
 
 
 @click.command("sim")

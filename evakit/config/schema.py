@@ -275,8 +275,9 @@ class RenderSettings(Model):
     fps: int = Field(30, ge=1, le=MAX_FPS)
     duration_s: float | None = None
     """None: the scenario's trial duration."""
-    fov_deg: float = Field(100.0, gt=10, lt=170)
-    """Vertical field of view of the head-mounted display (HTC Vive: about 110 deg diagonal)."""
+    fov_deg: float = Field(70.0, gt=10, lt=170)
+    """Vertical field of view (deg). 70 on a 16:9 frame is the HTC Vive's 110 deg diagonal
+    (102.5 deg horizontal); see docs/rendering.md."""
 
 
 class Analysis(Model):

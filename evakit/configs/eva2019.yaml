@@ -89,11 +89,11 @@ manipulation:               # manipulation check (docs/simulation.md); evakit's 
   on_participant_deg: 10.0       # head yaw within 10 deg of the participant: "on" them
   social_distance_m: 3.6         # Hall's social distance (outer edge)
 
-render:                     # HTC Vive-like view; the demo renders smaller and shorter
+render:                     # the demo renders smaller (640x360) and shorter
   width: 1280
   height: 720
   fps: 30
-  fov_deg: 100.0
+  fov_deg: 70.0             # vertical; on 16:9 the HTC Vive's 110 deg diagonal (102.5 deg wide)
 
 analysis:                   # Section 5.3
   alpha: 0.05

@@ -14,6 +14,7 @@ module spells a file name of the layout. The files (docs/file-formats.md describ
       gea.csv                       .gea              (evakit gea label)
       pep/, pep/model.joblib        .pep, .pep_model  (evakit gea evaluate | train)
       trials/<s>__<c>[__<p>].npz    .trials, .trial(s, c, p), .identification_trial(agent)
+      trials/manipulation.csv       .manipulation     (evakit simulate trial)
       stimuli/, stimuli.csv         .stimuli, .stimuli_csv  (evakit render)
       gait_clips/                   .gait_clips       (evakit render gaits)
       responses.csv, ...            .responses, .identification_responses, .answers(layout)
@@ -185,6 +186,11 @@ class ExperimentDir:
     def trial(self, scenario: str, condition: str, participant: str | None = None) -> Path:
         """``trials/<scenario>__<condition>[__<participant>].npz``."""
         return self.trials / f"{trial_stem(scenario, condition, participant)}.npz"
+
+    @property
+    def manipulation(self) -> Path:
+        """``trials/manipulation.csv``: the manipulation check of every trial simulated."""
+        return self.trials / "manipulation.csv"
 
     def identification_trial(self, agent: str) -> Path:
         """``trials/identification__<agent>.npz``."""

@@ -102,9 +102,10 @@ def render_gait_clip(gait: Gait, out_dir: str | Path, options: GaitClipOptions) 
 
 def contact_sheet(
     posters: list[Path], labels: list[str], path: str | Path, *, columns: int = 6,
-    title: str = "",
+    title: str = "", cell_in: float = 2.0,
 ) -> Path:
-    """A grid of poster images with a label under each (PNG)."""
+    """A grid of poster images with a label over each (PNG); each ``cell_in`` inches tall at
+    110 dpi (3.3: about 360 px, a 640x360 poster at its own size)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -117,7 +118,7 @@ def contact_sheet(
     cols = min(columns, len(imgs))
     rows = int(np.ceil(len(imgs) / cols))
     h, w = imgs[0].shape[:2]
-    cell = 2.0
+    cell = float(cell_in)
     fig, axes = plt.subplots(rows, cols, figsize=(cols * cell * w / h, rows * (cell + 0.25)),
                              squeeze=False)
     for ax in axes.ravel():

@@ -308,6 +308,8 @@ def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, sett
            f"*{fig_resp.caption}* (Vector version: `{fig_resp.svg.name}`.)", ""]
     if legend:
         md += ["Items:", ""] + [f"- {x}" for x in legend] + [""]
+    if res.manipulation is not None:
+        md += ["## Manipulation check", "", res.manipulation.markdown(), ""]
     md += ["## Friedman tests", "", t3.markdown(), ""]
     md += ["## Post hoc Wilcoxon signed-rank tests", "", t5.markdown(), ""]
     if t4 is not None:
@@ -431,6 +433,8 @@ def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings
     legend = _item_legend(spec)
     if legend:
         h.append('<ul class="summary">' + "".join(f"<li>{e(x)}</li>" for x in legend) + "</ul>")
+    if res.manipulation is not None:
+        h.append(f'<h2>Manipulation check</h2><div class="scroll">{res.manipulation.html()}</div>')
     h.append(f'<h2>Friedman tests</h2><div class="scroll">{t3.html()}</div>')
     h.append(f'<h2>Post hoc Wilcoxon signed-rank tests</h2><div class="scroll">{t5.html()}</div>')
     if t4 is not None:

@@ -110,6 +110,8 @@ class _Results:
     comparison: object | None = None
     paper_note: str = ""
     versions: dict = field(default_factory=dict)
+    manipulation: object | None = None
+    """The stimuli's manipulation check (:mod:`evakit.report.manipulation`), or None."""
 
 
 def software_versions() -> dict[str, str]:
@@ -198,6 +200,7 @@ def build_report(
     sources: tuple[InputSource, ...] | list[InputSource] = (),
     paper_tables_dir: str | Path | None = None,
     source_name: str = "responses",
+    manipulation=None,
 ) -> ReportSummary:
     """Analyse the answers and write the whole report into ``out_dir``.
 
@@ -218,6 +221,9 @@ def build_report(
         used when ``spec.replicates == "eva2019"``.
     source_name : str
         How the inputs are named in error messages.
+    manipulation : PaperTable, optional
+        The stimuli's manipulation check (:func:`evakit.report.manipulation.manipulation_section`),
+        shown after the answers' figure.
 
     Returns
     -------
@@ -262,6 +268,7 @@ def build_report(
         sources=tuple(sources),
         simulated=any(s.simulated for s in sources),
         versions=software_versions(),
+        manipulation=manipulation,
     )
     files: list[Path] = []
 
@@ -500,7 +507,12 @@ def report_study(
                                    simulated))
     sources += ingests
     out = report_dir(study.name, out_dir)
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.report.manipulation import manipulation_section
+
+    manip = manipulation_section(ExperimentDir.for_study(study.name, experiment_dir).manipulation,
+                                 study)
     return build_report(
         responses, ident, spec=spec, out_dir=out, sources=sources,
-        paper_tables_dir=paper_tables_dir, source_name=str(db),
+        paper_tables_dir=paper_tables_dir, source_name=str(db), manipulation=manip,
     )

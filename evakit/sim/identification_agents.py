@@ -153,7 +153,13 @@ def simulate_identification_agent(
         n_agents=1,
         emotions=[agent.emotion],
         genders=[agent.gender],
-        spawn_within_m=float(study.gaze.max_distance_m) * SPAWN_RANGE_FRACTION,
+        # no gaze distance gate (null, the paper's): the manipulation check's opportunity range
+        spawn_within_m=float(
+            study.gaze.max_distance_m
+            if study.gaze.max_distance_m is not None
+            else study.manipulation.opportunity_distance_m
+        )
+        * SPAWN_RANGE_FRACTION,
     )
     meta = {
         **trial.meta,

@@ -1,17 +1,20 @@
-# Crossing: a busy city intersection (the paper's Section 5.2.2, 8 agents).
+# Crossing: a busy city intersection (the paper's Section 5.2.2, 8 agents), a scramble crossing.
 # Two 7 m roads cross at the origin (road along X: |z| < 3.5; road along Z: |x| < 3.5).
 # Sidewalks run from the kerb (|x| or |z| = 3.5) to the building line at 8 m; a zebra crossing
 # spans each arm just outside the junction (4 m < |x| or |z| < 6 m). Buildings stand on the
-# four corner blocks. The participant stands on the north-east corner, as if waiting to cross,
-# looking over the junction to the south-west: pedestrians cross the zebras in front of them
-# and walk the west and south sidewalks.
+# four corner blocks. The junction is a scramble crossing (all traffic stops; pedestrians cross
+# every way, diagonals included). The participant stands on the north-east corner, as if
+# waiting to cross, looking over the junction to the south-west: pedestrians cross diagonally
+# in front of them, towards their corner and away again (bow-tie routes, each leg towards the
+# participant passing 3.5 m or more from them), so that they walk towards the participant,
+# within 10 m and in view, for about half of the time (docs/simulation.md).
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: crossing
 name: Crossing
 description: City intersection with buildings on four corners; pedestrians cross on zebras.
 extent: {x: [-30, 30], z: [-30, 30]}
 ground_color: [0.30, 0.30, 0.32]          # asphalt
-walkable: [sidewalk, crosswalk]            # agents keep off the roads outside the crossing
+walkable: [sidewalk, crosswalk, scramble]  # agents keep off the roads outside the crossing
 sky_color: [0.62, 0.75, 0.90]
 duration_s: 30
 
@@ -22,7 +25,9 @@ participant:
 
 surfaces:                                  # flat markings (drawn only; agents ignore them)
   # the junction is a scramble crossing: all traffic stops and pedestrians cross every way
-  - {kind: crosswalk, color: [0.40, 0.40, 0.42], polygon: [[-6.2, -6.2], [6.2, -6.2], [6.2, 6.2], [-6.2, 6.2]]}
+  - {kind: scramble, color: [0.40, 0.33, 0.32],
+     polygon: [[-3.5, -6.2], [3.5, -6.2], [3.5, -3.5], [6.2, -3.5], [6.2, 3.5], [3.5, 3.5], [3.5, 6.2],
+               [-3.5, 6.2], [-3.5, 3.5], [-6.2, 3.5], [-6.2, -3.5], [-3.5, -3.5]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[3.5, 3.5], [30, 3.5], [30, 30], [3.5, 30]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[-30, 3.5], [-3.5, 3.5], [-3.5, 30], [-30, 30]]}
   - {kind: sidewalk, color: [0.62, 0.61, 0.58], polygon: [[-30, -30], [-3.5, -30], [-3.5, -3.5], [-30, -3.5]]}
@@ -76,12 +81,12 @@ props:
 spawn:
   - {x: [-0.5, 3.0], z: [-0.5, 3.0]}
 
-routes:
-  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+routes:                                    # agent k walks route k % 4
+  # bow-tie r 8.0/3.5 m, -25/+15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[4.1, -0.7], [3.8, 5.1], [-0.1, 2.8], [5.6, 3.5]]
-  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, +25/-15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-0.7, 4.1], [5.0, 3.8], [2.8, -0.1], [3.5, 5.6]]
-  # bow-tie r 7.5/3.5 m, -20/+20 deg: ideal opportunity share 57%
+  # bow-tie r 7.5/3.5 m, -20/+20 deg from the view axis (a lone walker at 1.3 m/s: 57% gaze opportunities)
   - [[3.6, 0.0], [3.6, 5.3], [0.0, 3.6], [5.3, 3.6]]
-  # bow-tie r 7.5/3.5 m, +35/+0 deg: ideal opportunity share 56%
+  # bow-tie r 7.5/3.5 m, +35/+0 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-0.6, 5.5], [4.3, 4.3], [1.5, 1.5], [3.4, 6.2]]

@@ -1,8 +1,10 @@
 # Garden: a small leisure garden (the paper's Section 5.2.2, 4 agents).
 # A 24 m square lawn closed by hedges, with gravel paths: a ring round a central planter and
 # four paths out to the hedge gaps. Flower beds fill the four corners. The participant stands
-# beside the south path, between the ring and the south gate, looking at the centre; agents
-# stroll between points on the paths (goals), never further than about 16 m away.
+# on the south path inside the gate, looking at the centre; visitors stroll across the lawn in
+# front of them on bow-tie routes (diagonally towards the participant, passing 3.5 m or more
+# away, then straight back out), so that they walk towards the participant, within 10 m and in
+# view, about half of the time (docs/simulation.md).
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: garden
 name: Garden
@@ -64,12 +66,12 @@ props:
 spawn:
   - {x: [-4.5, 4.5], z: [-6.8, -3.0]}
 
-routes:
-  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+routes:                                    # agent k walks route k % 4
+  # bow-tie r 8.0/3.5 m, +25/-15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[3.4, -2.2], [-0.9, -6.1], [-2.1, -1.8], [1.5, -6.3]]
-  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, -25/+15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-3.4, -2.2], [0.9, -6.1], [2.1, -1.8], [-1.5, -6.3]]
-  # bow-tie r 7.0/3.5 m, +20/-20 deg: ideal opportunity share 58%
+  # bow-tie r 7.0/3.5 m, +20/-20 deg from the view axis (a lone walker at 1.3 m/s: 58% gaze opportunities)
   - [[2.4, -2.9], [-1.2, -6.2], [-2.4, -2.9], [1.2, -6.2]]
-  # bow-tie r 7.0/3.5 m, -35/+0 deg: ideal opportunity share 57%
+  # bow-tie r 7.0/3.5 m, -35/+0 deg from the view axis (a lone walker at 1.3 m/s: 57% gaze opportunities)
   - [[-4.0, -3.8], [0.0, -6.0], [0.0, -2.5], [-2.0, -6.6]]

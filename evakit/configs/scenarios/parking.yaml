@@ -1,9 +1,11 @@
 # Parking: a parking lot in front of a row of stores (the paper's Section 5.2.2, 8 agents).
 # Four store fronts line the north edge (z > 14) behind a 3 m sidewalk. Two rows of parked
 # cars (nose in, 2.6 m bays) leave driving aisles at z ~ 0 and z ~ 9.5 and a 4.4 m walkway
-# through both rows at x ~ 0. The participant stands on the sidewalk by the stores, looking
-# south over the lot; shoppers walk the sidewalk, the aisles, the walkway and through an empty
-# bay.
+# through both rows at x ~ 0; the bays of the north row in front of the middle stores are
+# empty. The participant stands on the sidewalk by the stores, looking south over the lot;
+# shoppers cross the aisle and the empty bays in front of them on bow-tie routes (diagonally
+# towards the participant, passing 3.5 m or more away, then straight back), so that they walk
+# towards the participant, within 10 m and in view, about half of the time (docs/simulation.md).
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: parking
 name: Parking
@@ -62,12 +64,12 @@ props:
 spawn:
   - {x: [-5.0, 5.0], z: [5.0, 9.5]}
 
-routes:
-  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+routes:                                    # agent k walks route k % 4
+  # bow-tie r 8.0/3.5 m, -25/+15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[3.4, 5.5], [-0.9, 9.4], [-2.1, 5.1], [1.5, 9.6]]
-  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, +25/-15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-3.4, 5.5], [0.9, 9.4], [2.1, 5.1], [-1.5, 9.6]]
-  # bow-tie r 7.5/3.5 m, -20/+20 deg: ideal opportunity share 57%
+  # bow-tie r 7.5/3.5 m, -20/+20 deg from the view axis (a lone walker at 1.3 m/s: 57% gaze opportunities)
   - [[2.6, 5.8], [-1.2, 9.5], [-2.6, 5.8], [1.2, 9.5]]
-  # bow-tie r 8.0/3.5 m, +35/-5 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, +35/-5 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-4.6, 6.2], [0.3, 9.3], [0.7, 4.8], [-2.0, 9.9]]

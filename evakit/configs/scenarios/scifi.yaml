@@ -1,7 +1,10 @@
 # Scifi: inside a residential pod of a space habitat (the paper's Section 5.2.2, 4 agents).
 # A 20 m square hall with walls; a round hub in the middle, sleeping pods along the east and
-# west walls, consoles by the north wall. The participant stands between the south wall and the hub, looking
-# into the hall from the entrance area; residents walk between open spots of the floor (goals).
+# west walls, consoles by the north wall and behind the hub. The participant stands by the
+# south wall, looking into the hall from the entrance area; residents cross the floor in front
+# of them on bow-tie routes (diagonally towards the participant, passing 3.5 m or more away,
+# then straight back), so that they walk towards the participant, within 10 m and in view,
+# about half of the time (docs/simulation.md).
 # Units: metres; points are (x, z) on the ground, Y is up.
 id: scifi
 name: Scifi
@@ -58,11 +61,11 @@ spawn:
   - {x: [-4.5, 4.5], z: [-5.6, -1.8]}
 
 routes:                                    # agent k walks route k % 4
-  # bow-tie r 8.0/3.5 m, -25/+15 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, -25/+15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[-3.4, -1.2], [0.9, -5.1], [2.1, -0.8], [-1.5, -5.3]]
-  # bow-tie r 8.0/3.5 m, +25/-15 deg: ideal opportunity share 56%
+  # bow-tie r 8.0/3.5 m, +25/-15 deg from the view axis (a lone walker at 1.3 m/s: 56% gaze opportunities)
   - [[3.4, -1.2], [-0.9, -5.1], [-2.1, -0.8], [1.5, -5.3]]
-  # bow-tie r 7.0/3.5 m, -20/+20 deg: ideal opportunity share 58%
+  # bow-tie r 7.0/3.5 m, -20/+20 deg from the view axis (a lone walker at 1.3 m/s: 58% gaze opportunities)
   - [[-2.4, -1.9], [1.2, -5.2], [2.4, -1.9], [-1.2, -5.2]]
-  # bow-tie r 7.0/3.5 m, +35/+0 deg: ideal opportunity share 57%
+  # bow-tie r 7.0/3.5 m, +35/+0 deg from the view axis (a lone walker at 1.3 m/s: 57% gaze opportunities)
   - [[4.0, -2.8], [0.0, -5.0], [0.0, -1.5], [2.0, -5.6]]

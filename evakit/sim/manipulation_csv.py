@@ -1,0 +1,118 @@
+"""``trials/manipulation.csv``: the manipulation check of every trial simulated (one row per
+trial and emotion, columns :data:`evakit.sim.manipulation.COLUMNS`).
+
+Re-simulating a trial replaces its rows (same scenario, condition and participant) and keeps
+the others. The file is written whole through a temporary file, so a failed write leaves the
+old one. Text cells that a spreadsheet would take for a formula (starting with ``= + - @``)
+are written with a leading apostrophe, and read back without it.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+from evakit.errors import SimulationError
+from evakit.sim.manipulation import COLUMNS, ManipulationRow
+
+KEY = ("scenario", "condition", "participant")
+"""Columns that name a trial."""
+
+_INTS = {"agents", "agent_frames", "opportunity_frames", "on_participant_frames"}
+_TEXT = {"scenario", "condition", "participant", "emotion"}
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def _cell(name: str, value) -> str:
+    if name in _TEXT:
+        text = str(value)
+        return "'" + text if text.startswith(_FORMULA_START) else text
+    if name in _INTS:
+        return str(int(value))
+    v = float(value)
+    return "" if not math.isfinite(v) else f"{v:.6f}"
+
+
+def read_manipulation_csv(path: str | Path) -> list[ManipulationRow]:
+    """Read ``manipulation.csv``.
+
+    Raises
+    ------
+    SimulationError
+        (bad input) Not readable, a header other than :data:`COLUMNS`, or a cell that is not a
+        number where one is expected (the message names the row and column).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SimulationError(f"{path}: cannot be read ({exc})", bad_input=True) from exc
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None or tuple(header) != COLUMNS:
+        raise SimulationError(
+            f"{path}: row 1: expected the columns {', '.join(COLUMNS)}; got "
+            f"{', '.join(header) if header else 'an empty file'}",
+            bad_input=True,
+        )
+    rows = []
+    for n, cells in enumerate(reader, start=2):
+        if not cells:
+            continue
+        if len(cells) != len(COLUMNS):
+            raise SimulationError(
+                f"{path}: row {n}: expected {len(COLUMNS)} cells, got {len(cells)}",
+                bad_input=True,
+            )
+        values = {}
+        for name, cell in zip(COLUMNS, cells, strict=True):
+            if name in _TEXT:
+                values[name] = cell[1:] if cell.startswith("'") else cell
+                continue
+            try:
+                values[name] = (
+                    int(cell) if name in _INTS else (float(cell) if cell else float("nan"))
+                )
+            except ValueError:
+                kind = "an integer" if name in _INTS else "a number (or empty)"
+                raise SimulationError(
+                    f"{path}: row {n}, column {name}: expected {kind}, got '{cell}'",
+                    bad_input=True,
+                ) from None
+        rows.append(ManipulationRow(**values))
+    return rows
+
+
+def write_manipulation_csv(path: str | Path, rows: Iterable[ManipulationRow]) -> Path:
+    """Write rows to ``path`` (replacing it whole, through a temporary file); returns it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for r in rows:
+        d = r.as_dict()
+        w.writerow([_cell(c, d[c]) for c in COLUMNS])
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(buf.getvalue(), encoding="utf-8")
+    os.replace(tmp, path)
+    return path
+
+
+def update_manipulation_csv(path: str | Path, rows: Iterable[ManipulationRow]) -> Path:
+    """Put ``rows`` into ``path``: rows of the same trials are replaced, the others kept.
+
+    Rows are written sorted by scenario, condition, participant (then in the order given), so
+    the file does not depend on the order trials were simulated in.
+    """
+    path = Path(path)
+    new = list(rows)
+    keys = {tuple(getattr(r, k) for k in KEY) for r in new}
+    old = read_manipulation_csv(path) if path.exists() else []
+    kept = [r for r in old if tuple(getattr(r, k) for k in KEY) not in keys]
+    merged = sorted(kept + new, key=lambda r: tuple(getattr(r, k) for k in KEY))
+    return write_manipulation_csv(path, merged)
