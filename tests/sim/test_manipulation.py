@@ -152,3 +152,24 @@ def test_columns_and_config(eva_study):
     assert tuple(ManipulationRow.__dataclass_fields__) == COLUMNS
     s = CheckSettings.from_config(eva_study.manipulation)
     assert s == CheckSettings()  # the config spells out evakit's defaults
+
+
+def test_live_trial_uses_the_recorded_participant():
+    # identity quaternion: the head looks along -Z (three.js camera); the participant walks
+    # +X from (0, 0) to (2.5, 0) while an agent walks at them from (2.5, -8) along +Z
+    path = line([2.5, -8.0], [2.5, -2.0], 61)
+    t = hand_trial([path], [np.zeros(61)], [np.zeros(61)], ["happy"])
+    eye = np.stack([np.linspace(0, 2.5, 61), np.full(61, 1.65), np.zeros(61)], axis=1)
+    quat = np.tile([0.0, 0.0, 0.0, 1.0], (61, 1))
+    live = Trial(**{**t.__dict__, "participant_eye": eye, "participant_quat": quat,
+                    "pose_log": np.zeros((0, 9))})
+    # offline (meta: at the origin looking +Z) the agent is behind: never an opportunity
+    assert not frame_checks(t).opportunity.any()
+    c = frame_checks(live)
+    assert c.in_view.all() and c.approaching.all()
+    # distance from the moving eye: first frame (2.5, -8) to (0, 0)
+    assert c.distance_m[0, 0] == pytest.approx(np.hypot(2.5, 8.0))
+    # looking straight down falls back to meta's view (+Z): the agent is behind again
+    down = np.tile([-np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4)], (61, 1))  # -90 deg about X
+    flat = Trial(**{**live.__dict__, "participant_quat": down})
+    assert not frame_checks(flat).in_view.any()
