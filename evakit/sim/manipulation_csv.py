@@ -3,8 +3,8 @@ trial and emotion, columns :data:`evakit.sim.manipulation.COLUMNS`).
 
 Re-simulating a trial replaces its rows (same scenario, condition and participant) and keeps
 the others. The file is written whole through a temporary file, so a failed write leaves the
-old one. Text cells that a spreadsheet would take for a formula (starting with ``= + - @``)
-are written with a leading apostrophe, and read back without it.
+old one. Cells go through :mod:`evakit.contracts.csv_out` (a text cell that a spreadsheet
+would take for a formula gets a leading apostrophe, read back as part of the text).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import os
 from collections.abc import Iterable
 from pathlib import Path
 
+from evakit.contracts.csv_out import write_rows
 from evakit.errors import SimulationError
 from evakit.sim.manipulation import COLUMNS, ManipulationRow
 
@@ -24,13 +25,11 @@ KEY = ("scenario", "condition", "participant")
 
 _INTS = {"agents", "agent_frames", "opportunity_frames", "on_participant_frames"}
 _TEXT = {"scenario", "condition", "participant", "emotion"}
-_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
 def _cell(name: str, value) -> str:
     if name in _TEXT:
-        text = str(value)
-        return "'" + text if text.startswith(_FORMULA_START) else text
+        return str(value)
     if name in _INTS:
         return str(int(value))
     v = float(value)
@@ -71,7 +70,7 @@ def read_manipulation_csv(path: str | Path) -> list[ManipulationRow]:
         values = {}
         for name, cell in zip(COLUMNS, cells, strict=True):
             if name in _TEXT:
-                values[name] = cell[1:] if cell.startswith("'") else cell
+                values[name] = cell
                 continue
             try:
                 values[name] = (
@@ -91,14 +90,9 @@ def write_manipulation_csv(path: str | Path, rows: Iterable[ManipulationRow]) ->
     """Write rows to ``path`` (replacing it whole, through a temporary file); returns it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(COLUMNS)
-    for r in rows:
-        d = r.as_dict()
-        w.writerow([_cell(c, d[c]) for c in COLUMNS])
+    cells = ([_cell(c, d[c]) for c in COLUMNS] for d in (r.as_dict() for r in rows))
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(buf.getvalue(), encoding="utf-8")
+    write_rows(tmp, cells, header=COLUMNS)
     os.replace(tmp, path)
     return path
 
