@@ -63,9 +63,18 @@ class RenderError(EvakitError):
 
 
 class IngestError(EvakitError):
-    """An input file cannot be ingested into the study database."""
+    """An input file cannot be ingested into the study database.
+
+    ``rejects`` holds the bad values (:class:`evakit.store.validate.Reject`) when the error is
+    about values, else it is empty.
+    """
 
     bad_input_default = True
+
+    def __init__(self, message: str, *, bad_input: bool | None = None,
+                 rejects: list | None = None) -> None:
+        super().__init__(message, bad_input=bad_input)
+        self.rejects = list(rejects or ())
 
 
 class StoreError(EvakitError):

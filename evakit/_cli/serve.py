@@ -25,12 +25,19 @@ from evakit._cli.options import experiment_dir_option
               help="Trial length in seconds (default: each layout's duration_s).")
 @click.option("--force", is_flag=True,
               help="Let a live trial replace an existing recording of the same name.")
+@click.option("--stimuli", type=click.Choice(["live", "video"]), default="live",
+              show_default=True, help="Participant sessions: run each trial live from the "
+              "engine, or play its rendered MP4 from stimuli.csv.")
 def serve_command(config: Path, experiment_dir: Path | None, host: str, port: int,
-                  token: str | None, rate: float, duration: float | None, force: bool) -> None:
+                  token: str | None, rate: float, duration: float | None, force: bool,
+                  stimuli: str) -> None:
     """Serve live trials: the EVA engine in real time and a WebGL/WebXR viewer.
 
-    Open the printed URL, pick a participant and a trial; walk with the mouse and WASD keys
-    (or put on a headset: ENTER VR). Each trial is recorded as
+    With a recorded schedule (`evakit schedule`) it also runs whole participant sessions:
+    open the printed researcher page (it needs its token), then give each participant the
+    link shown there (consent, demographics, every trial with its questionnaire, the
+    identification task). Otherwise open the printed URL, pick a participant and a trial;
+    walk with the mouse and WASD keys (or put on a headset: ENTER VR). Each trial is recorded as
     <exp>/trials/<scenario>__<condition>__<participant>.npz with the participant's pose track.
 
     \b
@@ -51,13 +58,21 @@ def serve_command(config: Path, experiment_dir: Path | None, host: str, port: in
     if token is None and not is_loopback(host):
         token, made = new_token(), True
     settings = ServerSettings(study=study, experiment_dir=exp, token=token, force=force,
-                              rate_hz=rate, duration_s=duration)
+                              rate_hz=rate, duration_s=duration, stimuli=stimuli,
+                              researcher_token=token or new_token())
 
     def ready(url: str) -> None:
         if made:
             click.echo(f"--host {host} is reachable from other machines: made the access "
                        f"token {token} (every request must carry it)")
         click.echo(f"evakit serve: {study.name} live trials at {url}  (Ctrl-C stops)")
+        if exp.database.is_file():
+            base = url.split("?")[0]
+            click.echo(f"participant sessions ({stimuli} stimuli): researcher page "
+                       f"{base}researcher?token={settings.researcher_token}")
+        else:
+            click.echo(f"no study database in {exp}: run `evakit schedule` for participant "
+                       "sessions")
 
     try:
         run_server(settings, host, port, on_ready=ready)

@@ -104,6 +104,56 @@ class Item(Model):
     """Key of the scale in :attr:`Study.scales`."""
 
 
+class DemographicField(Model):
+    """One optional demographics question of a browser session (``session.demographics``).
+
+    Either ``choices`` (a list to pick one from) or ``integer`` (``[min, max]``) is given.
+    """
+
+    id: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
+    label: str
+    choices: tuple[str, ...] = ()
+    integer: tuple[int, int] | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> DemographicField:
+        if bool(self.choices) == (self.integer is not None):
+            raise KeyPathError(("choices",), f"demographics field '{self.id}' needs exactly one "
+                               "of choices: [..] or integer: [min, max]")
+        if self.integer is not None and self.integer[1] <= self.integer[0]:
+            raise KeyPathError(("integer",), f"integer range {list(self.integer)}: max must be "
+                               "greater than min")
+        if len(set(self.choices)) != len(self.choices):
+            raise KeyPathError(("choices",), f"demographics field '{self.id}' repeats a choice")
+        return self
+
+
+class SessionSettings(Model):
+    """What a participant reads and answers in a browser session (``evakit serve``)."""
+
+    consent_title: str = "Information and consent"
+    consent_text: str = (
+        "You will see short scenes with virtual characters and answer a few questions after "
+        "each. Taking part is voluntary; you may stop at any time."
+    )
+    consent_button: str = "I have read this and agree to take part"
+    demographics: tuple[DemographicField, ...] = ()
+    """Optional questions asked once after consent (none: the page is not shown)."""
+    identification_text: str = "Which emotion did this character show?"
+    end_text: str = "Thank you for taking part. You may close this window."
+    completion_code: str | None = None
+    """Shown on the end page (for online panels)."""
+
+    @model_validator(mode="after")
+    def _unique_fields(self) -> SessionSettings:
+        ids = [f.id for f in self.demographics]
+        for i, ident in enumerate(ids):
+            if ident in ids[:i]:
+                raise KeyPathError(("demographics", i, "id"),
+                                   f"duplicate demographics id '{ident}'")
+        return self
+
+
 # --------------------------------------------------------------------------- study parts
 
 
@@ -371,6 +421,7 @@ class Study(Model):
     analysis: Analysis = Analysis()
     simulation: Simulation = Simulation()
     power: Power = Power()
+    session: SessionSettings = SessionSettings()
 
     source: Path | None = Field(default=None, exclude=True)
     """The file the study was read from (set by :func:`evakit.config.load_study`)."""

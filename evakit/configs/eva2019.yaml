@@ -129,3 +129,17 @@ power:
     - {scenario: crossing, item: Q1, a: baseline, b: eva-g}
     - {scenario: garden,   item: Q2, a: eva-o,    b: eva-g}
     - {scenario: parking,  item: Q4, a: baseline, b: eva-g}
+
+session:                    # evakit serve: what participants read in a browser session
+  consent_title: Information and consent
+  consent_text: >-
+    In this study you will watch short scenes with virtual characters walking around you,
+    and answer five questions after each scene. At the end you will see single characters
+    and say which emotion each one showed. Taking part is voluntary and you may stop at any
+    time; your answers are stored under a participant number only.
+  consent_button: I have read this and agree to take part
+  demographics:             # Section 5.2.3: gender and age, both optional
+    - {id: gender, label: Gender, choices: [female, male, other, prefer not to say]}
+    - {id: age, label: Age in years, integer: [16, 99]}
+  identification_text: Which emotion did this character show?
+  end_text: Thank you for taking part. You may close this window.

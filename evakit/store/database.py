@@ -10,7 +10,12 @@ Tables (schema version in ``PRAGMA user_version``, see :data:`MIGRATIONS`):
   rows_skipped, replaced_json, simulated, provenance, time)``;
 - ``responses(participant, scenario, condition, item, response, ingest_id)``;
 - ``identification(participant, agent, emotion, response, ingest_id)``;
-- ``ratings(gait_id, rater, emotion, rating, ingest_id)``.
+- ``ratings(gait_id, rater, emotion, rating, ingest_id)``;
+- ``demographics(participant, field, value, ingest_id)`` (browser sessions, v3);
+- ``web_pages(participant, page, client, time, ingest_id)``: every page a participant finished
+  in a browser session; ``web_clients(participant, client, opened)``: the one browser tab that
+  may write for a participant; ``web_reopened(participant, page, time)``: pages the researcher
+  reopened for a changed answer.
 
 Connections run in WAL mode with foreign keys on; every write is one ``BEGIN IMMEDIATE ...
 COMMIT`` transaction (:func:`transaction`), so a crash part-way leaves the file as it was. A
@@ -115,6 +120,29 @@ MIGRATIONS: tuple[Migration, ...] = (
             "CREATE INDEX responses_by_ingest ON responses(ingest_id)",
             "CREATE INDEX identification_by_ingest ON identification(ingest_id)",
             "CREATE INDEX ratings_by_ingest ON ratings(ingest_id)",
+        ),
+    ),
+    Migration(
+        3,
+        "browser sessions: demographics, the page log, the open tab and reopened pages",
+        (
+            """CREATE TABLE demographics (
+                participant TEXT NOT NULL REFERENCES participants(id),
+                field TEXT NOT NULL, value TEXT NOT NULL,
+                ingest_id INTEGER NOT NULL REFERENCES ingests(id),
+                PRIMARY KEY (participant, field))""",
+            """CREATE TABLE web_pages (
+                participant TEXT NOT NULL REFERENCES participants(id),
+                page TEXT NOT NULL, client TEXT NOT NULL, time TEXT NOT NULL,
+                ingest_id INTEGER REFERENCES ingests(id),
+                PRIMARY KEY (participant, page))""",
+            """CREATE TABLE web_clients (
+                participant TEXT PRIMARY KEY REFERENCES participants(id),
+                client TEXT NOT NULL, opened TEXT NOT NULL)""",
+            """CREATE TABLE web_reopened (
+                participant TEXT NOT NULL REFERENCES participants(id),
+                page TEXT NOT NULL, time TEXT NOT NULL,
+                PRIMARY KEY (participant, page))""",
         ),
     ),
 )

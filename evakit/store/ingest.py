@@ -226,7 +226,8 @@ def _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest, provena
                 rows = checked[1]  # validated above against this very schedule
             else:
                 rows = _validate_or_fail(records, study, context, path)
-            result = _write(conn, records, rows, digest, provenance, replace, path, db)
+            result = _write(conn, records, rows, digest, provenance, replace, path, db,
+                            source=str(path.resolve()))
     finally:
         conn.close()
     return result, recorded
@@ -291,10 +292,59 @@ def _db_context(conn: sqlite3.Connection, kind: str, gait_ids) -> Context:
     return Context(trials, parts, plan, gait_ids)
 
 
-def _validate_or_fail(records: Records, study: Study, context: Context, path: Path) -> list:
+def write_answers_in(
+    conn: sqlite3.Connection,
+    records: Records,
+    study: Study,
+    *,
+    source: str,
+    provenance: dict[str, Any],
+    replace: bool = False,
+    db: Path,
+) -> IngestResult:
+    """Check and write answers inside the caller's transaction (answers not from a file).
+
+    The same checks and write as :func:`ingest_file` (one code path): every value against the
+    config and the schedule recorded in ``conn``, identical answers are no-ops, a changed
+    answer is refused unless ``replace``. No rejects file is written; the error lists them.
+
+    Parameters
+    ----------
+    conn : sqlite3.Connection
+        Inside :func:`evakit.store.database.transaction`; the schedule must be recorded.
+    records : Records
+        The answers, each with a row number and column name for messages.
+    study : Study
+    source : str
+        What the ingest record names instead of a file (``web:P01/trial:crossing:eva-g``).
+    provenance : dict
+        Stored with the ingest record (``{"source": "web", ...}``).
+    replace : bool, default False
+    db : Path
+        The database's path (for messages).
+
+    Raises
+    ------
+    IngestError
+        A bad value or a changed answer (nothing is written; the caller rolls back).
+    """
+    if records.kind == "ratings":
+        context = _db_context(conn, records.kind, _gait_ids(ExperimentDir(db.parent)))
+    else:
+        context = _db_context(conn, records.kind, None)
+    rows = _validate_or_fail(records, study, context, records.path, rejects_file=False)
+    digest = hashlib.sha256(json.dumps(
+        [r[:-2] for r in rows], default=str).encode()).hexdigest()
+    return _write(conn, records, rows, digest, provenance, replace, records.path, db,
+                  source=source, rejects_file=False)
+
+
+def _validate_or_fail(records: Records, study: Study, context: Context, path: Path,
+                      rejects_file: bool = True) -> list:
     rows, rejects = validate_records(records, study, context)
     if rejects:
-        _fail(path, rejects, f"{len(rejects)} bad value(s); nothing was ingested")
+        _fail(path, rejects, f"{len(rejects)} bad value(s); nothing was ingested",
+              rejects_file=rejects_file)
     if not rows:
         hint = ""
         if records.ignored_columns:
@@ -312,13 +362,18 @@ def _validate_or_fail(records: Records, study: Study, context: Context, path: Pa
     return rows
 
 
-def _fail(path: Path, rejects: list[Reject], what: str, hint: str = "") -> None:
+def _fail(path: Path, rejects: list[Reject], what: str, hint: str = "",
+          rejects_file: bool = True) -> None:
+    if not rejects_file:
+        raise IngestError(f"{path}: {what}{hint}:\n  " + format_rejects(rejects),
+                          rejects=rejects)
     target = rejects_path(path)
     try:
         where = f"all of them are listed in {write_rejects(rejects, target)}"
     except OSError as exc:
         where = f"could not write {target}: {exc.strerror or exc}"
-    raise IngestError(f"{path}: {what} ({where}){hint}:\n  " + format_rejects(rejects))
+    raise IngestError(f"{path}: {what} ({where}){hint}:\n  " + format_rejects(rejects),
+                      rejects=rejects)
 
 
 def _write(
@@ -330,6 +385,9 @@ def _write(
     replace: bool,
     path: Path,
     db: Path,
+    *,
+    source: str,
+    rejects_file: bool = True,
 ) -> IngestResult:
     kind = records.kind
     table, keys, value_col = _TABLES[kind]
@@ -369,6 +427,7 @@ def _write(
             path, rejects, f"{len(changed)} answer(s) differ from those already stored; "
             "nothing was ingested",
             hint="; pass --replace to replace them (the old values are kept in the ingest log)",
+            rejects_file=rejects_file,
         )
     if not added and not changed:
         prev = conn.execute(
@@ -389,7 +448,7 @@ def _write(
         "rows_replaced, rows_skipped, replaced_json, simulated, provenance, time) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         (
-            str(path.resolve()), digest, records.format, kind, len(added), unchanged,
+            source, digest, records.format, kind, len(added), unchanged,
             len(changed), sum(records.skipped.values()), replaced_json,
             int(bool(provenance and provenance.get("simulated"))),
             json.dumps(provenance) if provenance is not None else None,

@@ -1,8 +1,9 @@
 """The ASGI application of ``evakit serve`` (Starlette).
 
 :func:`create_app` assembles one route module per feature (:mod:`evakit.web.routes`): the
-trial pages, scene files and live WebSocket (``routes.trials``) and the static files
-(``routes.assets``). A later feature adds its own module and list of routes.
+trial pages, scene files and live WebSocket (``routes.trials``), the participant sessions
+and the researcher page (``routes.sessions``, when the experiment has a study database) and
+the static files (``routes.assets``). A later feature adds its own module and list of routes.
 """
 
 from __future__ import annotations
@@ -45,6 +46,10 @@ class ServerSettings:
     duration_s: float | None = None
     active: set = field(default_factory=set)
     """Recordings being made now (one live session per file)."""
+    stimuli: str = "live"
+    """Participant sessions: ``live`` (the engine) or ``video`` (the MP4s of stimuli.csv)."""
+    researcher_token: str | None = None
+    """Token of the researcher page (default: ``token``, or a random one made at start)."""
 
 
 def is_loopback(host: str) -> bool:
@@ -85,20 +90,26 @@ def create_app(settings: ServerSettings):
     """
     from starlette.applications import Starlette
 
-    from evakit.web.auth import TokenMiddleware
-    from evakit.web.routes import assets, trials
+    from evakit.web.auth import TokenMiddleware, new_token
+    from evakit.web.routes import assets, sessions, trials
 
+    if settings.stimuli not in ("live", "video"):
+        raise ServeError(f"stimuli '{settings.stimuli}' must be live or video")
     exp = ExperimentDir(settings.experiment_dir)
     missing = [p for p in (exp.gaits_index, exp.gea) if not p.is_file()]
-    if missing:
+    if missing and settings.stimuli == "live":
         raise ServeError(
             f"{exp}: a live trial needs the gait library and its association "
             f"({', '.join(str(p) for p in missing)} missing); make them with `evakit gait "
             f"synth` and `evakit gea label` (or run `evakit demo`), or pass -e DIR"
         )
-    routes = [*trials.routes(settings), *assets.routes(three_dir())]
+    if settings.researcher_token is None:
+        settings.researcher_token = settings.token or new_token()
+    session_routes = sessions.routes(settings)
+    routes = [*trials.routes(settings), *session_routes, *assets.routes(three_dir())]
     app = Starlette(routes=routes)
     app.state.settings = settings
     if settings.token:
-        return TokenMiddleware(app, settings.token)
+        allow = sessions.participant_access(settings) if session_routes else None
+        return TokenMiddleware(app, settings.token, allow=allow)
     return app

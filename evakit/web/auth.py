@@ -23,11 +23,14 @@ def new_token() -> str:
 class TokenMiddleware:
     """Refuses requests without the token (HTTP 401; WebSocket closed with code 4401)."""
 
-    def __init__(self, app, token: str) -> None:
+    def __init__(self, app, token: str, allow=None) -> None:
         if not token:
             raise ValueError("TokenMiddleware needs a non-empty token")
         self.app = app
         self.token = token
+        self.allow = allow
+        """``allow(scope) -> bool``: requests let through without the token (participant
+        session pages, which check their own participant key)."""
 
     def _given(self, scope) -> tuple[str | None, bool]:
         query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
@@ -54,6 +57,9 @@ class TokenMiddleware:
             return
         given, from_query = self._given(scope)
         ok = given is not None and hmac.compare_digest(given.encode(), self.token.encode())
+        if not ok and self.allow is not None and self.allow(scope):
+            await self.app(scope, receive, send)
+            return
         if not ok:
             if scope["type"] == "websocket":
                 await send({"type": "websocket.close", "code": 4401})

@@ -32,7 +32,7 @@ def test_new_database_has_schema_wal_and_foreign_keys(tmp_path):
     db = tmp_path / "sub" / "study.sqlite"
     conn = open_database(db)
     try:
-        assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 2
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 3
         assert conn.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
         assert conn.execute("PRAGMA foreign_keys").fetchone()[0] == 1
         assert {"participants", "schedule", "identification_plan", "responses",

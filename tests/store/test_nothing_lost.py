@@ -294,6 +294,7 @@ def test_older_schema_in_a_read_only_place_is_refused_with_a_message(tmp_path, m
 
     db = _v1_database(tmp_path / "study.sqlite")
     monkeypatch.setattr(database.os, "access", lambda *a, **k: False)
-    with pytest.raises(StoreError, match=r"schema version 1 is older than this evakit's "
-                                         r"\(2\) and the database is read-only"):
+    expected = (r"schema version 1 is older than this evakit's "
+                rf"\({database.SCHEMA_VERSION}\) and the database is read-only")
+    with pytest.raises(StoreError, match=expected):
         database.read_ingests(db)

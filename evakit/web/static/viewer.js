@@ -104,6 +104,11 @@ const poseBuf = new Float64Array(8);
 const _p = new THREE.Vector3();
 const _q = new THREE.Quaternion();
 
+// A session page showing this viewer in a frame opens its questions when the trial ends.
+function tellParent(message) {
+  if (window.parent !== window) window.parent.postMessage(message, location.origin);
+}
+
 function sendPose() {
   const ws = state.ws;
   if (!ws || ws.readyState !== WebSocket.OPEN || ws.bufferedAmount > 4096) return;
@@ -145,9 +150,11 @@ function connect() {
     } else if (msg.type === 'end') {
       state.end = msg;
       state.status = 'ended';
+      tellParent({ type: 'evakit-trial-end', recording: msg.recording || null });
     } else if (msg.type === 'error') {
       state.error = msg.message;
       state.status = 'error';
+      tellParent({ type: 'evakit-trial-error', message: msg.message });
     }
   };
   ws.onclose = () => { if (state.status === 'live') state.status = 'closed'; };

@@ -1,0 +1,11 @@
+"""Whole participant sessions run in a browser (``evakit serve``), as plain Python.
+
+- :mod:`evakit.sessions.pages`: a participant's pages from the recorded schedule and config;
+- :mod:`evakit.sessions.progress`: which pages are done, who may write (the open tab);
+- :mod:`evakit.sessions.submit`: one submitted page into the study database through the
+  ingest checks (:func:`evakit.store.ingest.write_answers_in`);
+- :mod:`evakit.sessions.demographics`: the demographics answers and their summary;
+- :mod:`evakit.sessions.keys`: participant keys (a participant reaches only its own pages).
+
+The web layer (:mod:`evakit.web.routes.sessions`) only renders these as HTML forms.
+"""

@@ -1,0 +1,80 @@
+"""Demographics answers of browser sessions: checks and the summary ``evakit report`` gives."""
+
+from __future__ import annotations
+
+import math
+import sqlite3
+from dataclasses import dataclass, field
+
+from evakit.config.schema import DemographicField, Study
+
+
+def check_demographics(study: Study, form: dict[str, str]) -> tuple[dict[str, str], list[str]]:
+    """The given answers by field id and a problem per bad one (blank answers are skipped)."""
+    values, problems = {}, []
+    for f in study.session.demographics:
+        text = form.get(f.id, "").strip()
+        if not text:
+            continue
+        problem = _problem(f, text)
+        if problem:
+            problems.append(problem)
+        else:
+            values[f.id] = text
+    return values, problems
+
+
+def _problem(f: DemographicField, text: str) -> str | None:
+    if f.choices:
+        if text not in f.choices:
+            return f"{f.id}: '{text[:40]}' is not one of {', '.join(f.choices)}"
+        return None
+    lo, hi = f.integer
+    if not text.isascii() or not text.isdigit() or not lo <= int(text) <= hi:
+        return f"{f.id}: '{text[:40]}' is not a whole number from {lo} to {hi}"
+    return None
+
+
+@dataclass
+class DemographicsSummary:
+    """What the paper's Section 5.2.3 reports: n, counts per choice, numbers' mean/sd/range."""
+
+    n: int
+    counts: dict[str, dict[str, int]] = field(default_factory=dict)
+    """Choice field -> choice -> participants (every configured choice, zeros included)."""
+    numbers: dict[str, dict[str, float | int | None]] = field(default_factory=dict)
+    """Integer field -> ``n, mean, sd`` (sample, n - 1), ``min, max``."""
+
+    def lines(self) -> list[str]:
+        """Markdown lines for the report."""
+        out = [f"Participants with demographics: {self.n}."]
+        for fid, counts in self.counts.items():
+            given = ", ".join(f"{k} {v}" for k, v in counts.items())
+            out.append(f"- {fid}: {given}")
+        for fid, s in self.numbers.items():
+            if s["n"]:
+                sd = "n/a" if s["sd"] is None else f"{s['sd']:.2f}"
+                out.append(f"- {fid}: n = {s['n']}, mean {s['mean']:.2f}, sd {sd}, "
+                           f"range {s['min']}-{s['max']}")
+            else:
+                out.append(f"- {fid}: no answers")
+        return out
+
+
+def summarise_demographics(conn: sqlite3.Connection, study: Study) -> DemographicsSummary:
+    """Summary of the ``demographics`` table for the fields of ``study.session``."""
+    rows = conn.execute("SELECT participant, field, value FROM demographics").fetchall()
+    summary = DemographicsSummary(n=len({r[0] for r in rows}))
+    for f in study.session.demographics:
+        values = [r[2] for r in rows if r[1] == f.id]
+        if f.choices:
+            summary.counts[f.id] = {c: values.count(c) for c in f.choices}
+            continue
+        xs = [int(v) for v in values]
+        n = len(xs)
+        mean = sum(xs) / n if n else None
+        sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1)) if n > 1 else None
+        summary.numbers[f.id] = {"n": n, "mean": mean, "sd": sd,
+                                 "min": min(xs) if xs else None,
+                                 "max": max(xs) if xs else None}
+    return summary

@@ -1,0 +1,18 @@
+// A trial or identification page: the answers open once the stimulus has ended (the live
+// viewer in the frame posts 'evakit-trial-end'; a video fires 'ended').
+const form = document.getElementById('answers');
+const status = document.getElementById('stage-status');
+function open(text) {
+  if (!form.disabled) return;
+  form.disabled = false;
+  status.textContent = text;
+  const first = form.querySelector('input, select');
+  if (first) first.focus();
+}
+window.addEventListener('message', (ev) => {
+  if (ev.origin !== location.origin || !ev.data) return;
+  if (ev.data.type === 'evakit-trial-end') open('The scene has ended: please answer below.');
+  if (ev.data.type === 'evakit-trial-error') open('The scene could not be shown: ' + ev.data.message);
+});
+const video = document.querySelector('video.stage');
+if (video) video.addEventListener('ended', () => open('The clip has ended: please answer below.'));
