@@ -8,6 +8,7 @@ files; :func:`report_study` (``evakit report``) reads a study's database.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import time
 from dataclasses import dataclass, field
@@ -84,6 +85,9 @@ class ReportSummary:
     paper_compared: bool
     paper_note: str = ""
     seconds: float = 0.0
+    demographics: object | None = None
+    """:class:`evakit.sessions.demographics.DemographicsSummary` of a database with
+    demographics from browser sessions, else None."""
 
 
 @dataclass
@@ -512,7 +516,15 @@ def report_study(
 
     manip = manipulation_section(ExperimentDir.for_study(study.name, experiment_dir).manipulation,
                                  study)
-    return build_report(
+    summary = build_report(
         responses, ident, spec=spec, out_dir=out, sources=sources,
         paper_tables_dir=paper_tables_dir, source_name=str(db), manipulation=manip,
     )
+    from evakit.report.demographics import demographics_section
+
+    demo, files = demographics_section(db, study, out)
+    if demo is None:
+        return summary
+    return dataclasses.replace(summary, demographics=demo,
+                               files=(*summary.files, *(f for f in files
+                                                        if f not in summary.files)))

@@ -15,4 +15,7 @@ window.addEventListener('message', (ev) => {
   if (ev.data.type === 'evakit-trial-error') open('The scene could not be shown: ' + ev.data.message);
 });
 const video = document.querySelector('video.stage');
-if (video) video.addEventListener('ended', () => open('The clip has ended: please answer below.'));
+if (video) {
+  video.addEventListener('ended', () => open('The clip has ended: please answer below.'));
+  video.addEventListener('error', () => open('The clip could not be played: please answer below.'));
+}

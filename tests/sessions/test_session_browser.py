@@ -1,0 +1,161 @@
+"""A real browser (Debian's headless Chromium, as in tests/web) completes a short session.
+
+Consent, demographics, two live trials (the engine, 1 s each) with their questionnaires and
+two identification agents, all by keyboard (space on radios and boxes, typing, Enter on the
+buttons); then the database holds exactly the answers given, in the participant's order, and
+``evakit report`` runs on it. Set ``EVAKIT_SESSION_SHOTS=DIR`` to keep a screenshot of each
+page (docs/running-a-session.md uses them).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sqlite3
+import time
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+from conftest import gait_experiment, identification_clips
+
+from evakit.cli import cli
+from evakit.sessions.keys import participant_key, session_secret
+from evakit.web.app import ServerSettings
+from evakit.web.serve import serving
+
+CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
+THREE = Path(__file__).resolve().parents[2] / "node_modules" / "three" / "build"
+
+pytestmark = [
+    pytest.mark.skipif(not (CHROMIUM.exists() and CHROMEDRIVER.exists()),
+                       reason="Debian's chromium and chromium-driver are not installed "
+                              "(apt-get install chromium chromium-driver)"),
+    pytest.mark.skipif(not (THREE / "three.module.js").exists(),
+                       reason="three.js is not installed (scripts/setup.sh runs npm ci)"),
+]
+
+
+def chromium(width: int = 900, height: int = 1000):
+    os.environ["SE_OFFLINE"] = "true"  # selenium-manager: never download anything
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = str(CHROMIUM)
+    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                "--ignore-gpu-blocklist", f"--window-size={width},{height}",
+                "--autoplay-policy=no-user-gesture-required", "--mute-audio"):
+        opts.add_argument(arg)
+    return webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=opts)
+
+
+def wait(driver, script: str, timeout_s: float = 60.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        value = driver.execute_script(script)
+        if value:
+            return value
+        time.sleep(0.1)
+    raise AssertionError(f"timed out waiting for {script}: page {driver.page_source[:800]}")
+
+
+def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path):
+    from selenium.webdriver.common.keys import Keys
+
+    gait_experiment(sexp)
+    conn = sqlite3.connect(sexp / "study.sqlite")
+    agents = [a for (a,) in conn.execute("SELECT agent FROM identification_plan "
+                                         "WHERE participant='P01' ORDER BY position")]
+    trials = [f"trial:{s}:{c}" for s, c in conn.execute(
+        "SELECT scenario, condition FROM schedule WHERE participant='P01' ORDER BY position")]
+    key = participant_key(session_secret(conn), "P01")
+    conn.close()
+    identification_clips(sexp, agents)
+    shots = os.environ.get("EVAKIT_SESSION_SHOTS")
+    settings = ServerSettings(study=short, experiment_dir=sexp, duration_s=1.0,
+                              researcher_token="R")
+    given, seen, statuses = {}, [], []
+    with serving(settings) as url:
+        driver = chromium()
+        try:
+            def shot(name):
+                if shots:
+                    Path(shots).mkdir(parents=True, exist_ok=True)
+                    driver.save_screenshot(str(Path(shots) / f"{name}.png"))
+
+            driver.get(f"{url}/session/P01?key={key}")
+            for step in range(8):
+                wait(driver, "return document.readyState === 'complete'")
+                page = driver.execute_script(
+                    "const e = document.querySelector(\"input[name='page']\");"
+                    "return e ? e.value : 'end'")
+                seen.append(page)
+                shot(f"{step:02d}-{page.split(':')[0]}")
+                if page == "end":
+                    break
+                if page == "consent":
+                    driver.find_element("name", "agree").send_keys(Keys.SPACE)
+                    given[page] = {"agree": "yes"}
+                elif page == "demographics":
+                    driver.find_element("id", "f-gender").send_keys("male")
+                    driver.find_element("id", "f-age").send_keys("27")
+                    given[page] = {"gender": "male", "age": "27"}
+                else:
+                    wait(driver, "return !document.getElementById('answers').disabled",
+                         timeout_s=90)
+                    shot(f"{step:02d}-{page.split(':')[0]}-answers")
+                    statuses.append(driver.find_element("id", "stage-status").text)
+                    if page.startswith("trial:"):
+                        given[page] = {}
+                        for i, q in enumerate(short.item_ids):
+                            v = 1 + (3 * i + step) % 7
+                            driver.find_element(
+                                "css selector", f"input[name='{q}'][value='{v}']"
+                            ).send_keys(Keys.SPACE)
+                            given[page][q] = v
+                    else:
+                        e = short.emotions[(step + 1) % len(short.emotions)]
+                        driver.find_element(
+                            "css selector", f"input[name='emotion'][value='{e}']"
+                        ).send_keys(Keys.SPACE)
+                        given[page] = {"emotion": e}
+                driver.find_element("css selector", "button[type='submit']").send_keys(
+                    Keys.ENTER)
+                wait(driver, "const e = document.querySelector(\"input[name='page']\");"
+                             f"return document.readyState === 'complete' && (!e || e.value "
+                             f"!== '{page}')")
+            driver.get(f"{url}/researcher?token=R")
+            shot("researcher")
+            researcher = driver.page_source
+        finally:
+            driver.quit()
+    ident_pages = [f"identification:{a}" for a in agents]
+    assert statuses == ["The scene has ended: please answer below."] * 2 + [
+        "The clip has ended: please answer below."] * 2
+    assert seen == ["consent", "demographics", *trials, *ident_pages, "end"]
+    conn = sqlite3.connect(sexp / "study.sqlite")
+    stored = [tuple(r) for r in conn.execute(
+        "SELECT r.scenario, r.condition, r.item, r.response FROM responses r JOIN schedule s "
+        "USING (participant, scenario, condition) ORDER BY s.position, r.item")]
+    expected = [(*t.split(":")[1:], q, given[t][q]) for t in trials for q in short.item_ids]
+    assert stored == expected
+    assert [tuple(r) for r in conn.execute(
+        "SELECT agent, response FROM identification ORDER BY rowid")] == [
+        (a, given[f"identification:{a}"]["emotion"]) for a in agents]
+    assert dict(conn.execute("SELECT field, value FROM demographics").fetchall()) == {
+        "gender": "male", "age": "27"}
+    assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    conn.close()
+    # the live trials were recorded for this participant
+    for t in trials:
+        _, s, c = t.split(":")
+        assert (sexp / "trials" / f"{s}__{c}__P01.npz").is_file()
+    assert re.search(r"P01</th><td>6/6</td><td>10/10</td><td>2/2</td>", researcher)
+    out = tmp_path / "report"
+    result = CliRunner().invoke(cli, ["report", str(short.source), "-e", str(sexp),
+                                      "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    md = (out / "report.md").read_text()
+    assert "Participants with demographics: 1." in md and "age: n = 1, mean 27.00" in md
