@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from conftest import gait_experiment, identification_clips
+from session_fixtures import gait_experiment, identification_clips
 
 from evakit.cli import cli
 from evakit.sessions.keys import participant_key, session_secret
