@@ -340,10 +340,12 @@ def predict_command(
 
     \b
     Prints CSV: gait, predicted, p_happy, p_angry, p_sad, p_neutral,
-    domain, n_outside, worst_feature, worst_excess_sd, verdict.
-    'predicted' is the most probable emotion; 'domain' is 'out' when a
-    feature lies more than 1 training SD beyond the training range (a
-    warning on stderr then names it): such a prediction is extrapolation.
+    domain, n_outside, worst_feature, worst_excess_sd, joint_distance,
+    out_by, verdict. 'predicted' is the most probable emotion; 'domain'
+    is 'out' when a feature lies more than 1 training SD beyond the
+    training range or when the joint (Mahalanobis) distance of all
+    features exceeds the model's threshold ('out_by' says which; a
+    warning on stderr names it): such a prediction is extrapolation.
     Example:
       evakit gea predict --model experiments/eva2019/pep/model.joblib walk.bvh
       evakit gea predict --model model.joblib experiments/eva2019/gaits --strides
@@ -369,12 +371,23 @@ def predict_command(
             click.echo(f"{m['file']}: {'; '.join(notes)}", err=True)
     table = predict_gaits(model, loaded)
     click.echo(write_frame(table, None, index=False, float_format="%.3f"), nl=False)
+    threshold = model.joint_domain.threshold if model.joint_domain is not None else None
     for row in table.itertuples(index=False):
         if row.domain == "out":
+            why = []
+            if "features" in row.out_by:
+                why.append(
+                    f"{row.n_outside} feature(s) outside the training range, "
+                    f"{row.worst_feature} by {row.worst_excess_sd:.1f} training SDs"
+                )
+            if "joint" in row.out_by:
+                why.append(
+                    f"joint distance {row.joint_distance:.1f} above the threshold "
+                    f"{threshold:.1f} (an unusual combination of features)"
+                )
             click.echo(
-                f"warning: {row.gait} is out of the model's domain: {row.n_outside} feature(s) "
-                f"outside the training range, {row.worst_feature} by {row.worst_excess_sd:.1f} "
-                "training SDs; its prediction is an extrapolation",
+                f"warning: {row.gait} is out of the model's domain: {'; '.join(why)}; its "
+                "prediction is an extrapolation",
                 err=True,
             )
     if strides:

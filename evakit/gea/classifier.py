@@ -25,6 +25,8 @@ from evakit.gait.features import feature_sets
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
+    from evakit.gea.domain import JointDomain
+
 DEFAULT_GRID: dict[str, tuple[float, ...]] = {
     "svm__C": (0.1, 1.0, 10.0, 100.0),
     "svm__gamma": (0.001, 0.01, 0.1, 1.0),
@@ -178,6 +180,10 @@ class PepModel:
     domain : dict of str to (float, float, float), optional
         The training distribution of every feature: ``(min, max, sd)`` over the training
         gaits, for :func:`domain_check`. None for models saved before it was recorded.
+    joint_domain : JointDomain, optional
+        The joint (multivariate) training distribution, for
+        :func:`evakit.gea.domain.joint_distance`. None for models saved before it was
+        recorded.
     """
 
     pipeline: Any
@@ -186,6 +192,7 @@ class PepModel:
     labels: tuple[str, ...]
     info: dict[str, Any] = field(default_factory=dict)
     domain: dict[str, tuple[float, float, float]] | None = None
+    joint_domain: JointDomain | None = None
 
     @property
     def paper_features(self) -> bool:
@@ -251,6 +258,7 @@ def train_model(
     import sklearn
 
     from evakit import __version__
+    from evakit.gea.domain import fit_joint_domain
 
     X, y = training_data(features, gea)
     params: dict[str, Any] = {"C": 1.0, "gamma": "scale"}
@@ -279,6 +287,7 @@ def train_model(
         labels=tuple(str(c) for c in pipeline.classes_),
         info=info,
         domain=training_domain(X),
+        joint_domain=fit_joint_domain(X, seed=seed),
     )
 
 
@@ -291,7 +300,10 @@ def training_domain(X: pd.DataFrame) -> dict[str, tuple[float, float, float]]:
 
 
 def save_model(model: PepModel, path: str | Path) -> Path:
-    """Write ``model.joblib`` (a dict: pipeline, proba_pipeline, feature_names, labels, info)."""
+    """Write ``model.joblib`` (a dict: pipeline, proba_pipeline, feature_names, labels, info,
+    domain, joint_domain)."""
+    import dataclasses
+
     import joblib
 
     path = Path(path)
@@ -304,6 +316,9 @@ def save_model(model: PepModel, path: str | Path) -> Path:
             "labels": list(model.labels),
             "info": model.info,
             "domain": model.domain,
+            "joint_domain": None
+            if model.joint_domain is None
+            else dataclasses.asdict(model.joint_domain),
         },
         path,
     )
@@ -345,7 +360,22 @@ def load_model(path: str | Path) -> PepModel:
         labels=tuple(data["labels"]),
         info=dict(data.get("info", {})),
         domain=data.get("domain"),
+        joint_domain=_joint_domain(data.get("joint_domain"), path),
     )
+
+
+def _joint_domain(raw: Any, path: Path) -> JointDomain | None:
+    from evakit.gea.domain import JointDomain
+
+    if raw is None:
+        return None
+    try:
+        return JointDomain(**raw)
+    except TypeError as exc:
+        raise GeaError(
+            f"{path}: key joint_domain is not a joint domain ({exc}); retrain the model",
+            bad_input=True,
+        ) from exc
 
 
 # --------------------------------------------------------------------------- evaluation

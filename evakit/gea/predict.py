@@ -23,6 +23,8 @@ PREDICTION_COLUMNS: tuple[str, ...] = (
     "n_outside",
     "worst_feature",
     "worst_excess_sd",
+    "joint_distance",
+    "out_by",
     "verdict",
 )
 """Columns printed by ``evakit gea predict``."""
@@ -109,23 +111,54 @@ def domain_excess(model: PepModel, features: pd.DataFrame) -> pd.DataFrame:
 
 
 def domain_check(model: PepModel, features: pd.DataFrame) -> pd.DataFrame:
-    """The domain verdict of each row: ``domain`` (``in`` or ``out``), ``n_outside``
-    (features outside the training range), ``worst_feature`` and ``worst_excess_sd``
-    (:func:`domain_excess` of the farthest feature); ``out`` when it exceeds
-    :data:`OUT_OF_DOMAIN_SD`."""
+    """The domain verdict of each row, from the per-feature and the joint check.
+
+    Returns
+    -------
+    DataFrame
+        Indexed like ``features``: ``domain`` (``in`` or ``out``), ``n_outside`` (features
+        outside the training range), ``worst_feature`` and ``worst_excess_sd``
+        (:func:`domain_excess` of the farthest feature), ``joint_distance``
+        (:func:`evakit.gea.domain.joint_distance`) and ``out_by``: ``features`` when the
+        farthest feature exceeds :data:`OUT_OF_DOMAIN_SD`, ``joint`` when the joint distance
+        exceeds the model's threshold (``model.joint_domain.threshold``), ``features+joint``
+        when both, empty when neither; ``domain`` is ``out`` when ``out_by`` is not empty.
+
+    Raises
+    ------
+    GeaError
+        The model records no training distribution (saved by an older evakit: retrain it).
+    """
     import pandas as pd
 
+    from evakit.gea.domain import joint_distance
+
     excess = domain_excess(model, features)
-    worst = excess.max(axis=1)
+    if model.joint_domain is None:
+        raise GeaError(
+            "this model records no joint training distribution (it predates the joint domain "
+            "check); retrain it with 'evakit gea train'",
+            bad_input=True,
+        )
+    worst = excess.max(axis=1).to_numpy()
+    joint = joint_distance(model.joint_domain, features[list(model.feature_names)])
+    by_features = worst > OUT_OF_DOMAIN_SD
+    by_joint = joint > model.joint_domain.threshold
+    out_by = [
+        "+".join(name for name, hit in (("features", f), ("joint", j)) if hit)
+        for f, j in zip(by_features, by_joint, strict=True)
+    ]
     return pd.DataFrame(
         {
-            "domain": ["out" if w > OUT_OF_DOMAIN_SD else "in" for w in worst],
+            "domain": ["out" if o else "in" for o in out_by],
             "n_outside": (excess > 0).sum(axis=1).astype(int),
             "worst_feature": [
                 str(excess.columns[int(row.argmax())]) if row.max() > 0 else ""
                 for row in excess.to_numpy()
             ],
-            "worst_excess_sd": worst.to_numpy(),
+            "worst_excess_sd": worst,
+            "joint_distance": joint,
+            "out_by": out_by,
         },
         index=features.index,
     )

@@ -58,25 +58,18 @@ def test_printed_label_is_the_argmax(table):
     assert (probs.idxmax(axis=1).str.removeprefix("p_") == table["predicted"]).all()
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(
-            n,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="known failure (docs/mocap.md): the brisk CMU walk (1.59 m/s) is "
-                "in-domain and read as angry with p 0.92",
-            ),
-        )
-        if n == "cmu_cgspeed_example.bvh"
-        else n
-        for n in PRESETS
-    ],
-)
+@pytest.mark.parametrize("name", list(PRESETS))
 def test_no_walk_gets_a_confident_emotion(table, name):
     verdict = table.at[name, "verdict"]
     assert verdict in ("neutral", "out-of-domain") or verdict.startswith("uncertain"), verdict
+
+
+def test_brisk_cmu_walk_is_caught_by_the_joint_check(table):
+    # every feature inside its training range, but a combination the synthetic library lacks
+    row = table.loc["cmu_cgspeed_example.bvh"]
+    assert row["worst_excess_sd"] < 1.0
+    assert row["out_by"] == "joint" and row["verdict"] == "out-of-domain"
+    assert row["joint_distance"] > 10.0  # threshold 7.4 (docs/gea.md)
 
 
 def test_start_walk_stop_clips_are_flagged_and_out_of_domain(table):
