@@ -54,3 +54,33 @@ def paper_tables_dir() -> Path:
     if path is None or not path.is_dir():
         pytest.skip(f"paper tables not found {not_found_where('paper_tables')}")
     return path
+
+
+HAND_TUNED_RESPONSES = {
+    # The hand-tuned simulated participants configs/eva2019.yaml held before the model fitted
+    # to the paper (issue 20): "today's model" in the fit-check tests, and a parametric
+    # (per-item effects x per-scenario scale) model for the tests of that machinery.
+    "participant_sd": 0.6,
+    "noise_sd": 1.0,
+    "item_effects": {"Q1": 0.3, "Q2": -0.6, "Q3": -0.8, "Q4": 0.0, "Q5": -0.2},
+    "scenario_effects": {"crossing": 0.1, "garden": 0.0, "parking": 0.1, "scifi": -0.1},
+    "condition_effects": {
+        "Q1": {"baseline": 0.0, "eva-o": 0.45, "eva-g": 1.0},
+        "Q2": {"baseline": 0.0, "eva-o": 0.4, "eva-g": 2.0},
+        "Q3": {"baseline": 0.0, "eva-o": 0.6, "eva-g": 1.9},
+        "Q4": {"baseline": 0.0, "eva-o": 0.8, "eva-g": 1.7},
+        "Q5": {"baseline": 0.0, "eva-o": 1.5, "eva-g": 2.3},
+    },
+    "scenario_condition_scale": {"crossing": 1.0, "garden": 0.6, "parking": 1.15,
+                                 "scifi": 0.55},
+}
+
+
+@pytest.fixture(scope="session")
+def hand_tuned_study(eva_study):
+    """The paper's study with the hand-tuned response model of the config before issue 20."""
+    from evakit.config.schema import ResponseModel
+
+    sim = eva_study.simulation.model_copy(
+        update={"responses": ResponseModel(**HAND_TUNED_RESPONSES)})
+    return eva_study.model_copy(update={"simulation": sim})

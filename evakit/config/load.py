@@ -67,6 +67,23 @@ def load_layout(path: str | Path) -> Layout:
     return _load(Path(path), Layout)
 
 
+def load_response_model_file(path: str | Path):
+    """Read and validate a fitted response-model file (``<study>.response-model.yaml``).
+
+    Returns
+    -------
+    evakit.config.response_model.FittedResponseModel
+
+    Raises
+    ------
+    ConfigError
+        As for :func:`load_study`.
+    """
+    from evakit.config.response_model import FittedResponseModel
+
+    return _load(Path(path), FittedResponseModel)
+
+
 def _load(path: Path, model: type[M]) -> M:
     from evakit.contracts.safe_yaml import load_yaml
 

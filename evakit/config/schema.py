@@ -364,6 +364,21 @@ class ResponseModel(Model):
     scenario_condition_scale: dict[str, float] = Field(default_factory=dict)
     """scenario id -> multiplier of the condition effects there (smaller in small scenarios)."""
     missing_rate: float = Field(0.0, ge=0, lt=1)
+    model_file: str | None = None
+    """A fitted response model (``evakit power --fit``; e.g. ``eva2019.response-model.yaml``),
+    relative to the config's folder. It holds every parameter but ``missing_rate``, so the
+    other keys here must then be left out."""
+
+    @model_validator(mode="after")
+    def _model_file_alone(self) -> ResponseModel:
+        if self.model_file is not None:
+            clash = sorted(self.model_fields_set - {"model_file", "missing_rate"})
+            if clash:
+                raise KeyPathError(
+                    (clash[0],),
+                    f"set in model_file {self.model_file} (every parameter but missing_rate "
+                    f"comes from it); remove {', '.join(clash)} or model_file")
+        return self
 
 
 class IdentificationModel(Model):

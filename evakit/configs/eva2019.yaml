@@ -106,19 +106,12 @@ analysis:                   # Section 5.3
   replicates: eva2019
 
 simulation:
-  # Simulated participants (evakit's model, shaped like the paper's Fig. 8; not the paper's data).
+  # Simulated participants: the ordinal model fitted to the paper's Tables 3 and 5 (per scenario
+  # x item condition effects reproducing the published Friedman chi2 and post hoc pattern at
+  # n = 30; provenance inside). Refit: evakit power configs/eva2019.yaml --fit --write-model
+  # configs/eva2019.response-model.yaml --force (docs/power.md).
   responses:
-    participant_sd: 0.6
-    noise_sd: 1.0
-    item_effects: {Q1: 0.3, Q2: -0.6, Q3: -0.8, Q4: 0.0, Q5: -0.2}
-    scenario_effects: {crossing: 0.1, garden: 0.0, parking: 0.1, scifi: -0.1}
-    condition_effects:         # latent-scale shifts (noise SD 1); tuned so a 30-participant
-      Q1: {baseline: 0.0, eva-o: 0.45, eva-g: 1.0}    # study finds what Table 3 found:
-      Q2: {baseline: 0.0, eva-o: 0.4,  eva-g: 2.0}    # Q1 not significant in the small
-      Q3: {baseline: 0.0, eva-o: 0.6,  eva-g: 1.9}    # scenarios, everything else mostly is
-      Q4: {baseline: 0.0, eva-o: 0.8,  eva-g: 1.7}
-      Q5: {baseline: 0.0, eva-o: 1.5,  eva-g: 2.3}
-    scenario_condition_scale: {crossing: 1.0, garden: 0.6, parking: 1.15, scifi: 0.55}
+    model_file: eva2019.response-model.yaml
     missing_rate: 0.0
   identification:
     confusion: {}           # empty: the paper's Table 4

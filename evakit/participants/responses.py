@@ -2,10 +2,13 @@
 
 For participant ``p``, scenario ``s``, item ``i`` and condition ``c`` the latent value is
 
-    y* = u_p + a_i + b_s + g_s * d_ic + e,    u_p ~ N(0, participant_sd), e ~ N(0, noise_sd)
+    y* = u_p + a_i + b_s + g_s * d_ic + h_sic + e,
+    u_p ~ N(0, participant_sd), e ~ N(0, noise_sd)
 
-with item effects ``a``, scenario effects ``b``, condition effects ``d`` (per item) and a
-per-scenario multiplier ``g`` of the condition effects (``study.simulation.responses``). The
+with item effects ``a``, scenario effects ``b``, condition effects ``d`` (per item), a
+per-scenario multiplier ``g`` of the condition effects (``study.simulation.responses``) and
+condition effects per scenario x item ``h`` (``cell_effects``: what a model fitted to
+published statistics, :mod:`evakit.power.fit`, sets; zero in a model from a config). The
 answer is the scale point whose cut-points bracket ``y*``: ``min + #{k : y* > c_k}``. By
 default the ``points - 1`` cut-points are equally spaced, one latent unit apart, centred on 0
 (so a latent 0 is the scale's middle). Answers go missing at ``missing_rate``.
@@ -52,6 +55,8 @@ class OrdinalModel:
         items on shorter scales are padded with ``+inf``).
     scale_min : ndarray of int [I]
     missing_rate : float
+    cell_effects : ndarray [S, I, C], optional
+        Condition effects per scenario x item, added to the latent value (None: zero).
     """
 
     scenarios: tuple[str, ...]
@@ -66,15 +71,28 @@ class OrdinalModel:
     cutpoints: np.ndarray
     scale_min: np.ndarray
     missing_rate: float = 0.0
+    cell_effects: np.ndarray | None = None
 
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_study(cls, study: Study) -> OrdinalModel:
         """The model of ``study.simulation.responses`` (unset effects are 0, scales 1).
 
-        Condition effects given for ``"*"`` apply to every item without its own entry.
+        Condition effects given for ``"*"`` apply to every item without its own entry. With
+        ``model_file`` set, the fitted model of that file
+        (:func:`evakit.participants.model_file.load_fitted_model`; ``missing_rate`` from the
+        config).
+
+        Raises
+        ------
+        ConfigError
+            The model file is missing, invalid or made for another study.
         """
         rm = study.simulation.responses
+        if rm.model_file is not None:
+            from evakit.participants.model_file import load_fitted_model, model_file_path
+
+            return load_fitted_model(model_file_path(study), study)[0]
         S, I, C = study.scenario_ids, study.item_ids, study.condition_ids
         cond = np.zeros((len(I), len(C)))
         for i, item in enumerate(I):
@@ -98,11 +116,12 @@ class OrdinalModel:
     @property
     def location(self) -> np.ndarray:
         """Mean latent value per cell, ``[S, I, C]`` (participant intercept excluded)."""
-        return (
+        loc = (
             self.item_effects[None, :, None]
             + self.scenario_effects[:, None, None]
             + self.scenario_condition_scale[:, None, None] * self.condition_effects[None, :, :]
         )
+        return loc if self.cell_effects is None else loc + self.cell_effects
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -145,8 +164,22 @@ class OrdinalModel:
         u = rng.standard_normal(lead) * self.participant_sd
         noise = rng.standard_normal(lead + self.shape) * self.noise_sd
         latent = noise + self.location + u[..., None, None, None]
-        counts = (latent[..., None] > self.cutpoints[:, None, :]).sum(axis=-1)
-        return (self.scale_min[:, None] + counts).astype(np.int64)
+        return self._discretise(latent)
+
+    def _discretise(self, latent: np.ndarray) -> np.ndarray:
+        """Answers ``min + #{k : latent > c_k}`` of latent values ``[..., S, I, C]``.
+
+        The count of cut-points below a value is ``searchsorted(cuts, value, "left")``: one
+        binary search per value instead of a comparison with every cut-point.
+        """
+        cuts = self.cutpoints
+        if (cuts == cuts[0]).all() and (self.scale_min == self.scale_min[0]).all():
+            counts = np.searchsorted(cuts[0], latent, side="left")
+            return (counts + self.scale_min[0]).astype(np.int64)
+        out = np.empty(latent.shape, dtype=np.int64)
+        for i in range(cuts.shape[0]):
+            out[..., i, :] = np.searchsorted(cuts[i], latent[..., i, :], side="left")
+        return out + self.scale_min[:, None]
 
     def missing_mask(self, rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
         """Boolean mask of answers to drop (each independently at :attr:`missing_rate`)."""
@@ -178,6 +211,9 @@ class OrdinalModel:
                 for i, item in enumerate(self.items)
             },
             "missing_rate": self.missing_rate,
+            **({} if self.cell_effects is None else {"cell_effects": {
+                scen: nested(self.cell_effects[s], self.items, self.conditions)
+                for s, scen in enumerate(self.scenarios)}}),
         }
 
     # ------------------------------------------------------------------ estimation

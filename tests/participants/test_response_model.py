@@ -10,14 +10,14 @@ from evakit.participants.responses import OrdinalModel, simulate_responses
 
 
 @pytest.fixture(scope="module")
-def model(eva_study):
-    return OrdinalModel.from_study(eva_study)
+def model(hand_tuned_study):
+    return OrdinalModel.from_study(hand_tuned_study)
 
 
-def test_from_study_reads_the_config(eva_study, model):
+def test_from_study_reads_the_config(hand_tuned_study, model):
     assert model.shape == (4, 5, 3)
     assert model.items == ("Q1", "Q2", "Q3", "Q4", "Q5")
-    rm = eva_study.simulation.responses
+    rm = hand_tuned_study.simulation.responses
     i, c = model.items.index("Q2"), model.conditions.index("eva-g")
     assert model.condition_effects[i, c] == rm.condition_effects["Q2"]["eva-g"]
     assert model.condition_effects[:, 0].tolist() == [0.0] * 5  # baseline
@@ -29,9 +29,9 @@ def test_from_study_reads_the_config(eva_study, model):
     np.testing.assert_allclose(model.cutpoints[0], [-2.5, -1.5, -0.5, 0.5, 1.5, 2.5])
 
 
-def test_answer_probabilities_match_the_normal_cdf(eva_study):
+def test_answer_probabilities_match_the_normal_cdf(hand_tuned_study):
     """With no participant spread, P(answer = k) = Phi(c_k - mu) - Phi(c_{k-1} - mu)."""
-    base = OrdinalModel.from_study(eva_study)
+    base = OrdinalModel.from_study(hand_tuned_study)
     m = OrdinalModel(
         scenarios=base.scenarios, items=base.items, conditions=base.conditions,
         participant_sd=0.0, noise_sd=1.0, item_effects=np.zeros(5),
@@ -87,33 +87,33 @@ def test_participant_intercepts_correlate_answers(model):
     assert 0.12 < corr < 0.4
 
 
-def test_simulate_responses_follows_schedule(eva_study):
-    sched = build_schedule(eva_study, participants=4, seed=3)
-    df = simulate_responses(eva_study, sched.trials, seed=11)
+def test_simulate_responses_follows_schedule(hand_tuned_study):
+    sched = build_schedule(hand_tuned_study, participants=4, seed=3)
+    df = simulate_responses(hand_tuned_study, sched.trials, seed=11)
     assert list(df.columns) == ["participant", "scenario", "condition", "item", "response"]
     assert len(df) == 4 * 12 * 5
     p1 = df[df.participant == "P01"]
     order = sched.trials[sched.trials.participant == "P01"][["scenario", "condition"]]
     assert list(map(tuple, p1[["scenario", "condition"]].drop_duplicates().to_numpy())) == list(
         map(tuple, order.to_numpy()))
-    again = simulate_responses(eva_study, sched.trials, seed=11)
+    again = simulate_responses(hand_tuned_study, sched.trials, seed=11)
     assert df.equals(again)
-    assert not df.equals(simulate_responses(eva_study, sched.trials, seed=12))
+    assert not df.equals(simulate_responses(hand_tuned_study, sched.trials, seed=12))
 
 
-def test_missing_rate(eva_study):
-    rm = eva_study.simulation.responses.model_copy(update={"missing_rate": 0.2})
-    sim = eva_study.simulation.model_copy(update={"responses": rm})
-    study = eva_study.model_copy(update={"simulation": sim})
+def test_missing_rate(hand_tuned_study):
+    rm = hand_tuned_study.simulation.responses.model_copy(update={"missing_rate": 0.2})
+    sim = hand_tuned_study.simulation.model_copy(update={"responses": rm})
+    study = hand_tuned_study.model_copy(update={"simulation": sim})
     sched = build_schedule(study, participants=20, seed=3)
     df = simulate_responses(study, sched.trials, seed=1)
     assert abs(len(df) / 1200 - 0.8) < 0.04
 
 
-def test_fit_recovers_effects(eva_study, model):
-    sched = build_schedule(eva_study, participants=30, seed=3)
-    df = simulate_responses(eva_study, sched.trials, seed=4)
-    fitted = OrdinalModel.fit(df, eva_study)
+def test_fit_recovers_effects(hand_tuned_study, model):
+    sched = build_schedule(hand_tuned_study, participants=30, seed=3)
+    df = simulate_responses(hand_tuned_study, sched.trials, seed=4)
+    fitted = OrdinalModel.fit(df, hand_tuned_study)
     assert fitted.shape == model.shape
     # condition effects per item (fit ignores the per-scenario multipliers, so the truth it
     # estimates is about the mean multiplier times the configured effect). Each effect
@@ -131,32 +131,33 @@ def test_fit_recovers_effects(eva_study, model):
     np.testing.assert_allclose(fitted.expected_means().mean(axis=0), observed, atol=0.12)
 
 
-def test_fit_never_produces_unseen_points(eva_study):
+def test_fit_never_produces_unseen_points(hand_tuned_study):
     import pandas as pd
 
     rows = [(f"P{p}", s, c, i, 2 + (p + hash((s, c, i)) % 3) % 3)
-            for p in range(6) for s in eva_study.scenario_ids for c in eva_study.condition_ids
-            for i in eva_study.item_ids]
+            for p in range(6) for s in hand_tuned_study.scenario_ids
+            for c in hand_tuned_study.condition_ids
+            for i in hand_tuned_study.item_ids]
     df = pd.DataFrame(rows, columns=["participant", "scenario", "condition", "item",
                                      "response"])
-    fitted = OrdinalModel.fit(df, eva_study)
+    fitted = OrdinalModel.fit(df, hand_tuned_study)
     x = fitted.sample(np.random.default_rng(0), 50)
     assert set(np.unique(x)) <= {2, 3, 4}
 
 
-def test_fit_errors(eva_study):
+def test_fit_errors(hand_tuned_study):
     import pandas as pd
 
     from evakit.errors import ConfigError
 
     with pytest.raises(ConfigError, match="lack column"):
-        OrdinalModel.fit(pd.DataFrame({"participant": ["P01"]}), eva_study)
+        OrdinalModel.fit(pd.DataFrame({"participant": ["P01"]}), hand_tuned_study)
     df = pd.DataFrame({"participant": ["P01", "P02"], "scenario": ["mars", "garden"],
                        "condition": ["eva-g"] * 2, "item": ["Q1"] * 2, "response": [3, 4]})
     with pytest.raises(ConfigError, match="unknown scenario"):
-        OrdinalModel.fit(df, eva_study)
+        OrdinalModel.fit(df, hand_tuned_study)
     with pytest.raises(ConfigError, match="at least 2 participants"):
-        OrdinalModel.fit(df.iloc[1:], eva_study)
+        OrdinalModel.fit(df.iloc[1:], hand_tuned_study)
 
 
 def test_ordered_probit_matches_statsmodels():
@@ -195,7 +196,7 @@ def test_ordered_probit_matches_r_polr():
     np.testing.assert_allclose(se, [0.0746345, 0.1306625], rtol=0.05)  # OPG vs Hessian
 
 
-def test_fit_reads_labels_and_refuses_answers_off_the_scale(eva_study):
+def test_fit_reads_labels_and_refuses_answers_off_the_scale(hand_tuned_study):
     # pilot answers used to be cast with astype(int): labels crashed with a ValueError and
     # out-of-range numbers (9 on a 1..7 scale) were fitted silently
     import pandas as pd
@@ -203,13 +204,13 @@ def test_fit_reads_labels_and_refuses_answers_off_the_scale(eva_study):
     from evakit.errors import ConfigError
 
     rows = [(f"P{p}", s, c, i, 1 + (p * 7 + len(s) + len(c) + int(i[1])) % 7)
-            for p in range(1, 5) for s in eva_study.scenario_ids
-            for c in eva_study.condition_ids for i in eva_study.item_ids]
+            for p in range(1, 5) for s in hand_tuned_study.scenario_ids
+            for c in hand_tuned_study.condition_ids for i in hand_tuned_study.item_ids]
     df = pd.DataFrame(rows, columns=["participant", "scenario", "condition", "item",
                                      "response"])
-    labels = eva_study.item_scale("Q1").labels
+    labels = hand_tuned_study.item_scale("Q1").labels
     as_text = df.assign(response=[labels[v - 1] for v in df["response"]])
-    a, b = OrdinalModel.fit(df, eva_study), OrdinalModel.fit(as_text, eva_study)
+    a, b = OrdinalModel.fit(df, hand_tuned_study), OrdinalModel.fit(as_text, hand_tuned_study)
     np.testing.assert_array_equal(a.condition_effects, b.condition_effects)
     np.testing.assert_array_equal(a.cutpoints, b.cutpoints)
     bad = df.astype({"response": object})
@@ -218,4 +219,4 @@ def test_fit_reads_labels_and_refuses_answers_off_the_scale(eva_study):
     with pytest.raises(ConfigError, match=r"2 answer\(s\) not on the item's scale:\n  row 5: "
                                           r"item Q4: '9': an integer from 1 to 7.*\n  row 7: "
                                           r"item Q1: 'lots'"):
-        OrdinalModel.fit(bad, eva_study)
+        OrdinalModel.fit(bad, hand_tuned_study)

@@ -45,8 +45,12 @@ def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     assert len(ident) == 64
     prov = json.loads((exp / "responses.csv.provenance.json").read_text())
     assert prov["simulated"] is True and prov["seed"] == 7
-    assert prov["model"]["responses"]["condition_effects"]["Q2"]["eva-g"] == (
-        eva_study.simulation.responses.condition_effects["Q2"]["eva-g"])
+    # the eva2019 config's default: the model fitted to the paper (its model file)
+    from evakit.participants.responses import OrdinalModel
+
+    fitted = OrdinalModel.from_study(eva_study)
+    assert prov["model"]["responses"]["cell_effects"]["garden"]["Q2"]["eva-g"] == float(
+        fitted.cell_effects[1, 1, 2])
     assert prov["model"]["identification"]["default_table4"] is True
     assert (exp / "identification_responses.csv.provenance.json").is_file()
     # deterministic: the same seed writes the same bytes

@@ -93,8 +93,9 @@ def test_seeded_and_independent_of_the_grid(eva_study):
 
 
 def test_type_one_error_under_the_null(eva_study):
-    model = OrdinalModel.from_study(eva_study)
-    null = dataclasses.replace(model, condition_effects=np.zeros_like(model.condition_effects))
+    model = OrdinalModel.from_study(eva_study)  # the fitted model: per-cell effects
+    null = dataclasses.replace(model, cell_effects=None)
+    assert not null.condition_effects.any()
     res = power_analysis(eva_study, [20], reps=1500, seed=11, model=null)
     f = res.table[res.table["test"] == "friedman"]["power"].to_numpy()
     # pooled over 20 cells: 30000 tests at alpha = 0.05 (chi-squared approximation with ties:
@@ -104,7 +105,8 @@ def test_type_one_error_under_the_null(eva_study):
     assert w.mean() < 0.03
 
 
-def test_primary_contrast_smallest_n(eva_study):
+def test_primary_contrast_smallest_n(hand_tuned_study):
+    eva_study = hand_tuned_study
     model = OrdinalModel.from_study(eva_study)
     strong = dataclasses.replace(model, condition_effects=model.condition_effects * 3)
     res = power_analysis(eva_study, [6, 12, 24], reps=200, seed=2, model=strong)
