@@ -8,68 +8,114 @@ from evakit._cli.errors import os_errors_as
 from evakit._cli.options import seed_option
 from evakit.errors import PowerError
 
+DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
+"""Simulated studies per participant count when --reps is not given, per mode."""
+
 
 @click.command("power")
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--participants", "participants_spec", default=None, metavar="N|A,B|START:STOP:STEP",
               help="Participant counts: 30, 20,30,40 or 10:60:2 (inclusive; default: the "
-                   "config's participants.count).")
-@click.option("--reps", type=click.IntRange(min=1), default=10_000, show_default=True,
-              help="Simulated studies per participant count.")
+                   "config's participants.count, 10:60:2 with --replicate).")
+@click.option("--reps", type=click.IntRange(min=1), default=None,
+              help="Simulated studies per participant count (default 10000; 2000 with "
+                   "--replicate; 200 with --check-fit).")
 @seed_option()
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False), default=None,
               help="Output directory (default: reports/<study name>/power/).")
 @click.option("--pilot", type=click.Path(exists=True, dir_okay=False), default=None,
-              help="Pilot answers (long-format CSV) to estimate the effects from, instead of "
-                   "the config's simulation.responses.")
+              help="Pilot answers (long-format CSV): fit the model to them (the same fit as "
+                   "the paper's) instead of using the config's model.")
+@click.option("--replicate", is_flag=True,
+              help="Power to reproduce each significant published finding (each Friedman "
+                   "cell, each post hoc pair) and all of them, smallest n for 80 % and 90 %.")
+@click.option("--family", "family_patterns", multiple=True, metavar="PATTERN",
+              help="With --replicate: also the power to reproduce every finding whose id "
+                   "matches PATTERN (e.g. '*/Q2/*', '*/*/baseline-vs-eva-g'); repeatable.")
+@click.option("--check-fit", is_flag=True,
+              help="Compare REPS simulated studies at the published size with the published "
+                   "statistics (median chi2, Friedman decisions, significant pairs).")
+@click.option("--fit", "refit", is_flag=True,
+              help="Refit the model to the paper's Tables 3 and 5 (with --pilot: to the pilot) "
+                   "and use it.")
+@click.option("--write-model", type=click.Path(dir_okay=False), default=None,
+              help="Write the fitted model (--fit or --pilot) to this YAML file.")
+@click.option("--force", is_flag=True, help="Replace an existing --write-model file.")
 @os_errors_as(PowerError)
-def power_command(config: str, participants_spec: str | None, reps: int, seed: int | None,
-                  output_dir: str | None, pilot: str | None) -> None:
+def power_command(config: str, participants_spec: str | None, reps: int | None,
+                  seed: int | None, output_dir: str | None, pilot: str | None,
+                  replicate: bool, family_patterns: tuple[str, ...], check_fit: bool,
+                  refit: bool, write_model: str | None, force: bool) -> None:
     """Power of the study's tests by simulation, per participant count.
 
     Simulates the study REPS times per participant count with the simulated-participant
-    model, runs the report's tests (Friedman per scenario x item, post hoc Wilcoxon pairs
-    corrected as in study.analysis, gated by the Friedman test) on every replicate, and
-    writes power.csv (power and Monte Carlo SE per count x cell x test), power_primary.csv
+    model (for eva2019 the model fitted to the paper, configs/eva2019.response-model.yaml),
+    runs the report's tests (Friedman per scenario x item, post hoc Wilcoxon pairs corrected
+    as in study.analysis, gated by the Friedman test) on every replicate, and writes
+    power.csv (power and Monte Carlo SE per count x cell x test), power_primary.csv
     (smallest count reaching study.power.target for each primary contrast), power_curves.png
     and .svg, and power.json (settings and model).
+
+    With --replicate: the power to reproduce each finding the paper (or the pilot) reports as
+    significant, and every family of them, at n = 10..60; replication_*.csv,
+    replication_power.png/.svg. With --check-fit: the fitted model against the published
+    statistics (fit_check.md).
 
     \b
     Example:
       evakit power configs/eva2019.yaml --participants 12:60:6 --reps 2000
-      evakit power configs/eva2019.yaml --participants 30 --pilot pilot.csv -o power/
+      evakit power configs/eva2019.yaml --replicate
+      evakit power configs/eva2019.yaml --check-fit
+      evakit power configs/eva2019.yaml --replicate --pilot pilot.csv -o power/
     """
     import json
     import sys
     import time
 
     from evakit.config import load_study
+    from evakit.errors import ConfigError
     from evakit.contracts.layout import report_dir
-    from evakit.errors import ConfigError, PowerError
     from evakit.power.power import parse_participants, power_analysis, power_figure
 
     study = load_study(config)
-    counts = (parse_participants(participants_spec) if participants_spec is not None
-              else (study.participants.count,))
-    model = None
-    source = "config simulation.responses"
-    if pilot is not None:
-        import pandas as pd
+    if write_model is not None and not (refit or pilot):
+        raise PowerError("--write-model needs --fit or --pilot (a model to write)",
+                         bad_input=True)
+    if family_patterns and not replicate:
+        raise PowerError("--family needs --replicate", bad_input=True)
+    t0 = time.perf_counter()
+    model, source, fit, targets = _model(study, config, pilot, refit, seed)
+    if fit is not None:
+        click.echo(f"fitted {len(fit.cells)} cells to {fit.source} in {fit.seconds:.1f} s "
+                   f"(objective {fit.objective:.3f}; {fit.reps} studies per candidate, "
+                   f"seed {fit.seed})")
+    if write_model is not None:
+        from evakit.participants.model_file import write_model_file
+        from evakit.power.fit import PAPER_FIXED, PILOT_FIXED
 
-        from evakit.participants.responses import OrdinalModel
-
+        what = f"--pilot {pilot}" if pilot else "--fit"
         try:
-            frame = pd.read_csv(pilot)
-        except (OSError, ValueError) as exc:
-            raise PowerError(f"--pilot {pilot}: cannot read it as CSV ({exc}).",
-                             bad_input=True) from exc
-        try:
-            model = OrdinalModel.fit(frame, study)
+            path = write_model_file(
+                write_model, fit, study, force=force,
+                fixed=PILOT_FIXED if pilot else PAPER_FIXED,
+                command=f"evakit power {config} {what} --write-model {write_model}")
         except ConfigError as exc:
-            raise PowerError(f"--pilot {pilot}: {exc.message}", bad_input=True) from exc
-        source = f"fitted to pilot {pilot}"
+            raise PowerError(exc.message, bad_input=True) from exc
+        click.echo(f"wrote {path}")
     out = report_dir(study.name, None) / "power" if output_dir is None else report_dir(
         study.name, output_dir)
+    if check_fit or replicate:
+        targets = targets if targets is not None else _published_targets(study)
+    if check_fit:
+        _check(study, model, targets, reps or DEFAULT_REPS["check"], seed, out)
+    if replicate:
+        _replicate(study, model, targets, participants_spec, reps or DEFAULT_REPS["replicate"],
+                   seed, family_patterns, out, source)
+    if check_fit or replicate:
+        return
+    reps = reps or DEFAULT_REPS["power"]
+    counts = (parse_participants(participants_spec) if participants_spec is not None
+              else (study.participants.count,))
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     # off a terminal click prints only the bare label: show the bar on terminals only
@@ -107,4 +153,100 @@ def power_command(config: str, participants_spec: str | None, reps: int, seed: i
     for note in result.notes:
         click.echo(f"note: {note}")
     for path in (out / "power.csv", out / "power_primary.csv", *figures, out / "power.json"):
+        click.echo(f"wrote {path}")
+
+
+def _model(study, config, pilot, refit, seed):
+    """(model, source text, FitResult or None, FitTargets or None) for the options."""
+    from evakit.errors import ConfigError
+    from evakit.participants.model_file import model_file_path
+    from evakit.participants.responses import OrdinalModel
+
+    if pilot is not None:
+        import pandas as pd
+
+        from evakit.power.fit import fit_to_pilot
+
+        try:
+            frame = pd.read_csv(pilot)
+        except (OSError, ValueError) as exc:
+            raise PowerError(f"--pilot {pilot}: cannot read it as CSV ({exc}).",
+                             bad_input=True) from exc
+        try:
+            fit = fit_to_pilot(frame, study, seed=seed)
+        except (ConfigError, PowerError) as exc:
+            raise PowerError(f"--pilot {pilot}: {exc.message}", bad_input=True) from exc
+        return fit.model, f"fitted to pilot {pilot}", fit, _findings_source(study, fit.targets)
+    if refit:
+        from evakit.power.fit import fit_to_paper
+
+        fit = fit_to_paper(study, seed=seed)
+        return fit.model, "refitted to the paper's Tables 3 and 5", fit, None
+    path = model_file_path(study)
+    source = (f"fitted model {path}" if path is not None
+              else f"config {config} simulation.responses")
+    return OrdinalModel.from_study(study), source, None, None
+
+
+def _findings_source(study, pilot_targets):
+    """What a pilot run replicates: the paper's findings for a study that replicates the
+    paper (``analysis.replicates: eva2019``, tables present), else the pilot's own."""
+    from evakit.report.paper import PAPER_ID, default_paper_tables_dir
+
+    if study.analysis.replicates == PAPER_ID and default_paper_tables_dir().is_dir():
+        return None
+    return pilot_targets
+
+
+def _published_targets(study):
+    from evakit.power.fit import paper_targets
+    from evakit.report.paper import PAPER_ID
+
+    if study.analysis.replicates != PAPER_ID:
+        raise PowerError(
+            f"--check-fit / --replicate: study {study.name} does not replicate a published "
+            f"study (analysis.replicates is not {PAPER_ID}); pass --pilot FILE to replicate "
+            f"the pilot's own findings", bad_input=True)
+    return paper_targets(study)
+
+
+def _check(study, model, targets, reps, seed, out):
+    from evakit.power.outputs import check_table
+    from evakit.power.replicate import check_fit
+
+    check = check_fit(study, model, targets, reps=reps, seed=seed)
+    text = check_table(check)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "fit_check.md").write_text(text + "\n")
+    check.cells.to_csv(out / "fit_check_cells.csv", index=False)
+    check.pairs.to_csv(out / "fit_check_pairs.csv", index=False)
+    click.echo(text)
+    for name in ("fit_check.md", "fit_check_cells.csv", "fit_check_pairs.csv"):
+        click.echo(f"wrote {out / name}")
+
+
+def _replicate(study, model, targets, participants_spec, reps, seed, patterns, out, source):
+    import sys
+    import time
+
+    from evakit.power.outputs import replication_tables, write_replication
+    from evakit.power.power import parse_participants
+    from evakit.power.replicate import replication_power, significant_findings
+
+    counts = parse_participants(participants_spec or "10:60:2")
+    an = study.analysis
+    findings = significant_findings(targets, float(an.alpha), an.correction)
+    t0 = time.perf_counter()
+    with click.progressbar(length=len(counts), label="participant counts",
+                           file=sys.stderr, hidden=not sys.stderr.isatty()) as bar:
+        result = replication_power(study, model, findings, counts, reps=reps, seed=seed,
+                                   family_patterns=patterns, progress=lambda n: bar.update(1))
+    elapsed = time.perf_counter() - t0
+    files = write_replication(result, out, meta={
+        "study": study.name, "findings_from": targets.source, "model_source": source,
+        "seconds": round(elapsed, 3)})
+    click.echo(f"{len(findings)} findings of {targets.source}; {len(counts)} participant "
+               f"count(s) x {reps} simulated studies in {elapsed:.1f} s (model: {source})")
+    click.echo(replication_tables(result))
+    for path in files:
         click.echo(f"wrote {path}")

@@ -51,27 +51,24 @@ def load_fitted_model(path, study):
 
 
 def model_from_file(fitted, study):
-    """The :class:`OrdinalModel` of a loaded :class:`FittedResponseModel` for ``study``."""
+    """The :class:`OrdinalModel` of a loaded :class:`FittedResponseModel` for ``study``.
+
+    The file must cover every scenario, item and condition of the study; cells it has beyond
+    them are left out (a study of one scenario of eva2019 can use the eva2019 fit).
+    """
     from evakit.participants.responses import OrdinalModel
 
     where = str(fitted.source) if fitted.source is not None else "response model"
     S, I, C = study.scenario_ids, study.item_ids, study.condition_ids
 
     def same_keys(key: str, found, expected) -> None:
+        # a study may use a subset of the fitted cells (e.g. one scenario of eva2019)
         missing = [k for k in expected if k not in found]
-        extra = [k for k in found if k not in expected]
-        if missing or extra:
-            parts = []
-            if missing:
-                parts.append(f"missing {', '.join(missing)}")
-            if extra:
-                parts.append(f"unknown {', '.join(extra)}")
-            raise ConfigError(f"{where}: {key}: {'; '.join(parts)}; expected exactly "
-                              f"{', '.join(expected)} (the study {study.name})")
+        if missing:
+            raise ConfigError(f"{where}: {key}: missing {', '.join(missing)}; the study "
+                              f"{study.name} needs {', '.join(expected)} (the file has "
+                              f"{', '.join(map(str, found))})")
 
-    if fitted.study != study.name:
-        raise ConfigError(f"{where}: study: fitted for '{fitted.study}', not for study "
-                          f"'{study.name}'")
     same_keys("item_effects", fitted.item_effects, I)
     same_keys("scenario_effects", fitted.scenario_effects, S)
     same_keys("cutpoints", fitted.cutpoints, I)

@@ -132,6 +132,7 @@ class FitResult:
     n: int
     seconds: float
     source: str
+    targets: FitTargets | None = None
 
     def table(self):
         """One row per cell: effects, objective, targets and simulated medians."""
@@ -430,7 +431,7 @@ def fit_cell_effects(
     cells = tuple(fits[(s, i)] for s in range(S) for i in range(I))
     return FitResult(model=model, cells=cells, objective=float(sum(c.objective for c in cells)),
                      reps=reps, seed=seed, n=targets.n, seconds=time.perf_counter() - t0,
-                     source=targets.source)
+                     source=targets.source, targets=targets)
 
 
 def _cell_fit(base, targets, s, i, prob, x, objective, from_item) -> CellFit:

@@ -125,6 +125,9 @@ def families(findings: Sequence[Finding], patterns: Sequence[str] = ()) -> dict[
         "posthoc": [k for k, f in enumerate(findings) if f.pair is not None],
     }
     for pat in patterns:
+        if not pat or pat[0] in "=+-@":
+            raise PowerError(f"--family {pat!r}: a pattern must not be empty or start with "
+                             f"=, +, - or @ (it becomes a CSV cell)", bad_input=True)
         members = [k for k, f in enumerate(findings) if fnmatch.fnmatchcase(f.id, pat)]
         if not members:
             raise PowerError(f"--family {pat!r}: matches no finding; finding ids look like "

@@ -152,11 +152,12 @@ def test_model_file_round_trip_and_refusals(eva_study, tmp_path):
     bad.write_text(text.replace("noise_sd: 1.0", "noise_sd: -1.0"))
     with pytest.raises(ConfigError, match=r"bad.yaml:\d+: noise_sd"):
         load_fitted_model(bad, study)
-    bad.write_text(text.replace("study: mini", "study: other"))
-    with pytest.raises(ConfigError, match="fitted for 'other'"):
-        load_fitted_model(bad, study)
     bad.write_text(text.replace("    b: {x", "    c: {x"))
-    with pytest.raises(ConfigError, match=r"cell_effects.s: missing b; unknown c"):
+    with pytest.raises(ConfigError, match=r"bad.yaml: cell_effects.s: missing b; the study"):
+        load_fitted_model(bad, study)
+    bad.write_text(text.replace("cutpoints:\n  a: [", "cutpoints:\n  a: [-9.0, "))
+    with pytest.raises(ConfigError, match=r"cutpoints.a: 7 cut-point\(s\); the item's "
+                                          r"7-point scale needs 6"):
         load_fitted_model(bad, study)
     with pytest.raises(ConfigError, match="no such file"):
         load_fitted_model(tmp_path / "none.yaml", study)

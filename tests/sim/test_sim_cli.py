@@ -142,8 +142,6 @@ def test_trial_all_per_participant(eva_config_path, library, tmp_path):
     data["scenarios"] = data["scenarios"][1:2]  # garden only
     data["scenarios"][0]["layout"] = str(eva_config_path.parent / data["scenarios"][0]["layout"])
     data["power"]["primary"] = []
-    data["simulation"]["responses"]["scenario_effects"] = {}
-    data["simulation"]["responses"]["scenario_condition_scale"] = {}
     config = tmp_path / "pp.yaml"
     config.write_text(yaml.safe_dump(data))
     exp = experiment(tmp_path, library)

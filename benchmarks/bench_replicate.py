@@ -1,0 +1,73 @@
+"""Replication analysis and paper fit vs today's ``evakit power``, same run.
+
+Subject 1: ``evakit power --replicate``'s library call (:func:`evakit.power.replicate.
+replication_power`): every finding of the paper, participant counts 10..60 step 2 (26 counts) x
+2000 simulated studies. Baseline: :func:`evakit.power.power.power_analysis` (what ``evakit
+power`` ran before the replication analysis) on the same grid and replicates.
+Subject 2: the fit of the response model to the paper's Tables 3 and 5
+(:func:`evakit.power.fit.fit_to_paper`, 1000 studies per candidate), against the same
+baseline.
+
+Usage: ``python benchmarks/bench_replicate.py [--quick]`` (quick: 26 counts x 300 studies).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+
+def run(quick: bool = False) -> list[dict]:
+    """One timing each (these take tens of seconds), subject and baseline in the same run."""
+    from pathlib import Path
+
+    from evakit.config import load_study
+    from evakit.participants.responses import OrdinalModel
+    from evakit.power.fit import fit_to_paper, paper_targets
+    from evakit.power.power import power_analysis
+    from evakit.power.replicate import replication_power, significant_findings
+    from evakit.report.paper import default_paper_tables_dir
+
+    if not default_paper_tables_dir().is_dir():
+        print(f"# skipped: the paper's tables are not at {default_paper_tables_dir()}")
+        return []
+    study = load_study(Path(__file__).resolve().parents[1] / "configs" / "eva2019.yaml")
+    model = OrdinalModel.from_study(study)
+    findings = significant_findings(paper_targets(study))
+    counts = range(10, 61, 2)
+    reps = 300 if quick else 2000
+    replication_power(study, model, findings, [10], reps=20)  # warm-up: imports, tables
+    t0 = time.perf_counter()
+    replication_power(study, model, findings, counts, reps=reps)
+    subject = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    power_analysis(study, counts, reps=reps, model=model)
+    baseline = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    fit = fit_to_paper(study, reps=300 if quick else 1000)
+    fit_s = time.perf_counter() - t0
+    print(f"# replication analysis, 26 counts x {reps}: {subject:.1f} s; evakit power on the "
+          f"same grid: {baseline:.1f} s; paper fit ({fit.reps} studies per candidate): "
+          f"{fit_s:.1f} s")
+    return [
+        {"benchmark": f"replication power (54 findings, 26 counts x {reps})",
+         "subject": "replicate.replication_power", "baseline": "power.power_analysis",
+         "subject_median_s": subject, "baseline_median_s": baseline,
+         "ratio": subject / baseline},
+        {"benchmark": f"paper fit (20 cells, {fit.reps} studies per candidate)",
+         "subject": "fit.fit_to_paper",
+         "baseline": f"power.power_analysis (26 counts x {reps})",
+         "subject_median_s": fit_s, "baseline_median_s": baseline, "ratio": fit_s / baseline},
+    ]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    for row in run(args.quick):
+        print(row)
+
+
+if __name__ == "__main__":
+    main()

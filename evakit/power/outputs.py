@@ -1,0 +1,162 @@
+"""Files and text of the replication analysis and the fit check (the CLI writes these).
+
+:func:`check_table` renders a :class:`~evakit.power.replicate.FitCheck` as a Markdown table,
+:func:`replication_tables` a :class:`~evakit.power.replicate.ReplicationResult` summary,
+:func:`write_replication` its CSV files, and :func:`replication_figure` its power curves (PNG
+and SVG).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def check_table(check) -> str:
+    """The fit check as Markdown: one row per Table 3 cell, then the significant pairs."""
+    lines = [
+        "| scenario | item | chi2 paper | chi2 median (sim) | within tol. | paper sig. | "
+        "share sig. (sim) | decision |",
+        "|---|---|---:|---:|:---:|:---:|---:|:---:|",
+    ]
+    for r in check.cells.itertuples():
+        lines.append(
+            f"| {r.scenario} | {r.item} | {r.chi2_published:.2f} | {r.chi2_median:.2f} | "
+            f"{'yes' if r.chi2_ok else 'NO'} | {'yes' if r.published_sig else 'no'} | "
+            f"{r.share_sig:.2f} | {'match' if r.decision_ok else 'DIFF'} |")
+    lines += ["", "| post hoc pair (paper p < 0.017) | p paper | share sig. (sim) | majority |",
+              "|---|---:|---:|:---:|"]
+    for r in check.pairs.itertuples():
+        p = "< 0.0005" if r.p_published <= 0.0005 else f"{r.p_published:.3f}"
+        lines.append(f"| {r.finding} | {p} | {r.share_sig:.2f} | "
+                     f"{'yes' if r.majority else 'NO'} |")
+    lines += ["", check.summary() + (" -- passes" if check.passes() else " -- FAILS")]
+    return "\n".join(lines)
+
+
+def replication_tables(result) -> str:
+    """Smallest n per target for every family and finding, as Markdown.
+
+    ``> N``: not reached up to the grid's largest count; ``<= n``: already reached at the
+    grid's smallest count.
+    """
+    targets = list(result.targets)
+    head = " | ".join(f"n for {t:.0%}" for t in targets)
+    n_max, n_min = max(result.participants), min(result.participants)
+
+    def cells(frame, key, name):
+        out = []
+        for t in targets:
+            row = frame[(frame[key] == name) & (frame["target"] == t)].iloc[0]
+            if str(row["n_required"]) == "<NA>":
+                out.append(f"> {n_max}")
+            else:
+                n = int(row["n_required"])
+                at_most = "<= " if n == n_min else ""
+                out.append(f"{at_most}{n} ({row['power_at_n']:.3f} +- {row['se_at_n']:.3f})")
+        return " | ".join(out)
+
+    fam_power = result.family[result.family["participants"] == n_max].set_index("family")
+    lines = [f"| family | findings | power at n = {n_max} | {head} |",
+             "|---|---:|---:|" + "---:|" * len(targets)]
+    for r in result.family_required.drop_duplicates("family").itertuples():
+        pw = fam_power.loc[r.family]
+        lines.append(f"| {r.family} | {r.size} | {pw['power']:.3f} +- {pw['se']:.3f} | "
+                     f"{cells(result.family_required, 'family', r.family)} |")
+    lines += ["", f"| finding | paper p | {head} |", "|---|---:|" + "---:|" * len(targets)]
+    for f in result.findings.itertuples():
+        p = "< 0.0005" if f.published_p <= 0.0005 else f"{f.published_p:.3f}"
+        lines.append(f"| {f.finding} | {p} | {cells(result.required, 'finding', f.finding)} |")
+    return "\n".join(lines)
+
+
+def write_replication(result, out: Path, *, meta: dict | None = None) -> list[Path]:
+    """Write ``replication_*.csv``, ``replication.json`` and the figures into ``out``.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    import json
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = {
+        "replication_findings.csv": result.findings,
+        "replication_power.csv": result.power,
+        "replication_required.csv": result.required,
+        "replication_family.csv": result.family,
+        "replication_family_required.csv": result.family_required,
+    }
+    written = []
+    for name, frame in files.items():
+        frame.to_csv(out / name, index=False)
+        written.append(out / name)
+    written += replication_figure(result, out / "replication_power")
+    info = {"participants": list(result.participants), "reps": result.reps,
+            "seed": result.seed, "targets": list(result.targets), "model": result.model,
+            **(meta or {})}
+    (out / "replication.json").write_text(json.dumps(info, indent=2) + "\n")
+    written.append(out / "replication.json")
+    return written
+
+
+def replication_figure(result, path_stem) -> list[Path]:
+    """Replication power curves: one panel per scenario (Friedman solid, pairs dashed, one
+    colour per item) and one of the families; +-2 Monte Carlo SE; dotted target lines.
+
+    Returns
+    -------
+    list of Path
+        ``<stem>.png`` and ``<stem>.svg``.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    f = result.findings
+    p = result.power.merge(f[["finding", "scenario", "item", "test"]], on="finding")
+    scenarios = list(dict.fromkeys(f["scenario"]))
+    items = list(dict.fromkeys(f["item"]))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, axes = plt.subplots(1, len(scenarios) + 1, figsize=(3.3 * (len(scenarios) + 1), 3.5),
+                             sharey=True, squeeze=False)
+    for ax, scen in zip(axes[0], scenarios, strict=False):
+        sub = p[p["scenario"] == scen]
+        for _fid, g in sub.groupby("finding", sort=False):
+            item, test = g["item"].iloc[0], g["test"].iloc[0]
+            ls = "-" if test == "friedman" else "--"
+            label = f"{item} Friedman" if test == "friedman" else None
+            _curve(ax, g, colors[items.index(item) % len(colors)], ls, label)
+        ax.set_title(f"{scen} (dashed: post hoc pairs)", fontsize=8)
+    ax = axes[0][-1]
+    for k, (name, g) in enumerate(result.family.groupby("family", sort=False)):
+        _curve(ax, g, colors[k % len(colors)], "-", f"{name} ({g['size'].iloc[0]})")
+    ax.set_title("family-wise: all reproduced", fontsize=8)
+    for ax in axes[0]:
+        for t in result.targets:
+            ax.axhline(t, color="0.4", ls=":", lw=0.8)
+        ax.set_xlabel("participants")
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6, loc="lower right")
+    axes[0][0].set_ylabel("power to reproduce")
+    fig.suptitle(f"Replication power ({result.reps} simulated studies per n; error bars "
+                 f"+-2 SE)", fontsize=9)
+    fig.tight_layout()
+    stem = Path(path_stem)
+    written = []
+    for ext in ("png", "svg"):
+        path = stem.with_suffix(f".{ext}")
+        fig.savefig(path, dpi=120, **({"metadata": {"Date": None}} if ext == "svg" else {}))
+        written.append(path)
+    plt.close(fig)
+    return written
+
+
+def _curve(ax, g, color, ls, label):
+    g = g.sort_values("participants")
+    ax.errorbar(g["participants"], g["power"], yerr=2 * g["se"], color=color, ls=ls, lw=0.9,
+                capsize=0, label=label)
