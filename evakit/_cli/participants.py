@@ -33,7 +33,8 @@ def responses_command(config, experiment_dir, output, identification_output, see
     Answers follow the experiment's schedule.csv / identification.csv (or, when there is
     none yet, the schedule 'evakit schedule' would write). Questionnaire answers come from an
     ordinal probit model with participant intercepts, item, scenario and condition effects
-    (simulation.responses); identification answers from a confusion profile
+    (simulation.responses; for eva2019 the model fitted to the paper's Tables 3 and 5,
+    configs/eva2019.response-model.yaml); identification answers from a confusion profile
     (simulation.identification, default the paper's Table 4). Every file gets a
     <file>.provenance.json sidecar marking it as simulated.
 
@@ -69,6 +70,7 @@ def responses_command(config, experiment_dir, output, identification_output, see
         "layout": layout,
         "schedule": source,
         "model": {"responses": model.describe(),
+                  "responses_source": _model_source(study),
                   "identification": _confusion_info(study)},
     }
     written: list[Path] = []
@@ -127,6 +129,18 @@ def _schedule(study, exp, participants: int | None):
         trials, plan = built.trials, built.identification
         source = f"build_schedule (seed {built.seed}; no {sched} yet)"
     return trials, plan, source
+
+
+def _model_source(study) -> dict:
+    """Where the response model comes from: the config, or a fitted file and its provenance."""
+    from evakit.config.load import load_response_model_file
+    from evakit.participants.model_file import model_file_path
+
+    path = model_file_path(study)
+    if path is None:
+        return {"config": "simulation.responses"}
+    fitted = load_response_model_file(path)
+    return {"model_file": str(path), "provenance": fitted.provenance.model_dump()}
 
 
 def _confusion_info(study) -> dict:

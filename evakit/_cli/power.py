@@ -41,11 +41,14 @@ DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
 @click.option("--write-model", type=click.Path(dir_okay=False), default=None,
               help="Write the fitted model (--fit or --pilot) to this YAML file.")
 @click.option("--force", is_flag=True, help="Replace an existing --write-model file.")
+@click.option("--fit-reps", type=click.IntRange(min=10), default=None,
+              help="Simulated studies per candidate effect in the fit (default 1000).")
 @os_errors_as(PowerError)
 def power_command(config: str, participants_spec: str | None, reps: int | None,
                   seed: int | None, output_dir: str | None, pilot: str | None,
                   replicate: bool, family_patterns: tuple[str, ...], check_fit: bool,
-                  refit: bool, write_model: str | None, force: bool) -> None:
+                  refit: bool, write_model: str | None, force: bool,
+                  fit_reps: int | None) -> None:
     """Power of the study's tests by simulation, per participant count.
 
     Simulates the study REPS times per participant count with the simulated-participant
@@ -71,10 +74,11 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
     import json
     import sys
     import time
+    from pathlib import Path
 
     from evakit.config import load_study
-    from evakit.errors import ConfigError
     from evakit.contracts.layout import report_dir
+    from evakit.errors import ConfigError
     from evakit.power.power import parse_participants, power_analysis, power_figure
 
     study = load_study(config)
@@ -83,8 +87,13 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
                          bad_input=True)
     if family_patterns and not replicate:
         raise PowerError("--family needs --replicate", bad_input=True)
-    t0 = time.perf_counter()
-    model, source, fit, targets = _model(study, config, pilot, refit, seed)
+    if write_model is not None and Path(write_model).exists() and not force:
+        raise PowerError(f"--write-model {write_model}: exists; pass --force to replace the "
+                         f"fitted model", bad_input=True)
+    published = (_published_targets(study) if (check_fit or replicate) and pilot is None
+                 else None)
+    model, source, fit, targets = _model(study, config, pilot, refit, seed, fit_reps)
+    targets = published if targets is None else targets
     if fit is not None:
         click.echo(f"fitted {len(fit.cells)} cells to {fit.source} in {fit.seconds:.1f} s "
                    f"(objective {fit.objective:.3f}; {fit.reps} studies per candidate, "
@@ -104,8 +113,8 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
         click.echo(f"wrote {path}")
     out = report_dir(study.name, None) / "power" if output_dir is None else report_dir(
         study.name, output_dir)
-    if check_fit or replicate:
-        targets = targets if targets is not None else _published_targets(study)
+    if (check_fit or replicate) and targets is None:
+        targets = _published_targets(study)
     if check_fit:
         _check(study, model, targets, reps or DEFAULT_REPS["check"], seed, out)
     if replicate:
@@ -156,7 +165,7 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
         click.echo(f"wrote {path}")
 
 
-def _model(study, config, pilot, refit, seed):
+def _model(study, config, pilot, refit, seed, fit_reps):
     """(model, source text, FitResult or None, FitTargets or None) for the options."""
     from evakit.errors import ConfigError
     from evakit.participants.model_file import model_file_path
@@ -173,19 +182,23 @@ def _model(study, config, pilot, refit, seed):
             raise PowerError(f"--pilot {pilot}: cannot read it as CSV ({exc}).",
                              bad_input=True) from exc
         try:
-            fit = fit_to_pilot(frame, study, seed=seed)
+            fit = fit_to_pilot(frame, study, seed=seed, **_reps(fit_reps))
         except (ConfigError, PowerError) as exc:
             raise PowerError(f"--pilot {pilot}: {exc.message}", bad_input=True) from exc
         return fit.model, f"fitted to pilot {pilot}", fit, _findings_source(study, fit.targets)
     if refit:
         from evakit.power.fit import fit_to_paper
 
-        fit = fit_to_paper(study, seed=seed)
+        fit = fit_to_paper(study, seed=seed, **_reps(fit_reps))
         return fit.model, "refitted to the paper's Tables 3 and 5", fit, None
     path = model_file_path(study)
     source = (f"fitted model {path}" if path is not None
               else f"config {config} simulation.responses")
     return OrdinalModel.from_study(study), source, None, None
+
+
+def _reps(fit_reps):
+    return {} if fit_reps is None else {"reps": fit_reps}
 
 
 def _findings_source(study, pilot_targets):

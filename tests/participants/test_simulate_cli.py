@@ -51,6 +51,9 @@ def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     fitted = OrdinalModel.from_study(eva_study)
     assert prov["model"]["responses"]["cell_effects"]["garden"]["Q2"]["eva-g"] == float(
         fitted.cell_effects[1, 1, 2])
+    source = prov["model"]["responses_source"]
+    assert source["model_file"].endswith("eva2019.response-model.yaml")
+    assert source["provenance"]["participants"] == 30
     assert prov["model"]["identification"]["default_table4"] is True
     assert (exp / "identification_responses.csv.provenance.json").is_file()
     # deterministic: the same seed writes the same bytes

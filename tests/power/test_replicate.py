@@ -62,6 +62,13 @@ def test_family_power_is_the_joint_event(eva_study, findings, result):
     assert per[(20, findings[0].id)] == pytest.approx(hit[:, 0].mean())
 
 
+def test_same_seed_same_numbers(eva_study, findings, result):
+    model = OrdinalModel.from_study(eva_study)
+    again = replication_power(eva_study, model, findings, [20], reps=200, seed=4)
+    first = result.power[result.power["participants"] == 20].reset_index(drop=True)
+    assert again.power.equals(first)  # count 20 does not depend on the rest of the grid
+
+
 def test_smallest_n_and_standard_errors(result):
     req = result.required
     assert set(req["target"]) == {0.8, 0.9}
