@@ -246,19 +246,11 @@ def power_analysis(
 
 
 def _adjust_rows(p: np.ndarray, correction: str) -> np.ndarray:
-    """Adjust each row of ``p[R, m]`` over its ``m`` pairs (NaN p counts as 1 in Holm)."""
-    m = p.shape[-1]
-    if correction == "bonferroni":
-        return np.minimum(1.0, m * p)
-    if correction == "none":
-        return p
-    q = np.nan_to_num(p, nan=1.0)
-    order = np.argsort(q, axis=-1, kind="stable")
-    sq = np.take_along_axis(q, order, axis=-1) * (m - np.arange(m))
-    sq = np.minimum(1.0, np.maximum.accumulate(sq, axis=-1))
-    out = np.empty_like(sq)
-    np.put_along_axis(out, order, sq, axis=-1)
-    return out
+    """Adjust each row of ``p[R, m]`` over its pairs (:func:`evakit.power.simulate.adjust_pairs`:
+    NaN stays NaN and does not count in ``m``, as in the report)."""
+    from evakit.power.simulate import adjust_pairs
+
+    return adjust_pairs(p, correction)
 
 
 def _se(p: float, reps: int) -> float:

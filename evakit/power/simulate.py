@@ -85,24 +85,31 @@ def cell_outcomes(answers: np.ndarray, p_method: str = "r") -> CellOutcomes:
         w = wilcoxon_batch(answers[..., a], answers[..., b], p_method)
         ps.append(w.p)
         # V sums the ranks of the positive a - b differences: below its mean, b is higher
-        centred = w.statistic - w.n * (w.n + 1) / 4.0
+        # (V is NaN where no non-zero difference is left: no direction)
+        centred = np.nan_to_num(w.statistic - w.n * (w.n + 1) / 4.0, nan=0.0)
         dirs.append(-np.sign(centred).astype(np.int8))
     return CellOutcomes(f.statistic, f.p, np.stack(ps, axis=-1), np.stack(dirs, axis=-1))
 
 
 def adjust_pairs(p: np.ndarray, correction: str) -> np.ndarray:
-    """Adjust each row of ``p[..., m]`` over its ``m`` pairs (NaN counts as 1 in Holm)."""
-    m = p.shape[-1]
-    if correction == "bonferroni":
-        return np.minimum(1.0, m * p)
+    """Adjust each row of ``p[..., m]`` over its pairs, as :func:`evakit.stats.multiple.adjust`.
+
+    As R's ``p.adjust``: a NaN p (a pair with no test, e.g. no non-zero difference) stays NaN
+    and does not count in the row's number of pairs.
+    """
+    p = np.asarray(p, dtype=float)
     if correction == "none":
-        return p
-    q = np.nan_to_num(p, nan=1.0)
-    order = np.argsort(q, axis=-1, kind="stable")
-    sq = np.take_along_axis(q, order, axis=-1) * (m - np.arange(m))
-    sq = np.minimum(1.0, np.maximum.accumulate(sq, axis=-1))
-    out = np.empty_like(sq)
-    np.put_along_axis(out, order, sq, axis=-1)
+        return p.copy()
+    tested = (~np.isnan(p)).sum(axis=-1, keepdims=True)
+    if correction == "bonferroni":
+        return np.minimum(1.0, tested * p)
+    order = np.argsort(p, axis=-1, kind="stable")  # NaN sort last
+    sp = np.take_along_axis(p, order, axis=-1)
+    scaled = (tested - np.arange(p.shape[-1])) * sp
+    acc = np.minimum(1.0, np.fmax.accumulate(scaled, axis=-1))
+    acc = np.where(np.isnan(sp), np.nan, acc)
+    out = np.empty_like(acc)
+    np.put_along_axis(out, order, acc, axis=-1)
     return out
 
 

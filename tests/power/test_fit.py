@@ -206,8 +206,7 @@ def test_pilot_targets_match_the_report_tests(eva_study):
     from evakit.design.schedule import build_schedule
     from evakit.participants.responses import simulate_responses
     from evakit.power.fit import pilot_targets
-    from evakit.stats.friedman import friedman
-    from evakit.stats.wilcoxon import wilcoxon_signed_rank
+    from evakit.stats import friedman_matrix, wilcoxon_signed_rank
 
     sched = build_schedule(eva_study, participants=12, seed=3)
     pilot = simulate_responses(eva_study, sched.trials, seed=2)
@@ -215,7 +214,7 @@ def test_pilot_targets_match_the_report_tests(eva_study):
     cell = pilot[(pilot["scenario"] == "parking") & (pilot["item"] == "Q4")]
     wide = cell.pivot(index="participant", columns="condition", values="response")
     wide = wide[list(eva_study.condition_ids)]
-    assert t.chi2[2, 3] == pytest.approx(friedman(wide.to_numpy(float)).statistic)
+    assert t.chi2[2, 3] == pytest.approx(friedman_matrix(wide.to_numpy(float)).statistic)
     w = wilcoxon_signed_rank(wide["baseline"].to_numpy(float), wide["eva-g"].to_numpy(float))
     assert t.p_pairs[2, 3, 1] == pytest.approx(w.p)
     assert t.n == 12

@@ -107,3 +107,20 @@ def test_bad_arguments(eva_study, findings):
         replication_power(eva_study, model, findings, [1], reps=10)
     with pytest.raises(PowerError, match="no significant finding"):
         replication_power(eva_study, model, (), [10], reps=10)
+
+
+def test_corrections_match_the_report_with_untested_pairs():
+    """Vectorised Bonferroni/Holm = evakit.stats.multiple.adjust row by row (R's p.adjust):
+    a NaN p (no non-zero difference) stays NaN and does not count in m."""
+    from evakit.power.simulate import adjust_pairs
+    from evakit.stats.multiple import adjust
+
+    rng = np.random.default_rng(0)
+    p = rng.random((300, 3)) ** 3
+    p[rng.random(p.shape) < 0.2] = np.nan
+    for correction in ("bonferroni", "holm", "none"):
+        expected = np.stack([adjust(row, correction) for row in p])
+        np.testing.assert_allclose(adjust_pairs(p, correction), expected, equal_nan=True)
+    # one pair untested: Bonferroni multiplies by 2, not 3 (R: p.adjust(c(0.01, 0.02, NA)))
+    np.testing.assert_allclose(adjust_pairs(np.array([[0.01, 0.02, np.nan]]), "bonferroni"),
+                               [[0.02, 0.04, np.nan]])
