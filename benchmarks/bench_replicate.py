@@ -19,8 +19,6 @@ import time
 
 def run(quick: bool = False) -> list[dict]:
     """One timing each (these take tens of seconds), subject and baseline in the same run."""
-    from pathlib import Path
-
     from evakit.config import load_study
     from evakit.participants.responses import OrdinalModel
     from evakit.power.fit import fit_to_paper, paper_targets
@@ -28,10 +26,11 @@ def run(quick: bool = False) -> list[dict]:
     from evakit.power.replicate import replication_power, significant_findings
     from evakit.report.paper import default_paper_tables_dir
 
-    if not default_paper_tables_dir().is_dir():
-        print(f"# skipped: the paper's tables are not at {default_paper_tables_dir()}")
+    tables = default_paper_tables_dir()
+    if tables is None or not tables.is_dir():
+        print("# skipped: the paper's tables are not there (shared data folder absent)")
         return []
-    study = load_study(Path(__file__).resolve().parents[1] / "configs" / "eva2019.yaml")
+    study = load_study("eva2019")
     model = OrdinalModel.from_study(study)
     findings = significant_findings(paper_targets(study))
     counts = range(10, 61, 2)

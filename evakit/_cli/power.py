@@ -172,15 +172,24 @@ def _model(study, config, pilot, refit, seed, fit_reps):
     from evakit.participants.responses import OrdinalModel
 
     if pilot is not None:
-        import pandas as pd
+        import numpy as np
 
+        from evakit.contracts.answers import read_answers
+        from evakit.errors import IngestError
         from evakit.power.fit import fit_to_pilot
 
         try:
-            frame = pd.read_csv(pilot)
-        except (OSError, ValueError) as exc:
-            raise PowerError(f"--pilot {pilot}: cannot read it as CSV ({exc}).",
-                             bad_input=True) from exc
+            # the one strict answer reader; answers kept as text so scale labels are read
+            # with the config (OrdinalModel.fit), blanks as missing
+            frame = read_answers(pilot, "responses", numeric=False)
+        except IngestError as exc:
+            raise PowerError(f"--pilot {pilot}: {exc.message}", bad_input=True) from exc
+        if frame.empty:
+            raise PowerError(
+                f"--pilot {pilot}: no answers read; expected the long columns participant, "
+                f"scenario, condition, item, response (or a wide layout with "
+                f"<scenario>.<condition>.<item> columns)", bad_input=True)
+        frame["response"] = frame["response"].replace("", np.nan)
         try:
             fit = fit_to_pilot(frame, study, seed=seed, **_reps(fit_reps))
         except (ConfigError, PowerError) as exc:
@@ -206,7 +215,8 @@ def _findings_source(study, pilot_targets):
     paper (``analysis.replicates: eva2019``, tables present), else the pilot's own."""
     from evakit.report.paper import PAPER_ID, default_paper_tables_dir
 
-    if study.analysis.replicates == PAPER_ID and default_paper_tables_dir().is_dir():
+    tables = default_paper_tables_dir()
+    if study.analysis.replicates == PAPER_ID and tables is not None and tables.is_dir():
         return None
     return pilot_targets
 
@@ -224,6 +234,7 @@ def _published_targets(study):
 
 
 def _check(study, model, targets, reps, seed, out):
+    from evakit.contracts.csv_out import write_frame
     from evakit.power.outputs import check_table
     from evakit.power.replicate import check_fit
 
@@ -231,8 +242,8 @@ def _check(study, model, targets, reps, seed, out):
     text = check_table(check)
     out.mkdir(parents=True, exist_ok=True)
     (out / "fit_check.md").write_text(text + "\n")
-    check.cells.to_csv(out / "fit_check_cells.csv", index=False)
-    check.pairs.to_csv(out / "fit_check_pairs.csv", index=False)
+    write_frame(check.cells, out / "fit_check_cells.csv", index=False)
+    write_frame(check.pairs, out / "fit_check_pairs.csv", index=False)
     click.echo(text)
     for name in ("fit_check.md", "fit_check_cells.csv", "fit_check_pairs.csv"):
         click.echo(f"wrote {out / name}")

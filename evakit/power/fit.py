@@ -165,13 +165,12 @@ def paper_targets(study, tables_dir=None) -> FitTargets:
         The folder is absent, or a table has an unknown id, a missing cell or a bad number
         (the message names the file and line).
     """
-    from evakit.report.paper import default_paper_tables_dir, load_paper_tables
+    from evakit.report.paper import load_paper_tables, paper_tables_missing
 
-    directory = tables_dir if tables_dir is not None else default_paper_tables_dir()
-    tables = load_paper_tables(directory)
+    tables = load_paper_tables(tables_dir)
     if tables is None:
-        raise PowerError(f"{directory}: the paper's tables are not there (expected "
-                         f"table3_friedman.csv and table5_wilcoxon.csv)", bad_input=True)
+        raise PowerError(f"{paper_tables_missing(tables_dir)} (expected table3_friedman.csv "
+                         f"and table5_wilcoxon.csv there)", bad_input=True)
     S, I, C = study.scenario_ids, study.item_ids, study.condition_ids
     from evakit.power.simulate import condition_pairs
 

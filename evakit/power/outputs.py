@@ -79,6 +79,8 @@ def write_replication(result, out: Path, *, meta: dict | None = None) -> list[Pa
     """
     import json
 
+    from evakit.contracts.csv_out import write_frame
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     files = {
@@ -90,7 +92,7 @@ def write_replication(result, out: Path, *, meta: dict | None = None) -> list[Pa
     }
     written = []
     for name, frame in files.items():
-        frame.to_csv(out / name, index=False)
+        write_frame(frame, out / name, index=False)
         written.append(out / name)
     written += replication_figure(result, out / "replication_power")
     info = {"participants": list(result.participants), "reps": result.reps,

@@ -108,7 +108,7 @@ def test_paper_targets_errors_name_file_and_line(eva_study, paper_tables_dir, tm
     t3.write_text(t3.read_text().replace("garden,Q1,x", "gardn,Q1,4.67"))
     with pytest.raises(PowerError, match=r"line 7: column scenario: unknown id 'gardn'"):
         paper_targets(eva_study, tmp_path)
-    with pytest.raises(PowerError, match="not there"):
+    with pytest.raises(PowerError, match="tables were not found at"):
         paper_targets(eva_study, tmp_path / "absent")
 
 

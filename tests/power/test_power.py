@@ -191,7 +191,7 @@ def test_cli_bad_pilot_columns(eva_config_path, tmp_path):
     r = CliRunner().invoke(cli, ["power", str(eva_config_path), "--participants", "12",
                                  "--reps", "10", "--pilot", str(pilot), "-o", str(tmp_path)])
     assert r.exit_code == 2
-    assert "lack column" in r.output
+    assert f"--pilot {pilot}: no answers read; expected the long columns" in r.output
 
 
 def test_negative_seed_is_bad_input(tmp_path, eva_config_path):

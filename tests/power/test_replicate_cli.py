@@ -101,3 +101,13 @@ def test_check_fit_needs_a_published_study(eva_config_path, tmp_path):
     r = _power(cfg, "--check-fit", "-o", str(tmp_path))
     assert r.exit_code == 2
     assert "does not replicate a published study" in r.output
+
+
+def test_pilot_goes_through_the_strict_answer_reader(eva_config_path, tmp_path):
+    """A ragged row (an unquoted comma) is refused with its line, not silently shifted."""
+    pilot = tmp_path / "pilot.csv"
+    pilot.write_text("participant,scenario,condition,item,response\n"
+                     "P01,garden,eva-g,Q1,3\nP02,garden,eva-g,Q1,4,extra\n")
+    r = _power(eva_config_path, "--pilot", str(pilot), "--check-fit", "-o", str(tmp_path))
+    assert r.exit_code == 2 and "Traceback" not in r.output
+    assert f"--pilot {pilot}: {pilot}:3: 6 cells, but the header (line 1) has 5" in r.output
