@@ -36,18 +36,20 @@ def run(quick: bool = False) -> list[dict]:
     counts = range(10, 61, 2)
     reps = 300 if quick else 2000
     replication_power(study, model, findings, [10], reps=20)  # warm-up: imports, tables
-    t0 = time.perf_counter()
+    # wall time for the table; CPU time of this (single-threaded) process beside it, which a
+    # machine shared with other jobs inflates much less
+    t0, c0 = time.perf_counter(), time.process_time()
     replication_power(study, model, findings, counts, reps=reps)
-    subject = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    subject, subject_cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
     power_analysis(study, counts, reps=reps, model=model)
-    baseline = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    baseline, baseline_cpu = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
     fit = fit_to_paper(study, reps=300 if quick else 1000)
-    fit_s = time.perf_counter() - t0
-    print(f"# replication analysis, 26 counts x {reps}: {subject:.1f} s; evakit power on the "
-          f"same grid: {baseline:.1f} s; paper fit ({fit.reps} studies per candidate): "
-          f"{fit_s:.1f} s")
+    fit_s, fit_cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"# replication analysis, 26 counts x {reps}: {subject:.1f} s (CPU {subject_cpu:.1f} s); "
+          f"evakit power on the same grid: {baseline:.1f} s (CPU {baseline_cpu:.1f} s); paper "
+          f"fit ({fit.reps} studies per candidate): {fit_s:.1f} s (CPU {fit_cpu:.1f} s)")
     return [
         {"benchmark": f"replication power (54 findings, 26 counts x {reps})",
          "subject": "replicate.replication_power", "baseline": "power.power_analysis",
