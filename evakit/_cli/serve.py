@@ -28,9 +28,12 @@ from evakit._cli.options import experiment_dir_option
 @click.option("--stimuli", type=click.Choice(["live", "video"]), default="live",
               show_default=True, help="Participant sessions: run each trial live from the "
               "engine, or play its rendered MP4 from stimuli.csv.")
+@click.option("--perception", "perception", type=click.IntRange(min=1), default=None,
+              help="Also serve the gait perception study at /perception: each rater rates "
+              "this many clips of `evakit render gaits` on every emotion.")
 def serve_command(config: Path, experiment_dir: Path | None, host: str, port: int,
                   token: str | None, rate: float, duration: float | None, force: bool,
-                  stimuli: str) -> None:
+                  stimuli: str, perception: int | None) -> None:
     """Serve live trials: the EVA engine in real time and a WebGL/WebXR viewer.
 
     With a recorded schedule (`evakit schedule`) it also runs whole participant sessions:
@@ -59,7 +62,8 @@ def serve_command(config: Path, experiment_dir: Path | None, host: str, port: in
         token, made = new_token(), True
     settings = ServerSettings(study=study, experiment_dir=exp, token=token, force=force,
                               rate_hz=rate, duration_s=duration, stimuli=stimuli,
-                              researcher_token=token or new_token())
+                              researcher_token=token or new_token(),
+                              perception_clips=perception)
 
     def ready(url: str) -> None:
         if made:
@@ -73,6 +77,9 @@ def serve_command(config: Path, experiment_dir: Path | None, host: str, port: in
         else:
             click.echo(f"no study database in {exp}: run `evakit schedule` for participant "
                        "sessions")
+        if perception:
+            click.echo(f"perception study ({perception} clips per rater): "
+                       f"{url.split('?')[0]}perception")
 
     try:
         run_server(settings, host, port, on_ready=ready)

@@ -30,15 +30,24 @@ def session_secret(conn: sqlite3.Connection) -> str:
     return secret
 
 
-def participant_key(secret: str, participant: str) -> str:
-    """The key of ``participant``'s link (22 URL-safe characters)."""
-    mac = hmac.new(secret.encode(), f"participant:{participant}".encode(), hashlib.sha256)
+def participant_key(secret: str, participant: str, kind: str = "participant") -> str:
+    """The key of ``participant``'s link (22 URL-safe characters).
+
+    ``kind`` separates the links of perception-study raters (``rater``) from participants'.
+    """
+    mac = hmac.new(secret.encode(), f"{kind}:{participant}".encode(), hashlib.sha256)
     return base64.urlsafe_b64encode(mac.digest()[:16]).decode().rstrip("=")
 
 
-def key_matches(secret: str, participant: str, key: str | None) -> bool:
+def rater_key(secret: str, rater: str) -> str:
+    """The key of a perception-study rater's link."""
+    return participant_key(secret, rater, kind="rater")
+
+
+def key_matches(secret: str, participant: str, key: str | None,
+                kind: str = "participant") -> bool:
     """Whether ``key`` is ``participant``'s key (constant-time comparison)."""
     if not key:
         return False
-    return hmac.compare_digest(participant_key(secret, participant).encode(),
+    return hmac.compare_digest(participant_key(secret, participant, kind).encode(),
                                key.encode("utf-8", "replace"))

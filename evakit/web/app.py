@@ -50,6 +50,8 @@ class ServerSettings:
     """Participant sessions: ``live`` (the engine) or ``video`` (the MP4s of stimuli.csv)."""
     researcher_token: str | None = None
     """Token of the researcher page (default: ``token``, or a random one made at start)."""
+    perception_clips: int | None = None
+    """Serve the gait perception study (``/perception``) with this many clips per rater."""
 
 
 def is_loopback(host: str) -> bool:
@@ -91,7 +93,7 @@ def create_app(settings: ServerSettings):
     from starlette.applications import Starlette
 
     from evakit.web.auth import TokenMiddleware, new_token
-    from evakit.web.routes import assets, sessions, trials
+    from evakit.web.routes import assets, perception, sessions, trials
 
     if settings.stimuli not in ("live", "video"):
         raise ServeError(f"stimuli '{settings.stimuli}' must be live or video")
@@ -106,7 +108,11 @@ def create_app(settings: ServerSettings):
     if settings.researcher_token is None:
         settings.researcher_token = settings.token or new_token()
     session_routes = sessions.routes(settings)
-    routes = [*trials.routes(settings), *session_routes, *assets.routes(three_dir())]
+    if settings.perception_clips and not session_routes:
+        raise ServeError(f"{exp}: the perception study needs the study database (run "
+                         "`evakit schedule` first)")
+    routes = [*trials.routes(settings), *session_routes, *perception.routes(settings),
+              *assets.routes(three_dir())]
     app = Starlette(routes=routes)
     app.state.settings = settings
     if settings.token:

@@ -41,3 +41,28 @@ def identification_clips(exp: Path, agents: list[str]) -> None:
                      "sha256": sha256_of(path), "frames": 8, "fps": 8.0, "width": 64,
                      "height": 48, "seed": 0})
     write_stimuli_csv(rows, out / "stimuli.csv")
+
+
+def gait_clip_files(exp: Path) -> list[str]:
+    """Short real H.264 clips of every gait of ``exp``'s library in ``gait_clips/``, indexed
+    as ``evakit render gaits`` indexes them (rendering 8 gaits would take minutes)."""
+    import numpy as np
+
+    from evakit.contracts.csv_out import write_dicts
+    from evakit.gait.library import read_index
+    from evakit.render.gaits import CLIP_COLUMNS
+    from evakit.render.video import sha256_of, write_mp4
+
+    out = exp / "gait_clips"
+    out.mkdir(parents=True, exist_ok=True)
+    ids = [str(g) for g in read_index(exp / "gaits")["gait_id"]]
+    rows = []
+    for k, gait in enumerate(ids):
+        frames = [np.full((32, 32, 3), 20 * k + 2 * i, np.uint8) for i in range(4)]
+        path = out / f"{gait}.mp4"
+        write_mp4(frames, path, fps=4)
+        rows.append({"gait_id": gait, "intended_emotion": "", "gender": "", "file": path.name,
+                     "sha256": sha256_of(path), "frames": 4, "fps": 4, "width": 32,
+                     "height": 32})
+    write_dicts(out / "gait_clips.csv", rows, CLIP_COLUMNS)
+    return ids

@@ -443,7 +443,7 @@ def participant_access(settings: ServerSettings):
         secret = session_secret(conn)
     finally:
         conn.close()
-    public = ("/session/", "/static/", "/vendor/")
+    public = ("/session/", "/static/", "/vendor/", "/perception")
 
     def allow(scope) -> bool:
         path = scope.get("path", "")

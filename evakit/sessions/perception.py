@@ -1,0 +1,116 @@
+"""The online gait perception study (paper Section 3.3) as plain Python.
+
+Each rater sees ``n`` gait clips (``evakit render gaits``: ``gait_clips/gait_clips.csv``) drawn
+for that rater from a seeded generator (the study seed and the rater id), one at a time, and
+rates each on every emotion of the config on the perception scale. Answers go through the
+ingest checks (:func:`evakit.store.ingest.write_answers_in`, kind ``ratings``) into the
+``ratings`` table that ``evakit gea label`` reads.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import sqlite3
+from pathlib import Path
+
+import numpy as np
+
+from evakit.config.schema import Study
+from evakit.contracts.answers import Cell, Record, Records
+from evakit.contracts.layout import ExperimentDir
+from evakit.errors import IngestError, ServeError
+from evakit.sessions.progress import now
+from evakit.sessions.submit import SessionRefusedError
+from evakit.store.database import transaction
+from evakit.store.ingest import write_answers_in
+
+
+def gait_clips(experiment_dir: str | Path) -> dict[str, Path]:
+    """Gait id -> rendered clip, from ``gait_clips/gait_clips.csv``.
+
+    Raises
+    ------
+    ServeError
+        No clips rendered (run ``evakit render gaits``).
+    """
+    exp = ExperimentDir(experiment_dir)
+    index = exp.gait_clips / "gait_clips.csv"
+    if not index.is_file():
+        raise ServeError(f"{index}: no gait clips; render them with `evakit render gaits` "
+                         "for the perception study", bad_input=True)
+    with open(index, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    return {r["gait_id"]: exp.gait_clips / Path(r["file"]).name for r in rows
+            if (exp.gait_clips / Path(r["file"]).name).is_file()}
+
+
+def rater_gaits(study: Study, rater: str, gait_ids, n: int) -> list[str]:
+    """The ``n`` gaits ``rater`` rates, in order (seeded by the study seed and the rater id)."""
+    ids = sorted(gait_ids)
+    digest = int.from_bytes(hashlib.sha256(rater.encode()).digest()[:8], "big")
+    rng = np.random.default_rng([study.seed, digest])
+    return [ids[i] for i in rng.choice(len(ids), size=min(n, len(ids)), replace=False)]
+
+
+def rated(conn: sqlite3.Connection, study: Study, rater: str) -> set[str]:
+    """Gaits ``rater`` rated on every emotion."""
+    n = len(study.emotions)
+    return {g for g, k in conn.execute(
+        "SELECT gait_id, count(*) FROM ratings WHERE rater = ? GROUP BY gait_id", (rater,))
+        if k >= n}
+
+
+def next_gait(conn, study: Study, rater: str, plan: list[str]) -> str | None:
+    """The first of ``plan`` not yet rated (None: all done)."""
+    done = rated(conn, study, rater)
+    return next((g for g in plan if g not in done), None)
+
+
+def submit_rating(conn: sqlite3.Connection, study: Study, rater: str, plan: list[str],
+                  form: dict[str, str], *, db: Path) -> bool:
+    """Store one clip's ratings (``form``: ``gait`` and one field per emotion).
+
+    Returns False for a no-op re-submit.
+
+    Raises
+    ------
+    SessionRefusedError
+        404 a gait not in the rater's plan, 409 not the current clip or changed ratings,
+        400 a missing, unknown or out-of-scale field.
+    """
+    gait = form.get("gait", "")
+    if gait not in plan:
+        raise SessionRefusedError(404, f"gait '{gait[:40]}' is not one of this rater's clips")
+    unknown = sorted(set(form) - {"gait", *study.emotions})
+    if unknown:
+        raise SessionRefusedError(400, f"no field(s) {', '.join(u[:40] for u in unknown[:5])}"
+                                  f"; expected gait and {', '.join(study.emotions)}")
+    missing = [e for e in study.emotions if not form.get(e, "").strip()]
+    if missing:
+        raise SessionRefusedError(400, f"rate every emotion: {', '.join(missing)} not rated")
+    with transaction(conn):
+        done = rated(conn, study, rater)
+        current = next((g for g in plan if g not in done), None)
+        if gait not in done and gait != current:
+            raise SessionRefusedError(409, f"rate clip {current} first (reload the page)")
+        records = Records(path=Path(f"web:perception/{rater}/{gait}"), kind="ratings",
+                          format="web")
+        for row, e in enumerate(study.emotions, start=1):
+            records.records.append(Record(row, {"gait_id": Cell(row, e, gait),
+                                                "rater": Cell(row, e, rater),
+                                                "emotion": Cell(row, e, e)},
+                                          Cell(row, e, form[e])))
+        try:
+            result = write_answers_in(
+                conn, records, study, source=f"web:perception/{rater}/{gait}", db=db,
+                provenance={"source": "web", "study": "perception", "rater": rater,
+                            "gait": gait, "time": now()})
+        except IngestError as exc:
+            if "differ from those already stored" in exc.message:
+                raise SessionRefusedError(409, f"clip {gait} is rated already with other "
+                                          "values; the stored ratings stay") from exc
+            raise SessionRefusedError(400, "; ".join(
+                f"{r.column}: '{r.value[:40]}': expected {r.expected}" for r in exc.rejects)
+                or exc.message) from exc
+    return not result.noop
