@@ -31,10 +31,7 @@ def short_study(tmp_path: Path):
     data["identification"]["genders"] = ["female"]
     data["identification"]["scenario"] = "crossing"
     data.pop("power", None)
-    data["simulation"]["responses"]["condition_effects"] = {}
-    data["simulation"]["responses"]["scenario_condition_scale"] = {}
-    data["simulation"]["responses"]["scenario_effects"] = {}
-    data["simulation"]["identification"]["confusion"] = {}
+    data.pop("simulation", None)  # the paper's response model names the four scenarios
     for name in ("crossing",):
         (tmp_path / "scenarios").mkdir(exist_ok=True)
         (tmp_path / "scenarios" / f"{name}.yaml").write_text(
