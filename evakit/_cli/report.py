@@ -35,10 +35,17 @@ def _emotion_list(ctx, param, value):
 def _print_summary(summary) -> None:
     if summary.simulated:
         click.echo("SIMULATED DATA: this report is on simulated answers.")
+    missing = ("" if summary.answers_missing is None
+               else f" ({summary.answers_missing} missing)")
+    testable_f = summary.friedman_tests if summary.friedman_testable is None \
+        else summary.friedman_testable
+    testable_w = summary.wilcoxon_tests if summary.wilcoxon_testable is None \
+        else summary.wilcoxon_testable
     click.echo(
-        f"{summary.participants} participants; Friedman significant in "
-        f"{summary.friedman_significant}/{summary.friedman_tests} cells; post hoc pairs "
-        f"significant: {summary.wilcoxon_significant}/{summary.wilcoxon_tests}"
+        f"{summary.participants} participants, {summary.answers_present} answers{missing}; "
+        f"Friedman significant in {summary.friedman_significant} of {testable_f} testable "
+        f"cells ({summary.friedman_tests - testable_f} not testable); post hoc pairs "
+        f"significant: {summary.wilcoxon_significant} of {testable_w} testable"
     )
     if summary.identification_accuracy is not None:
         click.echo(f"identification accuracy: {100 * summary.identification_accuracy:.2f} %")
@@ -46,6 +53,9 @@ def _print_summary(summary) -> None:
         click.echo("the paper's published values are shown beside this study's")
     elif summary.paper_note:
         click.echo(f"note: {summary.paper_note}")
+    if summary.removed:
+        click.echo(f"removed {len(summary.removed)} stale file(s) of the previous report: "
+                   f"{', '.join(summary.removed)}")
     click.echo(
         f"wrote {len(summary.files)} files to {summary.out_dir} "
         f"(open {Path(summary.out_dir) / 'report.html'}) in {summary.seconds:.1f} s"

@@ -77,21 +77,24 @@ def _count_sig(df, col="significant") -> int:
 def _summary_lines(res: _Results) -> list[str]:
     spec = res.spec
     r = res.responses
+    done = completeness(res)
+    n_f, t_f = len(res.friedman), done["cells_testable"]
+    n_w, t_w = len(res.wilcoxon), done["pairs_testable"]
     lines = [
         f"{r['participant'].nunique()} participants; {len(spec.scenarios)} scenarios x "
         f"{len(spec.items)} items; conditions {', '.join(spec.name(c) for c in spec.conditions)}; "
-        f"{int(r['response'].notna().sum())} answers ({int(r['response'].isna().sum())} missing).",
+        f"{_answers_phrase(done)}.",
         f"Friedman tests significant at p < {spec.alpha:g}: {_count_sig(res.friedman)} of "
-        f"{len(res.friedman)} scenario x item cells.",
+        f"{t_f} testable scenario x item cells"
+        + (f"; {n_f - t_f} of {n_f} cells not testable (see Methods)" if t_f < n_f else "")
+        + ".",
         f"Post hoc Wilcoxon pairs significant ({_correction_name(spec)} over the pairs "
         f"tested in a cell"
         + (", only where the Friedman test is" if spec.posthoc_requires_omnibus else "")
-        + f"): {_count_sig(res.wilcoxon)} of {len(res.wilcoxon)}"
-        + (f" ({_untested(res.wilcoxon)} not tested, see Methods)" if _untested(res.wilcoxon)
-           else "") + ".",
+        + f"): {_count_sig(res.wilcoxon)} of {t_w} testable"
+        + (f"; {n_w - t_w} of {n_w} pairs not testable (see Methods)" if t_w < n_w else "")
+        + ".",
     ]
-    if _untested(res.friedman):
-        lines[1] = lines[1][:-1] + f" ({_untested(res.friedman)} not tested, see Methods)."
     if res.counts is not None:
         total = int(res.counts.to_numpy().sum())
         correct = sum(int(res.counts.loc[e, e]) for e in spec.emotions)
@@ -116,6 +119,48 @@ def _summary_lines(res: _Results) -> list[str]:
             line += "; " + "; ".join(extras)
         lines.append(line + ".")
     return lines
+
+
+def completeness(res: _Results) -> dict:
+    """How complete the analysed answers are and how many tests could be computed.
+
+    ``answers_present`` (non-missing answers), ``answers_blank`` (rows with a missing answer),
+    ``answers_expected`` (trials of the schedule x items; None without a schedule, as in
+    ``evakit analyze``), ``answers_missing`` (expected - present; else the blank rows),
+    ``cells``, ``cells_testable`` (a Friedman p-value was computed), ``pairs``,
+    ``pairs_testable``.
+    """
+    r = res.responses
+    present = int(r["response"].notna().sum())
+    blank = int(r["response"].isna().sum())
+    expected = res.expected_answers
+    return {
+        "answers_present": present,
+        "answers_blank": blank,
+        "answers_expected": expected,
+        "answers_missing": (expected - present) if expected is not None else blank,
+        "cells": int(len(res.friedman)),
+        "cells_testable": _testable(res.friedman),
+        "pairs": int(len(res.wilcoxon)),
+        "pairs_testable": _testable(res.wilcoxon),
+    }
+
+
+def _testable(df) -> int:
+    import pandas as pd
+
+    if not len(df):
+        return 0
+    return int(pd.to_numeric(df["p"], errors="coerce").notna().sum())
+
+
+def _answers_phrase(done: dict) -> str:
+    present, expected = done["answers_present"], done["answers_expected"]
+    if expected is None:
+        return (f"{present} answers present, {done['answers_blank']} blank (no schedule to "
+                "count missing answers against; `evakit report` counts them)")
+    return (f"{present} answers present, {done['answers_missing']} missing against the "
+            f"schedule ({expected} scheduled: trials x items)")
 
 
 def _untested(df) -> int:
@@ -360,7 +405,11 @@ def _agreement_line(comparison) -> str:
         if len(sub):
             agree = int(sub["agree"].astype(bool).sum())
             parts.append(f"{label}: {agree} of {len(sub)} cells agree")
-    return "Agreement with the paper: " + "; ".join(parts) + "." if parts else ""
+    if not parts:
+        return ("Agreement with the paper: no cell could be compared (a comparison needs a "
+                "test this study could compute).")
+    return ("Agreement with the paper: " + "; ".join(parts)
+            + " (cells without a test are not compared).")
 
 
 def _simulated_cell(source) -> str:
@@ -509,6 +558,8 @@ def _write_json(res, out, methods, sim_line, notes) -> Path:
                   "items": list(spec.items), "emotions": list(spec.emotions)},
         "paper_compared": res.comparison is not None,
         "paper_note": res.paper_note,
+        "completeness": completeness(res),
+        "files": sorted({*res.files_written, "report.md", "report.html", "report.json"}),
     }
     path = out / "report.json"
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

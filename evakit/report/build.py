@@ -88,6 +88,15 @@ class ReportSummary:
     demographics: object | None = None
     """:class:`evakit.sessions.demographics.DemographicsSummary` of a database with
     demographics from browser sessions, else None."""
+    friedman_testable: int | None = None
+    """Cells whose Friedman test could be computed (None: not counted)."""
+    wilcoxon_testable: int | None = None
+    """Pairs whose Wilcoxon test could be computed."""
+    answers_present: int = 0
+    answers_missing: int | None = None
+    """Against the schedule when there is one (``evakit report``), else the blank answers."""
+    removed: tuple[str, ...] = ()
+    """Stale files of the previous report in ``out_dir`` that this one removed."""
 
 
 @dataclass
@@ -116,6 +125,10 @@ class _Results:
     versions: dict = field(default_factory=dict)
     manipulation: object | None = None
     """The stimuli's manipulation check (:mod:`evakit.report.manipulation`), or None."""
+    expected_answers: int | None = None
+    """Answers the schedule asks for (trials x items); None without a schedule (analyze)."""
+    files_written: tuple[str, ...] = ()
+    """Names of the files written before the documents (listed in ``report.json``)."""
 
 
 def software_versions() -> dict[str, str]:
@@ -205,8 +218,15 @@ def build_report(
     paper_tables_dir: str | Path | None = None,
     source_name: str = "responses",
     manipulation=None,
+    expected_answers: int | None = None,
 ) -> ReportSummary:
-    """Analyse the answers and write the whole report into ``out_dir``.
+    """Analyse the answers and write the whole report into ``out_dir``, atomically.
+
+    The report is written into a new folder beside ``out_dir`` and swapped in only when every
+    file is written (:func:`evakit.report.folder.write_atomically`): a failed report leaves
+    the previous one as it was, and the previous report's stale files are removed (listed in
+    :attr:`ReportSummary.removed`). An ``out_dir`` that exists, is not empty and is not an
+    evakit report folder (no ``report.json``) is refused.
 
     Parameters
     ----------
@@ -217,7 +237,7 @@ def build_report(
     spec : ReportSpec, optional
         Labels, order, names and settings; default :func:`spec_from_data`.
     out_dir : str or Path
-        Report folder (created).
+        Report folder (created, or replaced when it holds an earlier report).
     sources : sequence of InputSource
         The inputs (for the provenance section); any ``simulated`` one marks the report.
     paper_tables_dir : str or Path, optional
@@ -228,6 +248,10 @@ def build_report(
     manipulation : PaperTable, optional
         The stimuli's manipulation check (:func:`evakit.report.manipulation.manipulation_section`),
         shown after the answers' figure.
+    expected_answers : int, optional
+        How many answers the schedule asks for (scheduled trials x items), so the report
+        counts the missing ones against it; None (``evakit analyze``): only the blank answers
+        of the input are counted.
 
     Returns
     -------
@@ -238,14 +262,15 @@ def build_report(
     AnalysisError
         Ids in the data unknown to the spec (bad input), or an analysis that cannot be computed.
     """
-    from evakit.report import assemble, figures, paper
+    from evakit.report import assemble
 
     t0 = time.perf_counter()
     if spec is None:
         spec = spec_from_data(responses, identification)
     check_against_spec(responses, identification, spec, source_name)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    from evakit.report.folder import check_target
+
+    check_target(Path(out_dir).resolve())  # refuse before any work: -o / is not a report
 
     sources = list(sources)
     if not sources:  # data handed over as DataFrames: hash what was analysed
@@ -273,7 +298,43 @@ def build_report(
         simulated=any(s.simulated for s in sources),
         versions=software_versions(),
         manipulation=manipulation,
+        expected_answers=expected_answers,
     )
+    from evakit.report.folder import write_atomically
+
+    swap = write_atomically(out_dir, lambda stage: _write_files(res, stage, paper_tables_dir))
+    out = swap.out_dir
+    files = [out / name for name in res.files_written]
+    done = assemble.completeness(res)
+    n_w = int(len(res.wilcoxon))
+    return ReportSummary(
+        out_dir=out,
+        files=tuple(files),
+        participants=int(responses["participant"].nunique()),
+        friedman_tests=int(len(res.friedman)),
+        friedman_significant=int(res.friedman["significant"].astype(bool).sum()),
+        wilcoxon_tests=n_w,
+        wilcoxon_significant=int(res.wilcoxon["significant"].astype(bool).sum()) if n_w else 0,
+        identification_accuracy=(
+            _overall_accuracy(res.counts, spec) if res.counts is not None else None
+        ),
+        simulated=res.simulated,
+        paper_compared=res.comparison is not None,
+        paper_note=res.paper_note,
+        seconds=time.perf_counter() - t0,
+        friedman_testable=done["cells_testable"],
+        wilcoxon_testable=done["pairs_testable"],
+        answers_present=done["answers_present"],
+        answers_missing=done["answers_missing"],
+        removed=swap.removed,
+    )
+
+
+def _write_files(res: _Results, out: Path, paper_tables_dir) -> list[Path]:
+    """Write every file of the report into ``out`` (a fresh folder); return their paths."""
+    from evakit.report import assemble, figures, paper
+
+    spec, ia = res.spec, res.identification
     files: list[Path] = []
 
     def write_csv(df, name, **kw):
@@ -318,25 +379,10 @@ def build_report(
             f"for '{paper.PAPER_ID}'; no comparison is shown."
         )
 
+    res.files_written = tuple(str(p.relative_to(out)) for p in files)
     files += assemble.write_documents(res, out)
-    n_w = int(len(res.wilcoxon))
-    summary = ReportSummary(
-        out_dir=out,
-        files=tuple(files),
-        participants=int(responses["participant"].nunique()),
-        friedman_tests=int(len(res.friedman)),
-        friedman_significant=int(res.friedman["significant"].astype(bool).sum()),
-        wilcoxon_tests=n_w,
-        wilcoxon_significant=int(res.wilcoxon["significant"].astype(bool).sum()) if n_w else 0,
-        identification_accuracy=(
-            _overall_accuracy(res.counts, spec) if res.counts is not None else None
-        ),
-        simulated=res.simulated,
-        paper_compared=res.comparison is not None,
-        paper_note=res.paper_note,
-        seconds=time.perf_counter() - t0,
-    )
-    return summary
+    res.files_written = tuple(str(p.relative_to(out)) for p in files)
+    return files
 
 
 def _overall_accuracy(counts, spec: ReportSpec) -> float:
@@ -473,7 +519,12 @@ def report_study(
     ``binomial_alternative``, when given, override the config's ``analysis`` values.
     """
     from evakit.contracts.layout import report_dir
-    from evakit.store.database import database_path, read_identification, read_responses
+    from evakit.store.database import (
+        database_path,
+        read_identification,
+        read_responses,
+        read_schedule,
+    )
 
     db = database_path(study, experiment_dir)
     if not db.is_file():
@@ -516,9 +567,12 @@ def report_study(
 
     manip = manipulation_section(ExperimentDir.for_study(study.name, experiment_dir).manipulation,
                                  study)
+    trials, _ = read_schedule(db)
+    expected = len(trials) * len(study.item_ids) if len(trials) else None
     summary = build_report(
         responses, ident, spec=spec, out_dir=out, sources=sources,
         paper_tables_dir=paper_tables_dir, source_name=str(db), manipulation=manip,
+        expected_answers=expected,
     )
     from evakit.report.demographics import demographics_section
 

@@ -9,6 +9,7 @@ thresholds: p < 0.05 and p < 0.05/3), the printed two-decimal percentage for Tab
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -176,7 +177,8 @@ def _compare_friedman(spec, paper3, friedman, long_rows) -> PaperTable:
             t_chi = t["chi2"] if t is not None else DASH
             t_p = t["p"] if t is not None else DASH
             agree = None
-            if o is not None and t is not None:
+            if o is not None and t is not None and _tested(o["p"]):
+                # no comparison for a cell this study could not test (p is NaN)
                 agree = bool(o["significant"]) == (_float(t["p"]) < PAPER_ALPHA)
                 for q, ov, tv, ot, tt in (
                     ("chi2", o["chi2"], _float(t["chi2"]), o_chi, t_chi),
@@ -222,6 +224,8 @@ def _compare_wilcoxon(spec, paper5, wilcoxon, long_rows) -> PaperTable:
                 o, t = ours.get((s, item, a, b)), theirs.get((s, item, a, b))
                 if o is None:
                     o_text, o_sig = DASH, None
+                elif not _tested(o["p"]):  # no test, no comparison
+                    o_text, o_sig = format_p(o["p"]), None
                 elif spec.posthoc_requires_omnibus and not bool(o["omnibus_significant"]):
                     o_text, o_sig = NA, False
                 else:
@@ -297,6 +301,14 @@ def _compare_confusion(spec, paper4, counts, long_rows) -> PaperTable:
         cells=tuple(rows),
         marks=tuple(marks),
     )
+
+
+def _tested(p) -> bool:
+    """True when a test was computed (its p-value is a finite number)."""
+    try:
+        return math.isfinite(float(p))
+    except (TypeError, ValueError):
+        return False
 
 
 def _long(table, s, item, a, b, quantity, ours, paper, ours_text, paper_text, agree, *,
