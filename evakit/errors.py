@@ -93,3 +93,12 @@ class ServeError(EvakitError):
     """The live server cannot start or serve as asked (``evakit serve``)."""
 
     bad_input_default = True
+
+
+class OverwriteError(EvakitError):
+    """A command would replace a file holding answers, a schedule or a database, unasked.
+
+    Bad input (exit code 2): pass ``--force`` to replace the file.
+    """
+
+    bad_input_default = True

@@ -99,10 +99,10 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
 
     stages: list[tuple[str, list[list[str]]]] = [
         ("validate config", [["validate", config]]),
-        ("schedule", [["schedule", config, *e, *n_part]]),
+        ("schedule", [["schedule", config, *e, *n_part, "--force"]]),
         ("synthesise gait library", [["gait", "synth", "--config", config, *e, *n_gaits]]),
         ("gait features", [["gait", "features", *e]]),
-        ("simulated perception study", [["simulate", "ratings", "-c", config, *e]]),
+        ("simulated perception study", [["simulate", "ratings", "-c", config, *e, "--force"]]),
         ("gait-emotion association", [["gea", "label", "-c", config, *e]]),
         ("PEP classifier (10-fold CV + train)", [
             ["gea", "evaluate", *e],
@@ -120,7 +120,8 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
             ["render", "identification", config, *e, "--simulate-missing", *look],
         ]))
     stages += [
-        ("simulated participants", [["simulate", "responses", config, *e, *n_part]]),
+        ("simulated participants", [["simulate", "responses", config, *e, *n_part,
+                                     "--force"]]),
         ("ingest into study database", [
             ["ingest", "responses", str(layout.responses), "--config", config, *e],
             ["ingest", "identification", str(layout.identification_responses), "--config",

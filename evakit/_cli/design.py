@@ -17,8 +17,9 @@ from evakit.errors import ScheduleError
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Number of participants (default: the config's participants.count).")
 @seed_option("Seed of the assignment [default: the config's seed].")
-@click.option("--replace", is_flag=True,
-              help="Replace a different schedule already recorded in study.sqlite.")
+@click.option("--replace", "--force", "replace", is_flag=True,
+              help="Replace a different schedule already recorded in study.sqlite or written "
+                   "in schedule.csv / identification.csv (without it, the command refuses).")
 @os_errors_as(ScheduleError)
 def schedule_command(config: str, experiment_dir: Path | None, participants: int | None,
                      seed: int | None, replace: bool) -> None:
@@ -39,7 +40,10 @@ def schedule_command(config: str, experiment_dir: Path | None, participants: int
 
     study = load_study(config)
     schedule = build_schedule(study, participants=participants, seed=seed)
-    exp = ExperimentDir.for_study(study.name, experiment_dir).mkdir()
+    exp = ExperimentDir.for_study(study.name, experiment_dir)
+    if not replace:
+        _refuse_a_different_schedule(schedule, exp)
+    exp.mkdir()
     # The database first: if it refuses (another schedule with answers), no file changes.
     record = record_schedule(exp.database, study, schedule, replace=replace)
     paths = write_schedule(schedule, exp.root, study)
@@ -52,3 +56,22 @@ def schedule_command(config: str, experiment_dir: Path | None, participants: int
         click.echo(f"wrote {path}")
     state = "recorded in" if record.changed else "already recorded in"
     click.echo(f"schedule {state} {exp.database}")
+
+
+def _refuse_a_different_schedule(schedule, exp) -> None:
+    """Refuse to rewrite schedule.csv / identification.csv with different contents."""
+    from evakit.contracts.csv_out import write_frame
+    from evakit.errors import OverwriteError
+
+    differ = []
+    for path, frame in ((exp.schedule, schedule.trials),
+                        (exp.identification, schedule.identification)):
+        if path.is_file() and path.read_text(encoding="utf-8") != write_frame(frame, None,
+                                                                              index=False):
+            differ.append(path)
+    if differ:
+        raise OverwriteError(
+            "would replace a different schedule:\n  " + "\n  ".join(map(str, differ))
+            + "\nnothing was written; pass --force to replace it (answers refer to the "
+            "schedule: replace it only before any participant has taken part)"
+        )

@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.overwrite import force_option, refuse_to_replace
 from evakit.contracts.emotions import EMOTIONS
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import GeaError
@@ -416,9 +417,10 @@ def predict_command(
     default=None,
     help="Study config: ratings_per_gait and rating scale (perception section), seed.",
 )
+@force_option("ratings (the output file)")
 def ratings_command(
     library: Path | None, output: Path | None, experiment_dir: Path | None, seed: int | None,
-    config: Path | None,
+    config: Path | None, force: bool,
 ) -> None:
     """Simulate perception-study raters for a gait library (marked as simulated).
 
@@ -439,6 +441,8 @@ def ratings_command(
     library = _input(library, exp and exp.gaits, "LIBRARY")
     if seed is None:
         seed = study.seed if study is not None else 0
+    output = output or _beside(exp, library).ratings
+    refuse_to_replace([output], force=force, what="perception ratings")
     gaits = load_library(library)
     model = PerceptionModel()
     frame = simulate_ratings(
@@ -448,7 +452,6 @@ def ratings_command(
         scale=_scale(study, perception),
         model=model,
     )
-    output = output or _beside(exp, library).ratings
     output.parent.mkdir(parents=True, exist_ok=True)
     from evakit.contracts.csv_out import write_frame
 

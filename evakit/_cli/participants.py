@@ -8,6 +8,7 @@ import click
 
 from evakit._cli.errors import os_errors_as
 from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.overwrite import force_option, refuse_to_replace
 from evakit.errors import ConfigError, SimulationError
 
 
@@ -25,9 +26,10 @@ from evakit.errors import ConfigError, SimulationError
               default="long", show_default=True, help="Layout of the answer files.")
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Simulate the first N participants of the schedule only.")
+@force_option("answer files (the outputs)")
 @os_errors_as(SimulationError)
 def responses_command(config, experiment_dir, output, identification_output, seed, layout,
-                      participants) -> None:
+                      participants, force) -> None:
     """Simulate participants' questionnaire and identification answers.
 
     Answers follow the experiment's schedule.csv / identification.csv (or, when there is
@@ -36,7 +38,8 @@ def responses_command(config, experiment_dir, output, identification_output, see
     (simulation.responses; for eva2019 the model fitted to the paper's Tables 3 and 5,
     configs/eva2019.response-model.yaml); identification answers from a confusion profile
     (simulation.identification, default the paper's Table 4). Every file gets a
-    <file>.provenance.json sidecar marking it as simulated.
+    <file>.provenance.json sidecar marking it as simulated. Existing answer files are never
+    replaced without --force.
 
     \b
     Example:
@@ -54,14 +57,20 @@ def responses_command(config, experiment_dir, output, identification_output, see
 
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
+    out = Path(output) if output else exp.answers(layout)
+    if layout == "qualtrics" and out.suffix.lower() != ".csv":
+        raise ConfigError(f"{out}: a Qualtrics export is written as .csv", bad_input=True)
+    if layout == "qualtrics":
+        targets = [out, out.with_name(out.stem + ".mapping.yaml")]
+    else:
+        targets = [out, Path(identification_output) if identification_output
+                   else identification_answers_path(out)]
+    refuse_to_replace(targets, force=force, what="answers")
     trials, plan, source = _schedule(study, exp, participants)
     seed = study.seed if seed is None else seed
     model = OrdinalModel.from_study(study)
     answers = simulate_responses(study, trials, seed=seed, model=model)
     ident = simulate_identification(study, plan, seed=seed) if plan is not None else None
-    out = Path(output) if output else exp.answers(layout)
-    if layout == "qualtrics" and out.suffix.lower() != ".csv":
-        raise ConfigError(f"{out}: a Qualtrics export is written as .csv", bad_input=True)
     info = {
         "generator": "evakit simulate responses",
         "study": study.name,

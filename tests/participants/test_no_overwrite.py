@@ -1,0 +1,59 @@
+"""Issue 17: nothing that holds answers or a schedule is replaced without --force."""
+
+from __future__ import annotations
+
+from click.testing import CliRunner
+
+from evakit.cli import cli
+
+
+def test_simulate_responses_refuses_to_replace_answers(tmp_path, eva_config_path):
+    exp = tmp_path / "exp"
+    base = ["simulate", "responses", str(eva_config_path), "-e", str(exp), "--participants", "2"]
+    first = CliRunner().invoke(cli, base)
+    assert first.exit_code == 0, first.output
+    answers = exp / "responses.csv"
+    answers.write_text("participant,scenario,condition,item,response\nP01,garden,eva-g,Q1,7\n")
+    again = CliRunner().invoke(cli, base)
+    assert again.exit_code == 2, again.output
+    assert f"would replace 2 existing file(s) holding answers:\n  {answers}" in again.output
+    assert "--force" in again.output
+    assert answers.read_text().endswith("Q1,7\n")  # untouched
+    other = tmp_path / "mine.csv"
+    other.write_text("real answers")
+    named = CliRunner().invoke(cli, [*base, "-o", str(other)])
+    assert named.exit_code == 2 and other.read_text() == "real answers"
+    forced = CliRunner().invoke(cli, [*base, "--force"])
+    assert forced.exit_code == 0, forced.output
+    assert len(answers.read_text().splitlines()) == 2 * 12 * 5 + 1
+
+
+def test_simulate_ratings_refuses_to_replace_ratings(tmp_path, eva_config_path):
+    exp = tmp_path / "exp"
+    synth = CliRunner().invoke(cli, ["gait", "synth", "--config", str(eva_config_path), "-e",
+                                     str(exp), "--n", "8"])
+    assert synth.exit_code == 0, synth.output
+    ratings = exp / "ratings.csv"
+    ratings.write_text("gait_id,rater,emotion,rating\n")
+    args = ["simulate", "ratings", "-c", str(eva_config_path), "-e", str(exp)]
+    refused = CliRunner().invoke(cli, args)
+    assert refused.exit_code == 2 and str(ratings) in refused.output
+    assert ratings.read_text() == "gait_id,rater,emotion,rating\n"
+    assert CliRunner().invoke(cli, [*args, "--force"]).exit_code == 0
+
+
+def test_schedule_refuses_to_rewrite_a_different_schedule(tmp_path, eva_config_path):
+    exp = tmp_path / "exp"
+    args = ["schedule", str(eva_config_path), "-e", str(exp), "--participants", "4"]
+    assert CliRunner().invoke(cli, args).exit_code == 0
+    (exp / "study.sqlite").unlink()  # the database alone used to protect the schedule
+    before = (exp / "schedule.csv").read_bytes()
+    same = CliRunner().invoke(cli, args)
+    assert same.exit_code == 0, same.output  # the same schedule again: nothing replaced
+    (exp / "study.sqlite").unlink()
+    other = CliRunner().invoke(cli, [*args, "--seed", "5"])
+    assert other.exit_code == 2, other.output
+    assert "would replace a different schedule" in other.output
+    assert (exp / "schedule.csv").read_bytes() == before
+    forced = CliRunner().invoke(cli, [*args, "--seed", "5", "--force"])
+    assert forced.exit_code == 0 and (exp / "schedule.csv").read_bytes() != before
