@@ -89,3 +89,23 @@ def test_demo_refuses_to_wipe_real_answers(demo_run, tmp_path):
     assert result.exit_code == 2
     assert "not simulated" in result.output and "Traceback" not in result.output
     assert db.is_file()
+
+
+def test_demo_works_only_in_a_directory_it_made(tmp_path):
+    """A schedule and answers not yet ingested: the demo used to delete and rewrite them."""
+    study = tmp_path / "real"
+    study.mkdir()
+    (study / "schedule.csv").write_text("participant,position,block,scenario,trial,condition\n")
+    (study / "responses.csv").write_text("participant,scenario,condition,item,response\n"
+                                         "P01,garden,eva-g,Q1,6\n")
+    before = {p.name: p.read_bytes() for p in study.iterdir()}
+    result = CliRunner().invoke(cli, ["demo", "-e", str(study), "--no-render"])
+    assert result.exit_code == 2, result.output
+    assert "not a directory made by evakit demo" in result.output
+    assert "--force" in result.output and "Traceback" not in result.output
+    assert {p.name: p.read_bytes() for p in study.iterdir()} == before
+
+
+def test_demo_directory_is_marked(demo_run):
+    _, exp, _ = demo_run
+    assert (exp / ".evakit-demo").is_file()

@@ -15,6 +15,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.options import experiment_dir_option
+from evakit.contracts.demo_dir import claim_demo_directory
 from evakit.errors import EvakitError
 
 DEFAULT_STUDY = "eva2019"
@@ -39,6 +40,8 @@ class DemoSettings:
     jobs: int = 2
     render: bool = True
     shadows: bool = False
+    force: bool = False
+    """Use an experiment directory the demo did not make (no demo marker file)."""
     trial_duration: float | None = None
 
 
@@ -85,7 +88,10 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
 
     config_path = find_study_config(settings.config)
     study = load_study(config_path)
-    layout = ExperimentDir.for_study(study.name, settings.experiment_dir).mkdir()
+    root = ExperimentDir.for_study(study.name, settings.experiment_dir).root
+    _clear_simulated_database(ExperimentDir(root).database, delete=False)  # real: refuse
+    claim_demo_directory(root, force=settings.force)  # only a directory the demo made
+    layout = ExperimentDir(root).mkdir()
     exp = layout.root
     out = report_dir(study.name, settings.report_dir)
     _clear_simulated_database(layout.database)
@@ -144,7 +150,7 @@ def run_demo(settings: DemoSettings, *, echo: Callable[[str], None] = click.echo
     return result
 
 
-def _clear_simulated_database(db: Path) -> None:
+def _clear_simulated_database(db: Path, *, delete: bool = True) -> None:
     """Delete a previous demo's database; refuse if it holds answers that were not simulated.
 
     A demo starts from scratch (its answers are simulated anew), but it must never wipe a real
@@ -164,6 +170,8 @@ def _clear_simulated_database(db: Path) -> None:
             "experiment directory with -e DIR.",
             bad_input=True,
         )
+    if not delete:
+        return
     for suffix in ("", "-wal", "-shm"):
         Path(f"{db}{suffix}").unlink(missing_ok=True)
 
@@ -234,16 +242,21 @@ def _pep_accuracy(pep_dir: Path) -> float | None:
 @click.option("--no-render", is_flag=True, help="Skip rendering the stimuli.")
 @click.option("--shadows", is_flag=True,
               help="Render shadows (about twice the render time; on with --full-size).")
+@click.option("--force", is_flag=True,
+              help="Use an experiment directory the demo did not make (its schedule, answers "
+                   "and database are replaced).")
 def demo_command(config: Path, experiment_dir: Path | None, output_dir: Path | None,
                  participants: int | None, gaits: int | None, full_size: bool, width: int,
                  height: int, fps: float, duration: float, trial_duration: float | None,
-                 jobs: int, no_render: bool, shadows: bool) -> None:
+                 jobs: int, no_render: bool, shadows: bool, force: bool) -> None:
     """Run the EVA study of the paper end to end on simulated participants.
 
     Schedule, synthetic gait library, simulated perception study, gait-emotion association
     and classifier evaluation, trial simulation, stimulus rendering (short small clips by
     default, --full-size for the config's), simulated participants, ingestion into the study
     database and the report. Prints the time of each stage and where report.html is.
+    It works only in an experiment directory it made itself (marked by a .evakit-demo file)
+    or a new or empty one, unless --force.
 
     \b
     Examples:
@@ -261,7 +274,7 @@ def demo_command(config: Path, experiment_dir: Path | None, output_dir: Path | N
         config=config, experiment_dir=experiment_dir, report_dir=output_dir,
         participants=participants, gaits=gaits, width=width, height=height, fps=fps,
         duration=duration, jobs=jobs, render=not no_render, shadows=shadows,
-        trial_duration=trial_duration,
+        trial_duration=trial_duration, force=force,
     )
     t0 = time.perf_counter()
     result = run_demo(settings)

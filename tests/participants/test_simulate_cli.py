@@ -58,9 +58,9 @@ def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     assert (exp / "identification_responses.csv.provenance.json").is_file()
     # deterministic: the same seed writes the same bytes
     first = (exp / "responses.csv").read_bytes()
-    _simulate(eva_config_path, exp, "--seed", "7")
+    _simulate(eva_config_path, exp, "--seed", "7", "--force")  # replacing answers: --force
     assert (exp / "responses.csv").read_bytes() == first
-    _simulate(eva_config_path, exp, "--seed", "8")
+    _simulate(eva_config_path, exp, "--seed", "8", "--force")
     assert (exp / "responses.csv").read_bytes() != first
     answers = pd.read_csv(exp / "responses.csv")
 
