@@ -11,7 +11,7 @@ import csv
 import io
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from evakit.errors import IngestError
@@ -41,6 +41,8 @@ damage = st.lists(
         st.tuples(st.just("insert"), st.floats(0, 1), st.sampled_from(INSERTS)),
         st.tuples(st.just("delete"), st.floats(0, 1), st.integers(1, 3)),
         st.tuples(st.just("truncate"), st.floats(0, 1), st.just(0)),
+        # a quote or comma right after a separator: opens a quoted cell / shifts the cells
+        st.tuples(st.just("after_comma"), st.floats(0, 1), st.sampled_from(['"', ",", "\n"])),
     ),
     min_size=1, max_size=3,
 )
@@ -54,6 +56,11 @@ def _apply(text: str, steps) -> str:
             text = text[:at] + arg + text[at:]
         elif kind == "delete":
             text = text[:at] + text[at + arg:]
+        elif kind == "after_comma":
+            commas = [i for i, c in enumerate(text) if c == ","]
+            if commas:
+                i = commas[min(int(where * len(commas)), len(commas) - 1)] + 1
+                text = text[:i] + arg + text[i:]
         else:
             text = text[:max(at, 1)]
     return text
@@ -67,6 +74,10 @@ def original(answers):
 @settings(max_examples=25, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(steps=damage, encoding=encodings)
+# the two failures of issue 17, always tried: a stray quote that swallows the rows after it,
+# and an unquoted comma that shifts a row's cells
+@example(steps=[("after_comma", 0.1, '"')], encoding="utf-8")
+@example(steps=[("after_comma", 0.3, ",")], encoding="utf-8")
 def test_damaged_file_is_refused_or_stored_exactly(tmp_path, eva_study, exp, original, steps,
                                                    encoding):
     text, truth = original
