@@ -12,8 +12,10 @@ numpy pass). Baselines, measured in the same run:
 
 The script checks that both baselines give the subject's numbers before timing. These three
 use the paper's definitions (``paper=True``). A third row times the default rig-invariant
-variant (per gait: 6 Hz Butterworth, 60 Hz cubic-spline resampling, landmarks) against the
-paper variant on the same gaits, in the same run.
+variant (6 Hz Butterworth, 60 Hz cubic-spline resampling, landmarks; gaits of equal rate and
+length together, the filter and spline as one cached matrix per rate and length,
+``resample_operator``) against the paper variant on the same gaits, in the same run: warm
+(the matrices cached by an earlier call, as in a session) and cold (cache cleared first).
 
 Usage: ``python benchmarks/bench_features.py [--quick]``
 """
@@ -89,7 +91,7 @@ def _median_time(fn, repeats: int) -> float:
 
 def run(quick: bool = False) -> list[dict]:
     """Time the subject and both baselines; return rows for ``benchmarks/run_all.py``."""
-    from evakit.gait.features import compute_features, find_cycles
+    from evakit.gait.features import compute_features, find_cycles, resample_operator
     from evakit.gait.synth import synthesize_library
 
     gaits = synthesize_library(342, seed=0)
@@ -116,6 +118,12 @@ def run(quick: bool = False) -> list[dict]:
 
     t_subject = _median_time(lambda: compute_features(gaits, cycles=cycles, paper=True), repeats)
     t_invariant = _median_time(lambda: compute_features(gaits, cycles=cycles), repeats)
+
+    def cold():
+        resample_operator.cache_clear()
+        return compute_features(gaits, cycles=cycles)
+
+    t_cold = _median_time(cold, repeats)
     t_loop = _median_time(loop, max(1, repeats // 3))
     t_slow = _median_time(
         lambda: [
@@ -148,6 +156,14 @@ def run(quick: bool = False) -> list[dict]:
             "subject_median_s": t_invariant,
             "baseline_median_s": t_subject,
             "ratio": t_invariant / t_subject,
+        },
+        {
+            "benchmark": "features",
+            "subject": "the same, resample_operator cache cleared first (cold)",
+            "baseline": "compute_features, paper=True, 342 gaits at once",
+            "subject_median_s": t_cold,
+            "baseline_median_s": t_subject,
+            "ratio": t_cold / t_subject,
         },
     ]
     print(f"walk_cycle of 342 gaits (once, not part of the ratio): {cycle_s * 1e3:.0f} ms")

@@ -339,30 +339,44 @@ def invariant_feature_matrix(
     posture features use the landmarks of :func:`_landmarks` in place of the rig's root and
     shoulder joints.
     """
-    from evakit.gait.walk import leg_length
+    from evakit.gait.walk import leg_lengths
 
     n = len(gaits)
     out = np.empty((n, len(FEATURES)))
     n_post = len(POSTURE_FRAME_FEATURES)
     col = len(POSTURE_FEATURES)
-    cycles = []  # each gait's landmarked cycle samples, in leg lengths
-    resampled = _resampled_all(gaits)
-    for i, (gait, start, end) in enumerate(zip(gaits, starts, ends, strict=True)):
-        fps = float(gait.fps)
-        p = resampled[i]
-        grid = np.arange(p.shape[0]) / RESAMPLE_HZ
-        cyc = (grid >= start / fps - 1e-9) & (grid < end / fps - 1e-9)
-        if cyc.sum() < 2:
-            raise GaitError(f"gait '{gait.gait_id}': its walk cycle is too short to measure")
-        leg = leg_length(gait.positions)
-        cycles.append(_landmarks(p[cyc], leg) / leg)
-        deriv = p[:, [j for _, j in MOVEMENT_JOINTS]]
+    cycles: list[np.ndarray] = [np.empty(0)] * n  # landmarked cycle samples, in leg lengths
+    move = [j for _, j in MOVEMENT_JOINTS]
+    groups: dict[tuple[float, int], list[int]] = {}
+    for i, g in enumerate(gaits):
+        groups.setdefault((float(g.fps), g.frames), []).append(i)
+    # gaits of equal rate and length are filtered, resampled and differentiated together
+    for (fps, frames), members in groups.items():
+        idx = np.array(members)
+        stack = np.stack([np.asarray(gaits[i].positions, dtype=np.float64) for i in members], 1)
+        # einsum, not BLAS: a threaded matmul of these small matrices crawls on a busy machine
+        res = np.einsum("rt,t...->r...", resample_operator(fps, frames), stack)
+        grid = np.arange(res.shape[0]) / RESAMPLE_HZ
+        cyc = (grid[:, None] >= starts[idx] / fps - 1e-9) & (grid[:, None] < ends[idx] / fps - 1e-9)
+        counts = cyc.sum(axis=0)
+        if (counts < 2).any():
+            bad = gaits[members[int(np.argmax(counts < 2))]].gait_id
+            raise GaitError(f"gait '{bad}': its walk cycle is too short to measure")
+        legs = leg_lengths(stack)
+        weights = cyc / counts
+        deriv = res[:, :, move]
         mags = []
         for _ in range(3):
             deriv = np.gradient(deriv, 1.0 / RESAMPLE_HZ, axis=0)
-            mags.append(np.linalg.norm(deriv[cyc], axis=-1).mean(axis=0))
-        out[i, col : col + 15] = np.stack(mags, axis=-1).reshape(15)
-        out[i, col + 15] = (end - start) / fps
+            mags.append((np.linalg.norm(deriv, axis=-1) * weights[:, :, None]).sum(axis=0))
+        out[idx, col : col + 15] = np.stack(mags, axis=-1).reshape(len(members), 15)
+        out[idx, col + 15] = (ends[idx] - starts[idx]) / fps
+        n_s, n_k = res.shape[:2]
+        per_row = np.tile(legs, n_s)[:, None]  # (samples * gaits, 1), rows sample-major
+        marked = _landmarks(res.reshape(n_s * n_k, *res.shape[2:]), per_row)
+        marked = (marked / per_row[:, :, None]).reshape(res.shape)
+        for k, i in enumerate(members):
+            cycles[i] = marked[cyc[:, k], k]
     # posture of all gaits' cycles in one pass (lengths already in leg lengths)
     owner = np.repeat(np.arange(n), [len(q) for q in cycles])
     flat = np.concatenate(cycles)
@@ -376,8 +390,10 @@ def invariant_feature_matrix(
     return out
 
 
-def _landmarks(q: np.ndarray, leg: float) -> np.ndarray:
+def _landmarks(q: np.ndarray, leg: float | np.ndarray) -> np.ndarray:
     """Frames ``q`` with the rig-dependent joints replaced by landmarks rigs agree on.
+
+    ``leg`` is the leg length: one number, or one per frame as an ``(frames, 1)`` array.
 
     - root -> the midpoint of the two hip joints (rigs put their root joint anywhere from the
       hip-joint line to the lumbar spine; the hip joints they agree on);
@@ -396,19 +412,24 @@ def _landmarks(q: np.ndarray, leg: float) -> np.ndarray:
     return q
 
 
-def _resampled_all(gaits: Sequence[Gait]) -> list[np.ndarray]:
-    """:func:`_resampled` of every gait; gaits of equal rate and length go through the filter
-    and the spline together (one call per group instead of one per gait)."""
-    groups: dict[tuple[float, int], list[int]] = {}
-    for i, g in enumerate(gaits):
-        groups.setdefault((float(g.fps), g.frames), []).append(i)
-    out: list[np.ndarray] = [np.empty(0)] * len(gaits)
-    for (fps, _), members in groups.items():
-        stack = np.stack([np.asarray(gaits[i].positions, dtype=np.float64) for i in members], 1)
-        res = _resampled(stack, fps)
-        for k, i in enumerate(members):
-            out[i] = res[:, k]
-    return out
+@functools.lru_cache(maxsize=256)
+def resample_operator(fps: float, frames: int) -> np.ndarray:
+    """The filter and the resampling of a clip of ``frames`` frames at ``fps`` as one matrix.
+
+    Both steps of :func:`_resampled` are linear in the samples (``sosfiltfilt``'s odd
+    extension and initial conditions included; a cubic spline's values are a linear map of its
+    knots' values), so ``_resampled(p, fps) == resample_operator(fps, len(p)) @ p`` up to
+    rounding (1e-12 here). Column ``t`` is the response to a unit sample at frame ``t``. Cached
+    per rate and length (read-only array): a library's gaits share a few dozen lengths.
+
+    Returns
+    -------
+    ndarray
+        ``(samples at RESAMPLE_HZ, frames)``.
+    """
+    op = _resampled(np.eye(frames), fps)
+    op.flags.writeable = False
+    return op
 
 
 @functools.lru_cache(maxsize=16)

@@ -76,15 +76,27 @@ def leg_length(positions: np.ndarray) -> float:
     far (Bandai-Namco, CMU in two conversions, Mixamo, evakit's synthesiser: 0.79-0.87 m for
     adults), unlike the shoulders and the head.
     """
+    return float(leg_lengths(positions))
+
+
+def leg_lengths(positions: np.ndarray) -> np.ndarray:
+    """:func:`leg_length` of clips stacked along extra axes: ``positions`` is
+    ``(frames, ..., joints, 3)``; returns the ``...`` shape (a 0-d array for one clip).
+
+    Raises
+    ------
+    GaitError
+        A leg of zero length.
+    """
     p = np.asarray(positions, dtype=np.float64)
     legs = []
     for hip, knee, foot in ((L_HIP, L_KNEE, L_FOOT), (R_HIP, R_KNEE, R_FOOT)):
         legs.append(
-            np.linalg.norm(p[:, hip] - p[:, knee], axis=1)
-            + np.linalg.norm(p[:, knee] - p[:, foot], axis=1)
+            np.linalg.norm(p[..., hip, :] - p[..., knee, :], axis=-1)
+            + np.linalg.norm(p[..., knee, :] - p[..., foot, :], axis=-1)
         )
-    value = float(np.median(np.mean(legs, axis=0)))
-    if not value > 0:
+    value = np.median(np.mean(legs, axis=0), axis=0)
+    if not np.all(value > 0):
         raise GaitError("the skeleton's legs have zero length; cannot scale its features")
     return value
 

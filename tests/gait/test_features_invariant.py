@@ -140,3 +140,28 @@ def test_rig_invariance(walks_by_rate, tmp_path):
     # the paper's definitions see the rig: the shoulder angles and the root distances change
     assert abs(pb["angle_l_shoulder_deg"] - pa["angle_l_shoulder_deg"]) > 3
     assert abs(pb["dist_l_foot_root_m"] / pa["dist_l_foot_root_m"] - 1) > 0.03
+
+
+def test_resample_operator_is_the_filter_and_spline_as_one_matrix():
+    # both steps are linear, so one cached matrix per (rate, length) reproduces them
+    from evakit.gait.features import _resampled, resample_operator
+
+    rng = np.random.default_rng(4)
+    for fps, frames in ((30.0, 61), (120.0, 250), (24.0, 7)):
+        p = rng.normal(size=(frames, 16, 3)).cumsum(axis=0)
+        op = resample_operator(fps, frames)
+        assert not op.flags.writeable
+        direct = _resampled(p, fps)
+        assert op.shape == (direct.shape[0], frames)
+        np.testing.assert_allclose(np.einsum("rt,t...->r...", op, p), direct, atol=1e-9)
+
+
+def test_leg_lengths_of_stacked_clips_match_one_by_one():
+    from evakit.gait.walk import leg_length, leg_lengths
+
+    rng = np.random.default_rng(5)
+    clips = rng.normal(size=(40, 3, 16, 3))
+    batched = leg_lengths(clips)
+    assert batched.shape == (3,)
+    for k in range(3):
+        assert batched[k] == pytest.approx(leg_length(clips[:, k]), rel=1e-12)
