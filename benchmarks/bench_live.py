@@ -37,6 +37,8 @@ RATE = 90.0
 def step_times(seconds: float) -> tuple[np.ndarray, np.ndarray]:
     """(live step ms, offline step ms) for the same crossing EVA-G trial."""
     from evakit.config import load_layout, load_study
+    from evakit.gait.library import GaitLibrary
+    from evakit.sim.gaits import read_gea_table
     from evakit.sim.trial import prepare_trial
     from evakit.web.live import LiveTrial
     from evakit.web.protocol import Pose
@@ -47,8 +49,9 @@ def step_times(seconds: float) -> tuple[np.ndarray, np.ndarray]:
         layout = load_layout(study.layout_path("crossing"))
         live = LiveTrial(study, layout, "crossing", "eva-g", "B01", library_dir=exp / "gaits",
                          gea_path=exp / "gea.csv", rate_hz=RATE, duration_s=seconds)
-        offline = prepare_trial(study, "crossing", "eva-g", library_dir=exp / "gaits",
-                                gea_path=exp / "gea.csv", fps=RATE, duration_s=seconds,
+        offline = prepare_trial(study, "crossing", "eva-g",
+                                library=GaitLibrary.load(exp / "gaits"),
+                                gea=read_gea_table(exp / "gea.csv"), fps=RATE, duration_s=seconds,
                                 participant="B01")
         x, z = layout.participant.position
         off = []

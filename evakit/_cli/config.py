@@ -21,6 +21,6 @@ def validate_command(config: str) -> None:
     Example:
       evakit validate configs/eva2019.yaml
     """
-    from evakit.config.summary import validate_study
+    from evakit.flows.validate import validate_study
 
     click.echo(validate_study(config))

@@ -85,6 +85,8 @@ def trial_command(
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
+    from evakit.gait.library import GaitLibrary
+    from evakit.sim.gaits import read_gea_table
     from evakit.sim.manipulation import POOLED, CheckSettings, manipulation_check
     from evakit.sim.manipulation_csv import update_manipulation_csv
     from evakit.sim.trial import simulate_trial
@@ -112,13 +114,14 @@ def trial_command(
         if missing:
             raise click.UsageError(f"missing {' and '.join(missing)} (or use --all)")
         jobs = [(scenario, condition, participant)]
+    gait_library, gea_table = GaitLibrary.load(library), read_gea_table(gea)
     for s, c, p in jobs:
         trial = simulate_trial(
             study,
             s,
             c,
-            library_dir=library,
-            gea_path=gea,
+            library=gait_library,
+            gea=gea_table,
             seed=seed,
             duration_s=duration,
             fps=fps,

@@ -119,17 +119,31 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
     Path
         The path of ``index.csv``.
     """
-    import pandas as pd
-
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    rows = []
+    gaits = list(gaits)
+    _check_unique(gaits, f"library {directory}")
+    for gait in gaits:
+        save_gait(gait, gait_file(directory, gait.gait_id))
+    index_path = gait_index(directory)
+    index_path.write_text(_index_csv(gaits), encoding="utf-8")
+    return index_path
+
+
+def _check_unique(gaits: list[Gait], where: str) -> None:
     seen: set[str] = set()
     for gait in gaits:
         if gait.gait_id in seen:
-            raise GaitError(f"duplicate gait_id '{gait.gait_id}' in library {directory}")
+            raise GaitError(f"duplicate gait_id '{gait.gait_id}' in {where}")
         seen.add(gait.gait_id)
-        save_gait(gait, gait_file(directory, gait.gait_id))
+
+
+def _index_csv(gaits: list[Gait]) -> str:
+    """The text of ``index.csv`` for ``gaits`` (one row per gait, :data:`INDEX_COLUMNS` first)."""
+    import pandas as pd
+
+    rows = []
+    for gait in gaits:
         row = {c: gait.meta.get(c) for c in INDEX_COLUMNS}
         row.update({k: v for k, v in gait.meta.items() if k not in row and _scalar(v)})
         row.update(gait_id=gait.gait_id, fps=gait.fps, frames=gait.frames)
@@ -139,11 +153,23 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
         frame = pd.DataFrame(columns=list(INDEX_COLUMNS))
     extra = [c for c in frame.columns if c not in INDEX_COLUMNS]
     frame = frame[list(INDEX_COLUMNS) + extra]
-    index_path = gait_index(directory)
     from evakit.contracts.csv_out import write_frame
 
-    write_frame(frame, index_path, index=False, float_format="%.6g")
-    return index_path
+    return write_frame(frame, index=False, float_format="%.6g")
+
+
+def _read_index_csv(source, where: str):
+    import pandas as pd
+
+    frame = pd.read_csv(source, dtype={"gait_id": str, "subject": str})
+    missing = [c for c in INDEX_COLUMNS if c not in frame.columns]
+    if missing:
+        raise GaitError(
+            f"{where}: missing column(s) {', '.join(missing)}; expected "
+            f"{', '.join(INDEX_COLUMNS)}",
+            bad_input=True,
+        )
+    return frame
 
 
 def read_index(directory: str | Path):
@@ -154,8 +180,6 @@ def read_index(directory: str | Path):
     GaitError
         The folder or its index is missing, or the index lacks required columns.
     """
-    import pandas as pd
-
     directory = Path(directory)
     index_path = gait_index(directory)
     if not index_path.is_file():
@@ -164,15 +188,7 @@ def read_index(directory: str | Path):
             "'evakit gait synth' or 'evakit gait import'",
             bad_input=True,
         )
-    frame = pd.read_csv(index_path, dtype={"gait_id": str, "subject": str})
-    missing = [c for c in INDEX_COLUMNS if c not in frame.columns]
-    if missing:
-        raise GaitError(
-            f"{index_path}: missing column(s) {', '.join(missing)}; expected "
-            f"{', '.join(INDEX_COLUMNS)}",
-            bad_input=True,
-        )
-    return frame
+    return _read_index_csv(index_path, str(index_path))
 
 
 def iter_library(directory: str | Path) -> Iterator[Gait]:
@@ -185,6 +201,82 @@ def iter_library(directory: str | Path) -> Iterator[Gait]:
 def load_library(directory: str | Path) -> list[Gait]:
     """Load every gait of a library, in index order."""
     return list(iter_library(directory))
+
+
+class GaitLibrary:
+    """A gait library as an object: its index and its gaits, in memory or read on demand.
+
+    Stages that draw from a library (:func:`evakit.sim.trial.simulate_trial`) take one, so a
+    notebook can pass the gaits it just synthesised without writing them first. The index is
+    exactly the one ``index.csv`` holds (same columns, same rounding), so a library used from
+    memory and the same library saved and loaded give the same trials.
+
+    Use :meth:`from_gaits` (in memory) or :meth:`load` (a folder; gaits are read when first
+    asked for and kept).
+    """
+
+    def __init__(self, index, gaits: dict[str, Gait] | None = None,
+                 directory: str | Path | None = None) -> None:
+        self.index = index
+        """DataFrame: one row per gait (:data:`INDEX_COLUMNS` first), ``gait_id`` as str."""
+        self.directory = Path(directory) if directory is not None else None
+        """The folder the gaits are read from (None for a library in memory)."""
+        self._gaits: dict[str, Gait] = dict(gaits or {})
+
+    @classmethod
+    def from_gaits(cls, gaits: Iterable[Gait]) -> GaitLibrary:
+        """A library of ``gaits`` (in this order; ids must be unique), in memory."""
+        import io
+
+        gaits = list(gaits)
+        _check_unique(gaits, "the gaits given")
+        index = _read_index_csv(io.StringIO(_index_csv(gaits)), "index of the gaits given")
+        return cls(index, {g.gait_id: g for g in gaits})
+
+    @classmethod
+    def load(cls, directory: str | Path) -> GaitLibrary:
+        """The library in ``directory``: its index now, each gait when first used.
+
+        Raises
+        ------
+        GaitError
+            The folder is not a gait library (see :func:`read_index`).
+        """
+        return cls(read_index(directory), directory=directory)
+
+    @property
+    def gait_ids(self) -> list[str]:
+        """The gait ids, in index order."""
+        return [str(g) for g in self.index["gait_id"]]
+
+    def __len__(self) -> int:
+        return len(self.index)
+
+    def __contains__(self, gait_id: object) -> bool:
+        return gait_id in set(self.gait_ids)
+
+    def gait(self, gait_id: str) -> Gait:
+        """One gait by id.
+
+        Raises
+        ------
+        GaitError
+            (bad input) No such gait in the library.
+        """
+        if gait_id not in self._gaits:
+            if self.directory is None or gait_id not in self:
+                where = self.directory if self.directory is not None else "the gait library"
+                raise GaitError(f"{where}: no gait '{gait_id}'", bad_input=True)
+            self._gaits[gait_id] = load_gait(gait_file(self.directory, gait_id))
+        return self._gaits[gait_id]
+
+    def gaits(self) -> list[Gait]:
+        """Every gait, in index order."""
+        return [self.gait(g) for g in self.gait_ids]
+
+    def save(self, directory: str | Path) -> Path:
+        """Write the library as a folder (:func:`save_library`); returns ``index.csv``."""
+        return save_library(self.gaits(), directory)
 
 
 def _scalar(value: Any) -> bool:

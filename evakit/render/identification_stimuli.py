@@ -72,11 +72,15 @@ def ensure_identification_manifests(
             hint + f"; --simulate-missing needs the gait library {library} and {gea}.",
             bad_input=True,
         )
+    from evakit.gait.library import GaitLibrary
+    from evakit.sim.gaits import read_gea_table
+
     agents = {a.stimulus: a for a in identification_agents(study)}
+    gait_library, gea_table = GaitLibrary.load(library), read_gea_table(gea)
     made = []
     for j in missing:
         trial = simulate_identification_agent(
-            study, agents[j.stimulus], library_dir=library, gea_path=gea, duration_s=duration_s
+            study, agents[j.stimulus], library=gait_library, gea=gea_table, duration_s=duration_s
         )
         trial.save(j.manifest)
         made.append(j.manifest)

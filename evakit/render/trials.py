@@ -154,13 +154,16 @@ def ensure_manifests(
             bad_input=True,
         )
     try:
+        from evakit.gait.library import GaitLibrary
+        from evakit.sim.gaits import read_gea_table
         from evakit.sim.trial import simulate_trial
     except ImportError as exc:
         raise RenderError(hint + f" (the simulator cannot be imported: {exc}).") from exc
+    gait_library, gea_table = GaitLibrary.load(library), read_gea_table(gea)
     made = []
     for j in missing:
-        trial = simulate_trial(study, j.scenario, j.condition, library_dir=library,
-                               gea_path=gea, participant=j.participant or None)
+        trial = simulate_trial(study, j.scenario, j.condition, library=gait_library,
+                               gea=gea_table, participant=j.participant or None)
         trial.save(j.manifest)
         made.append(j.manifest)
     return made

@@ -29,7 +29,7 @@ from evakit.report.tables import (
 )
 
 if TYPE_CHECKING:  # pragma: no cover
-    from evakit.report.build import _Results
+    from evakit.report.results import ReportResults
     from evakit.report.spec import ReportSpec
 
 SIMULATED_LINE = (
@@ -74,7 +74,7 @@ def _count_sig(df, col="significant") -> int:
     return int(df[col].astype(bool).sum()) if len(df) else 0
 
 
-def _summary_lines(res: _Results) -> list[str]:
+def _summary_lines(res: ReportResults) -> list[str]:
     spec = res.spec
     r = res.responses
     done = completeness(res)
@@ -121,7 +121,7 @@ def _summary_lines(res: _Results) -> list[str]:
     return lines
 
 
-def completeness(res: _Results) -> dict:
+def completeness(res: ReportResults) -> dict:
     """How complete the analysed answers are and how many tests could be computed.
 
     ``answers_present`` (non-missing answers), ``answers_blank`` (rows with a missing answer),
@@ -177,7 +177,7 @@ def _p_phrase(p) -> str:
     return f"< {t[1:]}" if t.startswith("<") else f"= {t}"
 
 
-def _with_methods(res: _Results, df, test: str):
+def _with_methods(res: ReportResults, df, test: str):
     """``df`` with the p-value method of each row (from ``p_methods.csv``) as ``method``."""
     m = res.methods
     m = m[m["test"] == test]
@@ -190,7 +190,7 @@ def _with_methods(res: _Results, df, test: str):
     return out
 
 
-def _friedman_details(res: _Results) -> PaperTable:
+def _friedman_details(res: ReportResults) -> PaperTable:
     spec = res.spec
     df = _with_methods(res, res.friedman, "friedman")
     cols = ["Scenario", "Item", "n", "χ²", "df", "p", "Kendall's W"]
@@ -216,7 +216,7 @@ def _friedman_details(res: _Results) -> PaperTable:
     )
 
 
-def _wilcoxon_details(res: _Results) -> PaperTable:
+def _wilcoxon_details(res: ReportResults) -> PaperTable:
     spec = res.spec
     df = _with_methods(res, res.wilcoxon, "wilcoxon")
     adj_label = {"bonferroni": "p Bonferroni", "holm": "p Holm"}.get(spec.correction,
@@ -268,7 +268,7 @@ def _int_text(x) -> str:
     return str(int(f)) if math.isfinite(f) and f == int(f) else format_number(f)
 
 
-def _accuracy_table(res: _Results) -> PaperTable:
+def _accuracy_table(res: ReportResults) -> PaperTable:
     spec = res.spec
     counts = res.counts
     rows, cells = [], []
@@ -289,7 +289,7 @@ def _accuracy_table(res: _Results) -> PaperTable:
     )
 
 
-def _settings_lines(res: _Results) -> list[str]:
+def _settings_lines(res: ReportResults) -> list[str]:
     spec = res.spec
     return [
         f"alpha = {spec.alpha:g}; post hoc: {_correction_name(spec)} over the pairs tested in "
@@ -305,7 +305,7 @@ def _settings_lines(res: _Results) -> list[str]:
 # --------------------------------------------------------------------------- documents
 
 
-def write_documents(res: _Results, out: Path) -> list[Path]:
+def write_documents(res: ReportResults, out: Path) -> list[Path]:
     """Write ``report.md``, ``report.html`` and ``report.json`` into ``out``; return the paths."""
     spec = res.spec
     t3 = friedman_table(res.friedman, spec)

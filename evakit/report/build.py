@@ -11,18 +11,21 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evakit.contracts.csv_out import write_frame
 from evakit.errors import AnalysisError
+from evakit.report.results import InputSource, ReportResults, ReportSummary
 from evakit.report.spec import ReportSpec, check_against_spec, spec_from_data, spec_from_study
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
     from evakit.config.schema import Study
+
+__all__ = ["CSV_FILES", "InputSource", "ReportSummary", "analyze_files", "build_report",
+           "report_study", "run_statistics"]
 
 CSV_FILES = (
     "friedman.csv",
@@ -33,102 +36,6 @@ CSV_FILES = (
     "identification_accuracy.csv",
 )
 """The CSV tables of the design brief (the last three only with identification answers)."""
-
-
-@dataclass(frozen=True)
-class InputSource:
-    """One input behind a report: what it is, its SHA-256 and whether it was simulated."""
-
-    label: str
-    sha256: str
-    simulated: bool = False
-    detail: str = ""
-
-
-@dataclass(frozen=True)
-class ReportSummary:
-    """What :func:`build_report` wrote and found.
-
-    Attributes
-    ----------
-    out_dir : Path
-        The report folder.
-    files : tuple of Path
-        Every file written, in writing order.
-    participants : int
-        Distinct participants in the questionnaire answers.
-    friedman_tests, friedman_significant : int
-        Number of scenario x item cells tested, and significant at ``alpha``.
-    wilcoxon_tests, wilcoxon_significant : int
-        Number of pairs tested, and significant after the correction (and the omnibus gate).
-    identification_accuracy : float or None
-        Overall identification accuracy in [0, 1], None without identification answers.
-    simulated : bool
-        True when any input was simulated (the report says so on its first line).
-    paper_compared : bool
-        True when the paper's tables were put beside this study's.
-    paper_note : str
-        Why the paper's tables are not shown, when asked for but absent; else empty.
-    seconds : float
-        Wall time of the whole build.
-    """
-
-    out_dir: Path
-    files: tuple[Path, ...]
-    participants: int
-    friedman_tests: int
-    friedman_significant: int
-    wilcoxon_tests: int
-    wilcoxon_significant: int
-    identification_accuracy: float | None
-    simulated: bool
-    paper_compared: bool
-    paper_note: str = ""
-    seconds: float = 0.0
-    demographics: object | None = None
-    """:class:`evakit.sessions.demographics.DemographicsSummary` of a database with
-    demographics from browser sessions, else None."""
-    friedman_testable: int | None = None
-    """Cells whose Friedman test could be computed (None: not counted)."""
-    wilcoxon_testable: int | None = None
-    """Pairs whose Wilcoxon test could be computed."""
-    answers_present: int = 0
-    answers_missing: int | None = None
-    """Against the schedule when there is one (``evakit report``), else the blank answers."""
-    removed: tuple[str, ...] = ()
-    """Stale files of the previous report in ``out_dir`` that this one removed."""
-
-
-@dataclass
-class _Results:
-    """Everything the assembler needs (internal)."""
-
-    spec: ReportSpec
-    responses: pd.DataFrame
-    friedman: pd.DataFrame
-    wilcoxon: pd.DataFrame
-    descriptives: pd.DataFrame
-    methods: pd.DataFrame
-    p_adjusted: object
-    """The p-values adjusted by ``spec.correction``, aligned with ``wilcoxon``'s rows."""
-    families: pd.DataFrame
-    """The correction's families: ``scenario, item, pairs, m`` (m = pairs tested)."""
-    participant_notes: tuple[str, ...]
-    """One line per cell whose tests used different participants."""
-    identification: object | None
-    counts: pd.DataFrame | None
-    sources: tuple[InputSource, ...]
-    simulated: bool
-    figures: list = field(default_factory=list)
-    comparison: object | None = None
-    paper_note: str = ""
-    versions: dict = field(default_factory=dict)
-    manipulation: object | None = None
-    """The stimuli's manipulation check (:mod:`evakit.report.manipulation`), or None."""
-    expected_answers: int | None = None
-    """Answers the schedule asks for (trials x items); None without a schedule (analyze)."""
-    files_written: tuple[str, ...] = ()
-    """Names of the files written before the documents (listed in ``report.json``)."""
 
 
 def software_versions() -> dict[str, str]:
@@ -282,7 +189,7 @@ def build_report(
     ra, ia = _run_statistics(responses, identification, spec)
     wilcoxon = ra.wilcoxon.copy()
     adjusted = _order(wilcoxon.assign(_p_adjusted=ra.p_adjusted.to_numpy()), spec)
-    res = _Results(
+    res = ReportResults(
         spec=spec,
         responses=responses,
         friedman=_order(ra.friedman, spec),
@@ -330,7 +237,7 @@ def build_report(
     )
 
 
-def _write_files(res: _Results, out: Path, paper_tables_dir) -> list[Path]:
+def _write_files(res: ReportResults, out: Path, paper_tables_dir) -> list[Path]:
     """Write every file of the report into ``out`` (a fresh folder); return their paths."""
     from evakit.report import assemble, figures, paper
 

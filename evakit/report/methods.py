@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 from evakit.report.tables import format_p
 
 if TYPE_CHECKING:  # pragma: no cover
-    from evakit.report.build import _Results
+    from evakit.report.results import ReportResults
     from evakit.report.spec import ReportSpec
 
 MISSING_TEXT = {
@@ -44,7 +44,7 @@ def _pair_label(spec: ReportSpec, row) -> str:
             f"{spec.name(str(row['a']))} vs {spec.name(str(row['b']))}")
 
 
-def friedman_method_line(res: _Results) -> str:
+def friedman_method_line(res: ReportResults) -> str:
     """How the Friedman p-values were computed, with counts."""
     m = res.methods[res.methods["test"] == "friedman"]
     done = m[m["computed"].astype(bool)]
@@ -57,7 +57,7 @@ def friedman_method_line(res: _Results) -> str:
     )
 
 
-def wilcoxon_method_line(res: _Results) -> str:
+def wilcoxon_method_line(res: ReportResults) -> str:
     """How the Wilcoxon p-values were computed: exact / normal, corrections, why not exact."""
     spec = res.spec
     m = res.methods[res.methods["test"] == "wilcoxon"]
@@ -106,7 +106,7 @@ def wilcoxon_method_line(res: _Results) -> str:
     return text + " The method of every p-value is in p_methods.csv and the details table."
 
 
-def family_counts(res: _Results) -> dict[int, list[str]]:
+def family_counts(res: ReportResults) -> dict[int, list[str]]:
     """``m`` -> the cells (display labels) whose family has that many tests."""
     out: dict[int, list[str]] = {}
     for r in res.families.to_dict("records"):
@@ -114,7 +114,7 @@ def family_counts(res: _Results) -> dict[int, list[str]]:
     return dict(sorted(out.items(), reverse=True))
 
 
-def correction_line(res: _Results) -> str:
+def correction_line(res: ReportResults) -> str:
     """The correction's family, its m in each cell and what ``significant`` means."""
     spec = res.spec
     pairs = len(spec.conditions) * (len(spec.conditions) - 1) // 2
@@ -143,7 +143,7 @@ def correction_line(res: _Results) -> str:
     return f"Post hoc correction: {how}. Family: {fam}."
 
 
-def not_computed_lines(res: _Results) -> list[str]:
+def not_computed_lines(res: ReportResults) -> list[str]:
     """One line per test that was not computed, with its reason (the ``note`` column)."""
     spec = res.spec
     lines = []
@@ -156,7 +156,7 @@ def not_computed_lines(res: _Results) -> list[str]:
     return lines
 
 
-def binomial_line(res: _Results) -> str | None:
+def binomial_line(res: ReportResults) -> str | None:
     """The binomial test of identification accuracy: counts, chance, alternative, R call."""
     ia = res.identification
     if ia is None or res.counts is None:
@@ -181,7 +181,7 @@ def binomial_line(res: _Results) -> str | None:
     )
 
 
-def method_notes(res: _Results) -> list[str]:
+def method_notes(res: ReportResults) -> list[str]:
     """Every line of the Methods section about p-values, in order."""
     lines = [friedman_method_line(res), wilcoxon_method_line(res), correction_line(res),
              MISSING_TEXT[res.spec.missing]]

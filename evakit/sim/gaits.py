@@ -50,7 +50,9 @@ def read_gea_table(path: str | Path):
     """
     from evakit.gea.association import read_gea
 
-    return read_gea(path)
+    table = read_gea(path)
+    table.attrs["source"] = str(path)  # named in the simulator's error messages
+    return table
 
 
 def assign_gaits(

@@ -26,6 +26,7 @@ import dataclasses
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -33,6 +34,11 @@ from evakit.config.schema import Study
 from evakit.contracts.layout import IDENTIFICATION_PREFIX, ExperimentDir
 from evakit.errors import SimulationError
 from evakit.sim.trial import Trial, simulate_trial
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.gait.library import GaitLibrary
 
 STIMULUS_PREFIX = IDENTIFICATION_PREFIX
 """Stem prefix of the identification manifests and stimuli."""
@@ -127,8 +133,8 @@ def simulate_identification_agent(
     study: Study,
     agent: IdentificationAgent,
     *,
-    library_dir: str | Path,
-    gea_path: str | Path,
+    library: GaitLibrary,
+    gea: pd.DataFrame,
     seed: int | None = None,
     duration_s: float | None = None,
     fps: float | None = None,
@@ -145,8 +151,8 @@ def simulate_identification_agent(
         study,
         scenario,
         condition,
-        library_dir=library_dir,
-        gea_path=gea_path,
+        library=library,
+        gea=gea,
         seed=trial_seed,
         duration_s=duration_s,
         fps=fps,
@@ -174,8 +180,8 @@ def simulate_identification_agent(
 def simulate_identification_agents(
     study: Study,
     *,
-    library_dir: str | Path,
-    gea_path: str | Path,
+    library: GaitLibrary,
+    gea: pd.DataFrame,
     seed: int | None = None,
     duration_s: float | None = None,
     fps: float | None = None,
@@ -185,10 +191,10 @@ def simulate_identification_agents(
     Parameters
     ----------
     study : Study
-    library_dir : path
-        The gait library (``<exp>/gaits/``).
-    gea_path : path
-        ``gea.csv``.
+    library : GaitLibrary
+        The gait library (``GaitLibrary.load(exp.gaits)`` or gaits in memory).
+    gea : DataFrame
+        The gait-emotion association (``read_gea(exp.gea)`` or ``label_gaits(...)``).
     seed : int, optional
         Base seed (default ``study.seed``); each agent's trial seed is derived from it and the
         agent id, so the same inputs give the same trials.
@@ -213,7 +219,7 @@ def simulate_identification_agents(
         raise SimulationError("the study plans no identification agents (no emotions?)",
                               bad_input=True)
     return [
-        simulate_identification_agent(study, a, library_dir=library_dir, gea_path=gea_path,
-                                      seed=seed, duration_s=duration_s, fps=fps)
+        simulate_identification_agent(study, a, library=library, gea=gea, seed=seed,
+                                      duration_s=duration_s, fps=fps)
         for a in agents
     ]

@@ -83,8 +83,11 @@ def survey_scenarios(
         has no happy or angry agent).
     """
     from evakit.config import load_layout
+    from evakit.gait.library import GaitLibrary
+    from evakit.sim.gaits import read_gea_table
     from evakit.sim.trial import simulate_trial
 
+    library, gea = GaitLibrary.load(library_dir), read_gea_table(gea_path)
     no_gaze, gaze = _pair(study)
     settings = CheckSettings.from_config(study.manipulation)
     rows = []
@@ -97,8 +100,8 @@ def survey_scenarios(
                     study,
                     scenario,
                     cond,
-                    library_dir=library_dir,
-                    gea_path=gea_path,
+                    library=library,
+                    gea=gea,
                     seed=int(seed),
                     duration_s=duration_s,
                     fps=fps,

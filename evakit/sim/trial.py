@@ -36,14 +36,14 @@ import zipfile
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from evakit.config.schema import Layout, Study
-from evakit.contracts.layout import ExperimentDir, gait_file
+from evakit.contracts.layout import ExperimentDir
 from evakit.errors import SimulationError
-from evakit.gait.library import load_gait, read_index
+from evakit.gait.library import GaitLibrary
 from evakit.gait.skeleton import N_JOINTS
 from evakit.sim.crowd import steering_for_layout
 from evakit.sim.engine import EvaEngine
@@ -53,6 +53,9 @@ from evakit.sim.manipulation import CheckSettings, manipulation_check, rows_for_
 from evakit.sim.playback import GaitPlayer, make_loop
 from evakit.sim.rvo import RVOCrowd
 from evakit.sim.scenario import check_layout, navigation_polygons, sample_spawn
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
 
 MANIFEST_KEYS: tuple[str, ...] = (
     "fps",
@@ -274,8 +277,8 @@ def simulate_trial(
     scenario_id: str,
     condition_id: str,
     *,
-    library_dir: str | Path,
-    gea_path: str | Path,
+    library: GaitLibrary,
+    gea: pd.DataFrame,
     seed: int | None = None,
     duration_s: float | None = None,
     fps: float | None = None,
@@ -292,10 +295,12 @@ def simulate_trial(
     study : Study
     scenario_id, condition_id : str
         Ids from the study config.
-    library_dir : path
-        The gait library (``<exp>/gaits/``).
-    gea_path : path
-        ``gea.csv`` (GEA sets).
+    library : GaitLibrary
+        The gait library (:meth:`GaitLibrary.load` of ``<exp>/gaits/``, or
+        :meth:`GaitLibrary.from_gaits` of gaits in memory).
+    gea : DataFrame
+        The gait-emotion association (``gea.csv`` as :func:`evakit.gea.association.read_gea`
+        reads it, or :func:`evakit.gea.association.label_gaits` returns it).
     seed : int, optional
         Default :func:`default_seed` (same across conditions of a scenario).
     duration_s : float, optional
@@ -329,8 +334,8 @@ def simulate_trial(
         study,
         scenario_id,
         condition_id,
-        library_dir=library_dir,
-        gea_path=gea_path,
+        library=library,
+        gea=gea,
         seed=seed,
         duration_s=duration_s,
         fps=fps,
@@ -469,8 +474,8 @@ def prepare_trial(
     scenario_id: str,
     condition_id: str,
     *,
-    library_dir: str | Path,
-    gea_path: str | Path,
+    library: GaitLibrary,
+    gea: pd.DataFrame,
     seed: int | None = None,
     duration_s: float | None = None,
     fps: float | None = None,
@@ -491,10 +496,12 @@ def prepare_trial(
     study : Study
     scenario_id, condition_id : str
         Ids from the study config.
-    library_dir : path
-        The gait library (``<exp>/gaits/``).
-    gea_path : path
-        ``gea.csv`` (GEA sets).
+    library : GaitLibrary
+        The gait library (:meth:`GaitLibrary.load` of ``<exp>/gaits/``, or
+        :meth:`GaitLibrary.from_gaits` of gaits in memory).
+    gea : DataFrame
+        The gait-emotion association (as :func:`evakit.gea.association.read_gea` reads
+        ``gea.csv``, or :func:`evakit.gea.association.label_gaits` returns it).
     seed : int, optional
         Default :func:`default_seed` (same across conditions of a scenario).
     duration_s : float, optional
@@ -563,8 +570,7 @@ def prepare_trial(
     rng_spawn, rng_gaits, rng_nav, rng_phase = (
         np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(4)
     )
-    index = read_index(library_dir)
-    gea = read_gea_table(gea_path)
+    index = library.index
     assignment = assign_gaits(
         study,
         emotional=condition.emotional_gaits,
@@ -572,12 +578,12 @@ def prepare_trial(
         index=index,
         gea=gea,
         rng=rng_gaits,
-        gea_path=gea_path,
+        gea_path=gea.attrs.get("source", "the GEA table"),
         emotions=emotions,
         genders=genders,
     )
     distinct = sorted(set(assignment.gait_id), key=assignment.gait_id.index)
-    loops = [make_loop(load_gait(gait_file(library_dir, g))) for g in distinct]
+    loops = [make_loop(library.gait(g)) for g in distinct]
     gait_index = np.array([distinct.index(g) for g in assignment.gait_id])
 
     k = steps_per_frame(fps, nav.time_step)
@@ -644,6 +650,37 @@ def prepare_trial(
         check=CheckSettings.from_config(study.manipulation),
     )
 
+
+
+def simulate_trial_files(
+    study: Study,
+    scenario_id: str,
+    condition_id: str,
+    *,
+    library_dir: str | Path,
+    gea_path: str | Path,
+    **options: Any,
+) -> Trial:
+    """:func:`simulate_trial` on a gait library folder and a ``gea.csv`` file.
+
+    Parameters
+    ----------
+    study : Study
+    scenario_id, condition_id : str
+    library_dir : path
+        The gait library folder (``<exp>/gaits/``), read with :meth:`GaitLibrary.load`.
+    gea_path : path
+        ``gea.csv``, read with :func:`read_gea_table`.
+    **options
+        The keyword arguments of :func:`simulate_trial` (``seed``, ``duration_s``, ``fps``,
+        ``participant``, ...).
+
+    Returns
+    -------
+    Trial
+    """
+    return simulate_trial(study, scenario_id, condition_id, library=GaitLibrary.load(library_dir),
+                          gea=read_gea_table(gea_path), **options)
 
 def _pose_after(engine: EvaEngine, dist, k: int):
     # gaze rate limits count the whole frame interval when several steps make one frame

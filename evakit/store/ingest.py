@@ -244,12 +244,24 @@ def _remove_database(db: Path) -> None:
 
 
 def _gait_ids(exp: ExperimentDir) -> set[str] | None:
-    """The gait ids of the experiment's gait library (None when it has none)."""
-    if not exp.gaits_index.is_file():
-        return None
-    from evakit.gait.library import read_index
+    """The gait ids of the experiment's gait library (None when it has none).
 
-    return set(read_index(exp.gaits)["gait_id"].astype(str))
+    Only the ``gait_id`` column of ``gaits/index.csv`` is read (the store does not depend on
+    the gait package); a library whose index cannot be read that way is refused.
+    """
+    index = exp.gaits_index
+    if not index.is_file():
+        return None
+    import pandas as pd
+
+    try:
+        ids = pd.read_csv(index, dtype={"gait_id": str}, usecols=["gait_id"])["gait_id"]
+    except (ValueError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise IngestError(
+            f"{index}: cannot read the gait library's gait_id column ({exc}); expected an "
+            "index.csv written by 'evakit gait synth' or 'evakit gait import'"
+        ) from exc
+    return set(ids.astype(str))
 
 
 def _schedule_files(exp: ExperimentDir, kind: str):

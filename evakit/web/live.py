@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from evakit.config.schema import Layout, Study
+from evakit.gait.library import GaitLibrary
+from evakit.sim.gaits import read_gea_table
 from evakit.sim.trial import Trial, TrialRecorder, TrialSetup, prepare_trial
 from evakit.web.protocol import Pose, PoseGate, encode_frame
 
@@ -112,7 +114,8 @@ class LiveTrial:
         self.scenario, self.condition, self.participant = scenario_id, condition_id, participant
         pv = layout.participant
         self.setup: TrialSetup = prepare_trial(
-            study, scenario_id, condition_id, library_dir=library_dir, gea_path=gea_path,
+            study, scenario_id, condition_id, library=GaitLibrary.load(library_dir),
+            gea=read_gea_table(gea_path),
             fps=rate_hz, duration_s=duration_s, seed=seed, participant=participant,
             live_participant_radius=pv.radius, emotions=emotions,
         )

@@ -29,7 +29,8 @@ _TABLE: dict[str, object] = {}
 def table(more_rigs_dir):
     """The walk table of the demo model (library seed 2019, ratings seed 2019); cached."""
     if "t" not in _TABLE:
-        from evakit.gea.predict import synthetic_model, walk_table
+        from evakit.flows.pep import synthetic_model
+        from evakit.gea.predict import walk_table
 
         model = synthetic_model(library_seed=2019)
         _TABLE["t"] = walk_table(model, [more_rigs_dir / f for f in PRESETS]).set_index("file")

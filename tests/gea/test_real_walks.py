@@ -23,7 +23,8 @@ def run_check(mocap_dir, model: tuple[int, bool]):
     """Train on ``synthesize_library(342, seed)`` labelled by simulated raters (seed 2019, as
     ``evakit simulate ratings -c configs/eva2019.yaml``) and predict the four walks; cached."""
     if model not in _CHECKS:
-        from evakit.gea.predict import real_walk_check, synthetic_model
+        from evakit.flows.pep import synthetic_model
+        from evakit.gea.predict import real_walk_check
 
         seed, paper = model
         trained = synthetic_model(library_seed=seed, paper=paper)

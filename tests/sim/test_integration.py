@@ -6,8 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from evakit.gait.library import save_library
+from evakit.gait.library import GaitLibrary, save_library
 from evakit.gait.skeleton import L_FOOT, R_FOOT
+from evakit.gea.association import read_gea
 from evakit.sim.trial import simulate_trial
 
 
@@ -36,8 +37,8 @@ def test_trial_with_synthesised_gaits(eva_study, synth_experiment):
         eva_study,
         "parking",
         "eva-g",
-        library_dir=root / "gaits",
-        gea_path=root / "gea.csv",
+        library=GaitLibrary.load(root / "gaits"),
+        gea=read_gea(root / "gea.csv"),
         duration_s=6.0,
         seed=11,
     )

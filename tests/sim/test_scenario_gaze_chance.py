@@ -13,7 +13,7 @@ from evakit.sim.survey import (
     survey_failures,
     survey_scenarios,
 )
-from evakit.sim.trial import simulate_trial
+from evakit.sim.trial import simulate_trial_files
 
 
 def test_every_scenario_gives_gaze_opportunities(eva_study, library):
@@ -67,7 +67,7 @@ def test_sad_flexion_at_20_m_in_eva_g_not_in_eva_o(eva_study, library, tmp_path)
     scen = eva_study.scenarios[0].model_copy(update={"layout": str(tmp_path / "far.yaml")})
     study = eva_study.model_copy(update={"scenarios": (scen, *eva_study.scenarios[1:])})
     trials = {
-        c: simulate_trial(
+        c: simulate_trial_files(
             study, scen.id, c, library_dir=lib, gea_path=gea, emotions=["sad", "sad"], seed=3
         )
         for c in ("eva-o", "eva-g")

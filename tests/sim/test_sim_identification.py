@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from evakit.errors import SimulationError
-from evakit.gait.library import read_index
+from evakit.gait.library import GaitLibrary, read_index
 from evakit.sim.gaits import assign_gaits, read_gea_table
 from evakit.sim.identification_agents import (
     SPAWN_RANGE_FRACTION,
@@ -20,10 +20,15 @@ from evakit.sim.trial import load_trial
 TINY = {"duration_s": 0.5, "fps": 5.0}
 
 
+def _objects(lib, gea):
+    """The library and GEA table as the simulator takes them."""
+    return {"library": GaitLibrary.load(lib), "gea": read_gea_table(gea)}
+
+
 @pytest.fixture(scope="module")
 def trials(eva_study, library):
     lib, gea = library
-    return simulate_identification_agents(eva_study, library_dir=lib, gea_path=gea, **TINY)
+    return simulate_identification_agents(eva_study, **_objects(lib, gea), **TINY)
 
 
 def test_eight_lone_agents_with_the_planned_emotions_and_genders(eva_study, library, trials):
@@ -77,8 +82,8 @@ def test_gaze_is_active_for_happy_angry_sad_and_not_for_neutral(eva_study, trial
 
 def test_deterministic_bytes_and_seed_changes_them(eva_study, library, trials, tmp_path):
     lib, gea = library
-    again = simulate_identification_agents(eva_study, library_dir=lib, gea_path=gea, **TINY)
-    other = simulate_identification_agents(eva_study, library_dir=lib, gea_path=gea, seed=99,
+    again = simulate_identification_agents(eva_study, **_objects(lib, gea), **TINY)
+    other = simulate_identification_agents(eva_study, **_objects(lib, gea), seed=99,
                                            **TINY)
     for a, b, c in zip(trials, again, other, strict=True):
         pa = a.save(identification_path(tmp_path / "a", a.agent[0]))
@@ -97,12 +102,12 @@ def test_bad_study_settings_are_named(eva_study, library):
     bad = eva_study.model_copy(update={
         "identification": eva_study.identification.model_copy(update={"scenario": "nowhere"})})
     with pytest.raises(SimulationError, match="identification.scenario.*nowhere") as e:
-        simulate_identification_agents(bad, library_dir=lib, gea_path=gea, **TINY)
+        simulate_identification_agents(bad, **_objects(lib, gea), **TINY)
     assert e.value.bad_input
     no_gaze = eva_study.model_copy(update={
         "conditions": [c for c in eva_study.conditions if not c.gaze]})
     with pytest.raises(SimulationError, match="emotional_gaits: true and gaze: true"):
-        simulate_identification_agents(no_gaze, library_dir=lib, gea_path=gea, **TINY)
+        simulate_identification_agents(no_gaze, **_objects(lib, gea), **TINY)
 
 
 def test_forced_emotions_and_genders_are_checked(eva_study, library):

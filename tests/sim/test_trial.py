@@ -9,15 +9,38 @@ import pandas as pd
 import pytest
 
 from evakit.errors import EvakitError, SimulationError
-from evakit.gait.library import read_index
+from evakit.gait.library import GaitLibrary, load_library, read_index
 from evakit.gait.skeleton import ROOT
-from evakit.sim.trial import MANIFEST_KEYS, default_seed, load_trial, simulate_trial, trial_path
+from evakit.gea.association import read_gea
+from evakit.sim.trial import (
+    MANIFEST_KEYS,
+    default_seed,
+    load_trial,
+    simulate_trial,
+    simulate_trial_files,
+    trial_path,
+)
 
 
 def sim(study, library, scenario="garden", condition="eva-g", **kw):
     lib, gea = library
     kw.setdefault("duration_s", 4.0)
-    return simulate_trial(study, scenario, condition, library_dir=lib, gea_path=gea, **kw)
+    return simulate_trial_files(study, scenario, condition, library_dir=lib, gea_path=gea, **kw)
+
+
+def test_objects_in_memory_give_the_same_trial_as_the_files(eva_study, library, tmp_path):
+    # a notebook passes the gaits it just made and the GEA table it just labelled; the trial
+    # is byte-for-byte the one the files give
+    lib, gea = library
+    in_memory = GaitLibrary.from_gaits(load_library(lib))
+    pd.testing.assert_frame_equal(in_memory.index, read_index(lib))
+    table = read_gea(gea)
+    a = simulate_trial(eva_study, "crossing", "eva-g", library=in_memory, gea=table,
+                       duration_s=2.0)
+    b = sim(eva_study, library, "crossing", "eva-g", duration_s=2.0)
+    a.save(tmp_path / "a.npz")
+    b.save(tmp_path / "b.npz")
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
 
 
 def test_manifest_layout(eva_study, library, tmp_path):
@@ -160,15 +183,16 @@ def test_errors(eva_study, library, tmp_path):
     with pytest.raises(SimulationError, match="unknown condition 'eva-x'"):
         sim(eva_study, library, "garden", "eva-x")
     with pytest.raises(EvakitError, match="no such gea file") as err:
-        simulate_trial(eva_study, "garden", "eva-g", library_dir=lib, gea_path=tmp_path / "x.csv")
+        simulate_trial_files(eva_study, "garden", "eva-g", library_dir=lib,
+                             gea_path=tmp_path / "x.csv")
     assert err.value.exit_code == 2
     with pytest.raises(EvakitError, match="not a gait library"):
-        simulate_trial(eva_study, "garden", "eva-g", library_dir=tmp_path, gea_path=gea)
+        simulate_trial_files(eva_study, "garden", "eva-g", library_dir=tmp_path, gea_path=gea)
     frame = pd.read_csv(gea)
     frame.loc[0, "gait_id"] = "ghost"
     frame.to_csv(tmp_path / "ghost.csv", index=False)
     with pytest.raises(SimulationError, match="ghost.*not in the gait library"):
-        simulate_trial(
+        simulate_trial_files(
             eva_study, "garden", "eva-g", library_dir=lib, gea_path=tmp_path / "ghost.csv"
         )
     frame = pd.read_csv(gea)
@@ -176,7 +200,7 @@ def test_errors(eva_study, library, tmp_path):
     frame.to_csv(tmp_path / "nosad.csv", index=False)
     with pytest.raises(SimulationError, match=r"GEA\(sad\) is empty"):
         for seed in range(20):  # some seed draws a sad agent
-            simulate_trial(
+            simulate_trial_files(
                 eva_study,
                 "crossing",
                 "eva-o",

@@ -60,10 +60,10 @@ def test_saving_the_same_recording_twice_gives_the_same_bytes(study, exp):
 
 
 def test_offline_manifests_stay_without_live_keys(study, exp):
-    from evakit.sim.trial import simulate_trial
+    from evakit.sim.trial import simulate_trial_files
 
-    trial = simulate_trial(study, "garden", "eva-g", library_dir=exp / "gaits",
-                           gea_path=exp / "gea.csv", duration_s=0.2)
+    trial = simulate_trial_files(study, "garden", "eva-g", library_dir=exp / "gaits",
+                                 gea_path=exp / "gea.csv", duration_s=0.2)
     assert not trial.is_live
     assert list(trial.arrays()) == list(MANIFEST_KEYS)
 

@@ -1,4 +1,5 @@
-"""Validation of a whole study (config + layouts) and its one-screen summary."""
+"""Validation of a whole study (config + layouts) and its one-screen summary (``evakit
+validate``): a flow over :mod:`evakit.config` and the counterbalancing designs."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ from pathlib import Path
 
 from evakit.config.load import load_layout, load_study
 from evakit.config.schema import Study
+from evakit.design.designs import sequence_count
 from evakit.errors import ConfigError
 
 
@@ -31,8 +33,13 @@ def check_layouts(study: Study) -> dict[str, object]:
 
 
 def validate_study(path: str | Path) -> str:
-    """Validate a config and its layouts and return a human-readable summary."""
-    from evakit.design.designs import sequence_count
+    """Validate a config and its layouts and return a human-readable summary.
+
+    Raises
+    ------
+    ConfigError
+        The config or one of its layouts is invalid (file, line and key path).
+    """
 
     study = load_study(path)
     layouts = check_layouts(study)
