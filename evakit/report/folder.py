@@ -42,6 +42,12 @@ def check_target(target: Path) -> None:
     AnalysisError
         (bad input) The target is a file, or a non-empty folder without ``report.json``.
     """
+    if target.parent == target:
+        raise AnalysisError(
+            f"{target}: not an evakit report folder (it is the file-system root); choose a new "
+            "or empty folder with -o",
+            bad_input=True,
+        )
     if not target.exists():
         return
     if not target.is_dir():
