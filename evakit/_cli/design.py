@@ -35,18 +35,12 @@ def schedule_command(config: str, experiment_dir: Path | None, participants: int
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
-    from evakit.design.schedule import build_schedule, write_schedule
-    from evakit.store.database import record_schedule
+    from evakit.flows.stages import schedule_experiment
 
     study = load_study(config)
-    schedule = build_schedule(study, participants=participants, seed=seed)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
-    if not replace:
-        _refuse_a_different_schedule(schedule, exp)
-    exp.mkdir()
-    # The database first: if it refuses (another schedule with answers), no file changes.
-    record = record_schedule(exp.database, study, schedule, replace=replace)
-    paths = write_schedule(schedule, exp.root, study)
+    made = schedule_experiment(study, exp, participants=participants, seed=seed, replace=replace)
+    schedule, record, paths = made.schedule, made.record, made.paths
     click.echo(f"{len(schedule.participants)} participants, {len(schedule.trials)} trials "
                f"({schedule.scenario_design} scenario order, {schedule.condition_design} "
                f"condition order), seed {schedule.seed}")
@@ -56,22 +50,3 @@ def schedule_command(config: str, experiment_dir: Path | None, participants: int
         click.echo(f"wrote {path}")
     state = "recorded in" if record.changed else "already recorded in"
     click.echo(f"schedule {state} {exp.database}")
-
-
-def _refuse_a_different_schedule(schedule, exp) -> None:
-    """Refuse to rewrite schedule.csv / identification.csv with different contents."""
-    from evakit.contracts.csv_out import write_frame
-    from evakit.errors import OverwriteError
-
-    differ = []
-    for path, frame in ((exp.schedule, schedule.trials),
-                        (exp.identification, schedule.identification)):
-        if path.is_file() and path.read_text(encoding="utf-8") != write_frame(frame, None,
-                                                                              index=False):
-            differ.append(path)
-    if differ:
-        raise OverwriteError(
-            "would replace a different schedule:\n  " + "\n  ".join(map(str, differ))
-            + "\nnothing was written; pass --force to replace it (answers refer to the "
-            "schedule: replace it only before any participant has taken part)"
-        )

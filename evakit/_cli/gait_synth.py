@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import click
@@ -80,9 +79,7 @@ def synth_command(
       evakit gait synth --config configs/eva2019.yaml
     """
     from evakit.contracts.layout import ExperimentDir
-    from evakit.contracts.provenance import write_provenance
-    from evakit.gait.library import save_library
-    from evakit.gait.synth import synthesize_library
+    from evakit.flows.stages import synthesize_gait_library
 
     study = None
     if config is not None:
@@ -96,24 +93,9 @@ def synth_command(
     exp = ExperimentDir.for_study(study.name if study is not None else DEFAULT_STUDY,
                                   experiment_dir)
     out = output if output is not None else exp.gaits
-    if out.exists() and not out.is_dir():
-        raise GaitError(f"{out}: exists and is not a folder", bad_input=True)
-
-    start = time.perf_counter()
-    gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
-    elapsed = time.perf_counter() - start
-    index = save_library(gaits, out)
-    write_provenance(
-        index,
-        generator="evakit.gait.synth.synthesize_library",
-        seed=seed,
-        model={
-            "n": n,
-            "fps": fps,
-            "n_strides": n_strides,
-            "config": str(config) if config is not None else None,
-        },
-    )
+    made = synthesize_gait_library(out, n=n, seed=seed, fps=fps, n_strides=n_strides,
+                                   config=config)
+    gaits, elapsed = made.gaits, made.seconds
 
     click.echo(f"synthesised {len(gaits)} gaits in {elapsed:.2f} s (seed {seed}) -> {out}")
     click.echo(

@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.options import experiment_dir_option, seed_option
-from evakit._cli.overwrite import force_option, refuse_to_replace
+from evakit._cli.overwrite import force_option
 from evakit.contracts.emotions import EMOTIONS
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import GeaError
@@ -20,23 +20,13 @@ _path_in = click.Path(exists=True, path_type=Path)
 _file_in = click.Path(exists=True, dir_okay=False, path_type=Path)
 
 
-def _perception(config: Path | None):
-    """The perception settings (and the study, or None) from ``--config``."""
-    from evakit.config.schema import Perception
-
+def _study(config: Path | None):
+    """The study of ``--config``, or None."""
     if config is None:
-        return Perception(), None
+        return None
     from evakit.config import load_study
 
-    study = load_study(config)
-    return study.perception, study
-
-
-def _scale(study, perception) -> tuple[int, int]:
-    if study is None:
-        return (1, 5)
-    sc = study.scales[perception.scale]
-    return (sc.min, sc.max)
+    return load_study(config)
 
 
 def _experiment(experiment_dir: Path | None, study=None) -> ExperimentDir | None:
@@ -83,22 +73,6 @@ def _is_simulated(path: Path) -> bool:
         return False
 
 
-def _read_features(path: Path):
-    import pandas as pd
-
-    try:
-        frame = pd.read_csv(path, dtype={"gait_id": str})
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
-    if "gait_id" not in frame.columns:
-        raise GeaError(
-            f"{path}: no 'gait_id' column; expected a features table written by "
-            "'evakit gait features'",
-            bad_input=True,
-        )
-    return frame.set_index("gait_id")
-
-
 @click.command("features")
 @click.argument("library", required=False,
                 type=click.Path(exists=True, file_okay=False, path_type=Path))
@@ -133,25 +107,13 @@ def features_command(library: Path | None, output: Path | None,
       evakit gait features my_gaits -o my_features.csv --paper-features
       evakit gait features -e experiments/pilot
     """
-    import time
-
-    from evakit.gait.features import compute_features, find_cycles
-    from evakit.gait.library import load_library
+    from evakit.flows.stages import write_gait_features
 
     exp = _experiment(experiment_dir)
     library = _input(library, exp and exp.gaits, "LIBRARY")
-    gaits = load_library(library)
-    if not gaits:
-        raise GeaError(f"{library}: the library holds no gaits", bad_input=True)
-    cycles = find_cycles(gaits)
-    t0 = time.perf_counter()
-    features = compute_features(gaits, cycles=cycles, paper=paper_features)
-    elapsed = time.perf_counter() - t0
-    output = output or _beside(exp, library).features
-    output.parent.mkdir(parents=True, exist_ok=True)
-    from evakit.contracts.csv_out import write_frame
-
-    write_frame(features, output, float_format="%.8g")
+    made = write_gait_features(library, output or _beside(exp, library).features,
+                               paper=paper_features)
+    features, elapsed, output = made.features, made.seconds, made.path
     click.echo(
         f"{len(features)} gaits x {features.shape[1]} features in {elapsed * 1e3:.1f} ms "
         f"-> {output}"
@@ -197,17 +159,14 @@ def label_command(
       evakit gea label experiments/eva2019/ratings.csv
       evakit gea label ratings.csv -c configs/eva2019.yaml -o out/gea.csv
     """
-    from evakit.gea.association import label_gaits, write_association
-    from evakit.gea.ratings import read_ratings
+    from evakit.flows.stages import label_gaits_file
 
-    perception, study = _perception(config)
+    study = _study(config)
     exp = _experiment(experiment_dir) if ratings is not None else _experiment(experiment_dir, study)
     ratings = _input(ratings, exp and exp.ratings, "RATINGS")
-    theta = perception.threshold if threshold is None else threshold
-    frame = read_ratings(ratings, scale=_scale(study, perception))
-    gea = label_gaits(frame, threshold=theta)
-    output = output or _beside(exp, ratings).gea
-    paths = write_association(gea, output.parent, gea_name=output.name)
+    made = label_gaits_file(ratings, output or _beside(exp, ratings).gea, study=study,
+                            threshold=threshold)
+    gea, paths, theta = made.gea, made.paths, made.threshold
     n_expr = int(gea["label"].notna().sum())
     counts = gea["label"].value_counts()
     summary = ", ".join(f"{e} {int(counts.get(e, 0))}" for e in EMOTIONS)
@@ -243,15 +202,13 @@ def train_command(features: Path | None, gea: Path | None, output: Path | None,
       evakit gea train experiments/eva2019/features.csv experiments/eva2019/gea.csv
       evakit gea train features.csv gea.csv -o model.joblib --grid
     """
-    from evakit.gea.association import read_gea
-    from evakit.gea.classifier import save_model, train_model
+    from evakit.flows.stages import train_pep_files
 
     exp = _experiment(experiment_dir)
     features = _input(features, exp and exp.features, "FEATURES")
     gea = _input(gea, exp and exp.gea, "GEA")
-    model = train_model(_read_features(features), read_gea(gea), seed=seed, grid=grid)
     output = output or _beside(exp, gea).pep_model
-    save_model(model, output)
+    model = train_pep_files(features, gea, output, seed=seed, grid=grid)
     counts = ", ".join(f"{k} {v}" for k, v in model.info["counts"].items())
     click.echo(f"trained on {model.info['n_train']} gaits ({counts}) -> {output}")
 
@@ -298,22 +255,19 @@ def evaluate_command(
     """
     import sys
 
-    from evakit.gea.association import read_gea
-    from evakit.gea.classifier import evaluate_model, write_evaluation
+    from evakit.flows.stages import evaluate_pep_files
 
     exp = _experiment(experiment_dir)
     features = _input(features, exp and exp.features, "FEATURES")
     gea = _input(gea, exp and exp.gea, "GEA")
-    evaluation = evaluate_model(
-        _read_features(features), read_gea(gea), seed=seed, n_splits=folds, grid=grid,
-        progress=sys.stderr.isatty(),
-    )
     from evakit.contracts.shared_data import not_found_where, shared_data_path
 
-    output_dir = output_dir or _beside(exp, gea).pep
     if paper_table is None:
         paper_table = shared_data_path(*PAPER_TABLE_PARTS)
-    paths = write_evaluation(evaluation, output_dir, paper_table=paper_table)
+    evaluation, paths = evaluate_pep_files(
+        features, gea, output_dir or _beside(exp, gea).pep, seed=seed, folds=folds, grid=grid,
+        paper_table=paper_table, progress=sys.stderr.isatty(),
+    )
     acc = evaluation.accuracy.set_index("method")["accuracy"] * 100
     click.echo(
         f"{evaluation.n_splits}-fold CV accuracy: PEP {acc['pep']:.1f}%, posture only "
@@ -432,39 +386,16 @@ def ratings_command(
       evakit simulate ratings my_gaits -o my_ratings.csv --seed 7 -c configs/eva2019.yaml
       evakit simulate ratings -c configs/eva2019.yaml -e experiments/pilot
     """
-    from evakit.contracts.provenance import write_provenance
-    from evakit.gait.library import load_library
-    from evakit.participants.raters import PerceptionModel, ratings_provenance, simulate_ratings
+    from evakit.flows.stages import simulate_perception_study
 
-    perception, study = _perception(config)
+    study = _study(config)
     exp = _experiment(experiment_dir) if library is not None else _experiment(experiment_dir, study)
     library = _input(library, exp and exp.gaits, "LIBRARY")
     if seed is None:
         seed = study.seed if study is not None else 0
-    output = output or _beside(exp, library).ratings
-    refuse_to_replace([output], force=force, what="perception ratings")
-    gaits = load_library(library)
-    model = PerceptionModel()
-    frame = simulate_ratings(
-        gaits,
-        seed=seed,
-        ratings_per_gait=perception.ratings_per_gait,
-        scale=_scale(study, perception),
-        model=model,
-    )
-    output.parent.mkdir(parents=True, exist_ok=True)
-    from evakit.contracts.csv_out import write_frame
-
-    write_frame(frame, output, index=False)
-    write_provenance(
-        output,
-        **ratings_provenance(seed, model, extra={
-            "library": str(library),
-            "n_gaits": len(gaits),
-            "ratings_per_gait": perception.ratings_per_gait,
-            "gaits_per_rater": 10,
-        }),
-    )
+    made = simulate_perception_study(library, output or _beside(exp, library).ratings,
+                                     seed=seed, study=study, force=force)
+    frame, output = made.ratings, made.path
     click.echo(
         f"SIMULATED: {frame['rater'].nunique()} raters, {len(frame)} ratings of "
         f"{frame['gait_id'].nunique()} gaits (seed {seed}) -> {output}"

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import click
 
 from evakit._cli.errors import os_errors_as
 from evakit._cli.options import experiment_dir_option, seed_option
-from evakit._cli.overwrite import force_option, refuse_to_replace
-from evakit.errors import ConfigError, SimulationError
+from evakit._cli.overwrite import force_option
+from evakit.errors import SimulationError
 
 
 @click.command("responses")
@@ -49,118 +47,20 @@ def responses_command(config, experiment_dir, output, identification_output, see
           --config configs/eva2019.yaml
     """
     from evakit.config import load_study
-    from evakit.contracts.layout import ExperimentDir, identification_answers_path
-    from evakit.contracts.provenance import write_provenance
-    from evakit.participants.identification_answers import simulate_identification
-    from evakit.participants.responses import OrdinalModel, simulate_responses
-    from evakit.store.writers import to_wide, write_qualtrics, write_table
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.flows.stages import simulate_answers
 
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
-    out = Path(output) if output else exp.answers(layout)
-    if layout == "qualtrics" and out.suffix.lower() != ".csv":
-        raise ConfigError(f"{out}: a Qualtrics export is written as .csv", bad_input=True)
-    if layout == "qualtrics":
-        targets = [out, out.with_name(out.stem + ".mapping.yaml")]
-    else:
-        targets = [out, Path(identification_output) if identification_output
-                   else identification_answers_path(out)]
-    refuse_to_replace(targets, force=force, what="answers")
-    trials, plan, source = _schedule(study, exp, participants)
-    seed = study.seed if seed is None else seed
-    model = OrdinalModel.from_study(study)
-    answers = simulate_responses(study, trials, seed=seed, model=model)
-    ident = simulate_identification(study, plan, seed=seed) if plan is not None else None
-    info = {
-        "generator": "evakit simulate responses",
-        "study": study.name,
-        "config": str(study.source),
-        "seed": seed,
-        "layout": layout,
-        "schedule": source,
-        "model": {"responses": model.describe(),
-                  "responses_source": _model_source(study),
-                  "identification": _confusion_info(study)},
-    }
-    written: list[Path] = []
-    if layout == "qualtrics":
-        csv_path, mapping_path = write_qualtrics(answers, ident, out, study)
-        written += [csv_path, mapping_path]
-        write_provenance(csv_path, **info)
-    else:
-        frame = answers if layout == "long" else to_wide(answers, "responses")
-        written.append(write_table(frame, out))
-        write_provenance(out, **info)
-        if ident is not None:
-            ipath = (Path(identification_output) if identification_output
-                     else identification_answers_path(out))
-            iframe = ident if layout == "long" else to_wide(ident, "identification")
-            written.append(write_table(iframe, ipath))
-            write_provenance(ipath, **info)
-    n_missing = len(trials) * len(study.item_ids) - len(answers)
+    made = simulate_answers(study, exp, seed=seed, layout=layout, participants=participants,
+                            output=output, identification_output=identification_output,
+                            force=force)
+    n_missing = made.n_trials * len(study.item_ids) - len(made.responses)
     click.echo(
-        f"simulated {trials['participant'].nunique()} participants (seed {seed}, schedule: "
-        f"{source}): {len(answers)} answers ({n_missing} missing), "
-        f"{0 if ident is None else len(ident)} identification answers"
+        f"simulated {made.n_participants} participants (seed {made.seed}, schedule: "
+        f"{made.schedule_source}): {len(made.responses)} answers ({n_missing} missing), "
+        f"{0 if made.identification is None else len(made.identification)} identification "
+        "answers"
     )
-    for path in written:
+    for path in made.written:
         click.echo(f"wrote {path}")
-
-
-def _schedule(study, exp, participants: int | None):
-    """Trials and identification plan: the experiment's files, else a fresh build."""
-    import pandas as pd
-
-    sched = exp.schedule
-    if sched.is_file():
-        from evakit.design.schedule import read_schedule
-
-        trials = read_schedule(sched)
-        ident_path = exp.identification
-        plan = (pd.read_csv(ident_path, dtype={"participant": str, "agent": str})
-                if ident_path.is_file() else None)
-        source = str(sched)
-        if participants is not None:
-            ids = list(dict.fromkeys(trials["participant"]))
-            if participants > len(ids):
-                raise ConfigError(
-                    f"--participants {participants}: {sched} schedules only {len(ids)}",
-                    bad_input=True,
-                )
-            keep = set(ids[:participants])
-            trials = trials[trials["participant"].isin(keep)]
-            if plan is not None:
-                plan = plan[plan["participant"].isin(keep)]
-    else:
-        from evakit.design.schedule import build_schedule
-
-        built = build_schedule(study, participants=participants)
-        trials, plan = built.trials, built.identification
-        source = f"build_schedule (seed {built.seed}; no {sched} yet)"
-    return trials, plan, source
-
-
-def _model_source(study) -> dict:
-    """Where the response model comes from: the config, or a fitted file and its provenance."""
-    from evakit.config.load import load_response_model_file
-    from evakit.participants.model_file import model_file_path
-
-    path = model_file_path(study)
-    if path is None:
-        return {"config": "simulation.responses"}
-    fitted = load_response_model_file(path)
-    return {"model_file": str(path), "provenance": fitted.provenance.model_dump()}
-
-
-def _confusion_info(study) -> dict:
-    from evakit.participants.identification_answers import confusion_matrix
-
-    m = confusion_matrix(study)
-    return {
-        "family": "confusion profile (desired -> answer probabilities)",
-        "default_table4": not study.simulation.identification.confusion,
-        "probabilities": {
-            d: {a: round(float(m[i, j]), 6) for j, a in enumerate(study.emotions)}
-            for i, d in enumerate(study.emotions)
-        },
-    }

@@ -71,64 +71,23 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
-    from evakit.render.trials import (
-        ensure_manifests,
-        options_from_study,
-        plan_recorded,
-        plan_trials,
-        render_trials,
-        write_stimuli_csv,
-    )
+    from evakit.flows.stages import render_trial_stimuli
 
+    if recorded and simulate_missing:
+        raise click.UsageError("--recorded renders what was recorded; drop --simulate-missing")
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
-    options = options_from_study(study, width=width, height=height, fps=fps,
-                                 duration_s=duration, shadows=not no_shadows)
-    if recorded:
-        if simulate_missing:
-            raise click.UsageError("--recorded renders what was recorded; drop "
-                                   "--simulate-missing")
-        jobs_list = plan_recorded(study, exp)
-        if not jobs_list:
-            raise RenderError(f"--recorded: no live recording in {exp.trials} (record one "
-                              "with `evakit serve`)", bad_input=True)
-    else:
-        jobs_list = plan_trials(study, exp)
-    if only:
-        known = {j.stimulus for j in jobs_list}
-        unknown = [o for o in only if o not in known]
-        if unknown:
-            raise RenderError(f"--only: unknown stimulus {', '.join(unknown)}; expected one of "
-                              f"{', '.join(sorted(known))}", bad_input=True)
-        jobs_list = [j for j in jobs_list if j.stimulus in set(only)]
-    made = ensure_manifests(study, jobs_list, exp, simulate=simulate_missing)
-    if made:
-        click.echo(f"simulated {len(made)} missing trial manifest(s)")
-    out = exp.stimuli
-    rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
-    csv_path = exp.stimuli_csv
-    if (only or recorded) and csv_path.is_file():
-        rows = _merge_rows(csv_path, rows)
-    elif csv_path.is_file():  # a full render replaces the trial rows, not the identification ones
-        from evakit.contracts.layout import identification_stem
-
-        kept = [r for r in _merge_rows(csv_path, [])
-                if r.get("stimulus", "").startswith(identification_stem(""))]
-        rows = rows + kept
-    write_stimuli_csv(rows, csv_path)
+    made = render_trial_stimuli(study, exp, only=only, simulate_missing=simulate_missing,
+                                recorded=recorded,
+                                jobs=jobs, progress=not no_progress, width=width,
+                                height=height, fps=fps, duration_s=duration,
+                                shadows=not no_shadows)
+    if made.simulated:
+        click.echo(f"simulated {len(made.simulated)} missing trial manifest(s)")
+    rows, options = made.listed, made.options
     frames = sum(int(r["frames"]) for r in rows)
     click.echo(f"rendered {len(rows)} stimuli ({frames} frames, {options.width}x"
-               f"{options.height} at {options.fps:g} fps) to {out}; index {csv_path}")
-
-
-def _merge_rows(csv_path: Path, new_rows: list[dict]) -> list[dict]:
-    """Keep earlier rows of stimuli not re-rendered now (``--only``)."""
-    import csv
-
-    with open(csv_path, newline="", encoding="utf-8") as f:
-        old = list(csv.DictReader(f))
-    fresh = {r["stimulus"] for r in new_rows}
-    return [r for r in old if r.get("stimulus") not in fresh] + new_rows
+               f"{options.height} at {options.fps:g} fps) to {exp.stimuli}; index {made.index}")
 
 
 @click.command("identification")
@@ -154,30 +113,21 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
-    from evakit.render.identification_stimuli import (
-        ensure_identification_manifests,
-        merge_stimuli_rows,
-        plan_identification,
-    )
-    from evakit.render.trials import options_from_study, render_trials, write_stimuli_csv
+    from evakit.flows.stages import render_identification_stimuli
 
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
-    options = options_from_study(study, width=width, height=height, fps=fps,
-                                 duration_s=duration, shadows=not no_shadows)
-    jobs_list = plan_identification(study, exp)
-    made = ensure_identification_manifests(study, jobs_list, exp, simulate=simulate_missing,
-                                           duration_s=options.duration_s)
-    if made:
-        click.echo(f"simulated {len(made)} missing identification manifest(s)")
-    out = exp.stimuli
-    rows = render_trials(jobs_list, out, options, n_jobs=jobs, progress=not no_progress)
-    csv_path = exp.stimuli_csv
-    write_stimuli_csv(merge_stimuli_rows(csv_path, rows), csv_path)
+    made = render_identification_stimuli(study, exp, simulate_missing=simulate_missing,
+                                         jobs=jobs, progress=not no_progress, width=width,
+                                         height=height, fps=fps, duration_s=duration,
+                                         shadows=not no_shadows)
+    if made.simulated:
+        click.echo(f"simulated {len(made.simulated)} missing identification manifest(s)")
+    rows, options = made.rows, made.options
     frames = sum(int(r["frames"]) for r in rows)
     click.echo(f"rendered {len(rows)} identification stimuli ({frames} frames, "
-               f"{options.width}x{options.height} at {options.fps:g} fps) to {out}; "
-               f"index {csv_path}")
+               f"{options.width}x{options.height} at {options.fps:g} fps) to {exp.stimuli}; "
+               f"index {made.index}")
 
 
 @click.command("gaits")

@@ -85,50 +85,28 @@ def trial_command(
     """
     from evakit.config import load_study
     from evakit.contracts.layout import ExperimentDir
-    from evakit.gait.library import GaitLibrary
-    from evakit.sim.gaits import read_gea_table
+    from evakit.flows.stages import simulate_trials, trial_jobs
     from evakit.sim.manipulation import POOLED, CheckSettings, manipulation_check
     from evakit.sim.manipulation_csv import update_manipulation_csv
-    from evakit.sim.trial import simulate_trial
 
     study = load_study(config)
     check = CheckSettings.from_config(study.manipulation)
     checked = []
     exp = ExperimentDir.for_study(study.name, experiment_dir)
-    library = exp.gaits if library is None else library
-    gea = exp.gea if gea is None else gea
     if all_trials:
         if scenario or condition or output:
             raise click.UsageError(
                 "--all writes every trial into <exp>/trials/; drop --scenario, --condition and -o"
             )
-        if study.counterbalancing.per_participant_stimuli:
-            participants = [participant] if participant else study.participants.ids()
-        else:
-            participants = [participant]
-        jobs = [
-            (s, c, p) for p in participants for s in study.scenario_ids for c in study.condition_ids
-        ]
     else:
         missing = [n for n, v in (("--scenario", scenario), ("--condition", condition)) if not v]
         if missing:
             raise click.UsageError(f"missing {' and '.join(missing)} (or use --all)")
-        jobs = [(scenario, condition, participant)]
-    gait_library, gea_table = GaitLibrary.load(library), read_gea_table(gea)
-    for s, c, p in jobs:
-        trial = simulate_trial(
-            study,
-            s,
-            c,
-            library=gait_library,
-            gea=gea_table,
-            seed=seed,
-            duration_s=duration,
-            fps=fps,
-            participant=p,
-        )
-        path = output if (output is not None and not all_trials) else exp.trial(s, c, p)
-        trial.save(path)
+    jobs = trial_jobs(study, all_trials=all_trials, scenario=scenario, condition=condition,
+                      participant=participant)
+    made = simulate_trials(study, exp, jobs, library=library, gea=gea, output=output,
+                           seed=seed, duration_s=duration, fps=fps)
+    for (s, c, p), (path, trial) in zip(jobs, made, strict=True):
         emotions = ", ".join(f"{a}={e}" for a, e in zip(trial.agent, trial.emotion, strict=True))
         click.echo(
             f"{path}: {s} x {c}{' (' + p + ')' if p else ''}, {trial.num_agents} agents, "

@@ -1,0 +1,603 @@
+"""Each stage's file wrapper: read the inputs from the experiment directory, call the stage's
+library function on objects, write its outputs (and provenance sidecars) where the layout says.
+
+The commands of :mod:`evakit._cli` call these and print a summary; :func:`evakit.flows.demo.
+run_demo` chains them. Each returns what it made (objects and the paths written), never
+prints. The library functions underneath take and return objects (``build_schedule`` a
+``Study``, ``simulate_trial`` a ``GaitLibrary`` and a GEA table, ...) for a notebook that keeps
+everything in memory; docs/notebook.md shows that route.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from evakit.contracts.csv_out import write_frame
+from evakit.contracts.layout import ExperimentDir, identification_answers_path
+from evakit.contracts.overwrite import refuse_to_replace
+from evakit.contracts.provenance import write_provenance
+from evakit.errors import ConfigError, GaitError, GeaError, OverwriteError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from evakit.config.schema import Study
+    from evakit.design.schedule import Schedule
+    from evakit.gait.library import Gait
+    from evakit.gea.classifier import Evaluation, PepModel
+    from evakit.sim.trial import Trial
+    from evakit.store.database import ScheduleRecord
+
+SYNTH_GENERATOR = "evakit.gait.synth.synthesize_library"
+"""The ``generator`` of a synthetic gait library's provenance sidecar."""
+
+
+# --------------------------------------------------------------------------- schedule
+
+
+@dataclass(frozen=True)
+class ScheduledExperiment:
+    """What :func:`schedule_experiment` made: the schedule, its files and its database record."""
+
+    schedule: Schedule
+    paths: dict[str, Path]
+    record: ScheduleRecord
+    database: Path
+
+
+def schedule_experiment(study: Study, exp: ExperimentDir, *, participants: int | None = None,
+                        seed: int | None = None, replace: bool = False) -> ScheduledExperiment:
+    """Build the counterbalanced schedule, record it in the study database, write its files.
+
+    Without ``replace`` it refuses to rewrite a schedule.csv or identification.csv that holds a
+    different schedule, and the database refuses another schedule with answers; the files
+    are checked first and the database written before the files, so a refusal changes nothing.
+
+    Returns
+    -------
+    ScheduledExperiment
+
+    Raises
+    ------
+    OverwriteError
+        A different schedule is already written in the directory and ``replace`` is False.
+    """
+    from evakit.design.schedule import build_schedule, write_schedule
+    from evakit.store.database import record_schedule
+
+    schedule = build_schedule(study, participants=participants, seed=seed)
+    if not replace:
+        _refuse_a_different_schedule(schedule, exp)
+    exp.mkdir()
+    record = record_schedule(exp.database, study, schedule, replace=replace)
+    paths = write_schedule(schedule, exp.root, study)
+    return ScheduledExperiment(schedule, paths, record, exp.database)
+
+
+def _refuse_a_different_schedule(schedule: Schedule, exp: ExperimentDir) -> None:
+    """Refuse to rewrite schedule.csv / identification.csv with different contents."""
+    differ = []
+    for path, frame in ((exp.schedule, schedule.trials),
+                        (exp.identification, schedule.identification)):
+        if path.is_file() and path.read_text(encoding="utf-8") != write_frame(frame, None,
+                                                                              index=False):
+            differ.append(path)
+    if differ:
+        raise OverwriteError(
+            "would replace a different schedule:\n  " + "\n  ".join(map(str, differ))
+            + "\nnothing was written; pass --force to replace it (answers refer to the "
+            "schedule: replace it only before any participant has taken part)"
+        )
+
+
+# --------------------------------------------------------------------------- gaits
+
+
+@dataclass(frozen=True)
+class SynthesizedLibrary:
+    """What :func:`synthesize_gait_library` made."""
+
+    gaits: list[Gait]
+    index: Path
+    seed: int
+    seconds: float
+    """Time of the synthesis alone (not the writing)."""
+
+
+def synthesize_gait_library(out: str | Path, *, n: int, seed: int, fps: float = 30.0,
+                            n_strides: int = 2, config: str | Path | None = None
+                            ) -> SynthesizedLibrary:
+    """Synthesise ``n`` gaits and write them as a library folder with a provenance sidecar.
+
+    Raises
+    ------
+    GaitError
+        (bad input) ``out`` exists and is not a folder.
+    """
+    from evakit.gait.library import save_library
+    from evakit.gait.synth import synthesize_library
+
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise GaitError(f"{out}: exists and is not a folder", bad_input=True)
+    start = time.perf_counter()
+    gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
+    seconds = time.perf_counter() - start
+    index = save_library(gaits, out)
+    write_provenance(index, generator=SYNTH_GENERATOR, seed=seed, model={
+        "n": n, "fps": fps, "n_strides": n_strides,
+        "config": str(config) if config is not None else None,
+    })
+    return SynthesizedLibrary(gaits, index, seed, seconds)
+
+
+@dataclass(frozen=True)
+class FeatureTable:
+    """What :func:`write_gait_features` made."""
+
+    features: pd.DataFrame
+    path: Path
+    seconds: float
+    """Time of the feature computation alone."""
+
+
+def write_gait_features(library: str | Path, output: str | Path, *,
+                        paper: bool = False) -> FeatureTable:
+    """Compute the 29 gait features of a library folder and write them as CSV (``paper``:
+    the paper's definitions, see :func:`evakit.gait.features.compute_features`).
+
+    Raises
+    ------
+    GeaError
+        (bad input) The library holds no gaits.
+    """
+    from evakit.gait.features import compute_features, find_cycles
+    from evakit.gait.library import load_library
+
+    gaits = load_library(library)
+    if not gaits:
+        raise GeaError(f"{library}: the library holds no gaits", bad_input=True)
+    cycles = find_cycles(gaits)
+    t0 = time.perf_counter()
+    features = compute_features(gaits, cycles=cycles, paper=paper)
+    seconds = time.perf_counter() - t0
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    write_frame(features, output, float_format="%.8g")
+    return FeatureTable(features, output, seconds)
+
+
+def read_features(path: str | Path) -> pd.DataFrame:
+    """A features CSV (``gait_id`` + the 29 features) as a frame indexed by ``gait_id``.
+
+    Raises
+    ------
+    GeaError
+        (bad input) Not a readable CSV, or no ``gait_id`` column.
+    """
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(path, dtype={"gait_id": str})
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
+    if "gait_id" not in frame.columns:
+        raise GeaError(
+            f"{path}: no 'gait_id' column; expected a features table written by "
+            "'evakit gait features'",
+            bad_input=True,
+        )
+    return frame.set_index("gait_id")
+
+
+# --------------------------------------------------------------------------- perception, GEA, PEP
+
+
+def perception_settings(study: Study | None):
+    """The perception settings of ``study`` (defaults without one) and its rating scale."""
+    from evakit.config.schema import Perception
+
+    if study is None:
+        return Perception(), (1, 5)
+    scale = study.scales[study.perception.scale]
+    return study.perception, (scale.min, scale.max)
+
+
+@dataclass(frozen=True)
+class SimulatedRatings:
+    """What :func:`simulate_perception_study` made."""
+
+    ratings: pd.DataFrame
+    path: Path
+    n_gaits: int
+    seed: int
+
+
+def simulate_perception_study(library: str | Path, output: str | Path, *, seed: int,
+                              study: Study | None = None,
+                              force: bool = False) -> SimulatedRatings:
+    """Simulate perception-study raters for a library folder; write the ratings and their
+    provenance sidecar (marked simulated).
+
+    An existing ``output`` is replaced only with ``force`` (else :class:`OverwriteError`,
+    before anything is simulated or written).
+    """
+    from evakit.gait.library import load_library
+    from evakit.participants.raters import PerceptionModel, ratings_provenance, simulate_ratings
+
+    refuse_to_replace([output], force=force, what="perception ratings")
+    perception, scale = perception_settings(study)
+    gaits = load_library(library)
+    model = PerceptionModel()
+    frame = simulate_ratings(gaits, seed=seed, ratings_per_gait=perception.ratings_per_gait,
+                             scale=scale, model=model)
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    write_frame(frame, output, index=False)
+    write_provenance(output, **ratings_provenance(seed, model, extra={
+        "library": str(library),
+        "n_gaits": len(gaits),
+        "ratings_per_gait": perception.ratings_per_gait,
+        "gaits_per_rater": 10,
+    }))
+    return SimulatedRatings(frame, output, len(gaits), seed)
+
+
+@dataclass(frozen=True)
+class Association:
+    """What :func:`label_gaits_file` made."""
+
+    gea: pd.DataFrame
+    paths: dict[str, Path]
+    threshold: float
+
+
+def label_gaits_file(ratings: str | Path, output: str | Path, *, study: Study | None = None,
+                     threshold: float | None = None) -> Association:
+    """Label gaits from a ratings file (CSV or study database); write ``gea.csv``, Fig. 4 and
+    Table 1 beside ``output``."""
+    from evakit.gea.association import label_gaits, write_association
+    from evakit.gea.ratings import read_ratings
+
+    perception, scale = perception_settings(study)
+    theta = perception.threshold if threshold is None else threshold
+    gea = label_gaits(read_ratings(ratings, scale=scale), threshold=theta)
+    output = Path(output)
+    paths = write_association(gea, output.parent, gea_name=output.name)
+    return Association(gea, paths, theta)
+
+
+def default_pep_paper_table() -> Path | None:
+    """The paper's published Table 2 (PEP accuracies) in the shared data folder, or None when
+    that folder is not known (:mod:`evakit.contracts.shared_data`)."""
+    from evakit.contracts.shared_data import shared_data_path
+
+    return shared_data_path("paper_tables", "table2_pep_accuracy.csv")
+
+
+def evaluate_pep_files(features: str | Path, gea: str | Path, output_dir: str | Path, *,
+                       seed: int = 0, folds: int = 10, grid: bool = False,
+                       paper_table: str | Path | None = None, progress: bool = False
+                       ) -> tuple[Evaluation, dict[str, Path]]:
+    """Cross-validate PEP on a features file and ``gea.csv``; write the tables and figures."""
+    from evakit.gea.association import read_gea
+    from evakit.gea.classifier import evaluate_model, write_evaluation
+
+    evaluation = evaluate_model(read_features(features), read_gea(gea), seed=seed,
+                                n_splits=folds, grid=grid, progress=progress)
+    paths = write_evaluation(evaluation, Path(output_dir), paper_table=paper_table)
+    return evaluation, paths
+
+
+def train_pep_files(features: str | Path, gea: str | Path, output: str | Path, *, seed: int = 0,
+                    grid: bool = False) -> PepModel:
+    """Train the PEP classifier on a features file and ``gea.csv``; save it to ``output``."""
+    from evakit.gea.association import read_gea
+    from evakit.gea.classifier import save_model, train_model
+
+    model = train_model(read_features(features), read_gea(gea), seed=seed, grid=grid)
+    save_model(model, Path(output))
+    return model
+
+
+# --------------------------------------------------------------------------- trials
+
+
+def trial_jobs(study: Study, *, all_trials: bool, scenario: str | None = None,
+               condition: str | None = None, participant: str | None = None
+               ) -> list[tuple[str, str, str | None]]:
+    """The (scenario, condition, participant) trials to simulate: every one with
+    ``all_trials`` (per participant when the study has per-participant stimuli), else one."""
+    if not all_trials:
+        return [(scenario, condition, participant)]
+    if study.counterbalancing.per_participant_stimuli:
+        participants = [participant] if participant else study.participants.ids()
+    else:
+        participants = [participant]
+    return [(s, c, p) for p in participants for s in study.scenario_ids
+            for c in study.condition_ids]
+
+
+def simulate_trials(study: Study, exp: ExperimentDir, jobs: list[tuple[str, str, str | None]], *,
+                    library: str | Path | None = None, gea: str | Path | None = None,
+                    output: str | Path | None = None, **options: Any
+                    ) -> list[tuple[Path, Trial]]:
+    """Simulate trials on the experiment's gait library and ``gea.csv`` (or the ones given)
+    and save each manifest (``output`` for a single trial, else ``exp.trial(...)``).
+
+    ``options`` are :func:`evakit.sim.trial.simulate_trial`'s (``seed``, ``duration_s``,
+    ``fps``). Returns (manifest path, trial) pairs in job order.
+    """
+    from evakit.gait.library import GaitLibrary
+    from evakit.sim.gaits import read_gea_table
+    from evakit.sim.trial import simulate_trial
+
+    gait_library = GaitLibrary.load(exp.gaits if library is None else library)
+    gea_table = read_gea_table(exp.gea if gea is None else gea)
+    made = []
+    for s, c, p in jobs:
+        trial = simulate_trial(study, s, c, library=gait_library, gea=gea_table, participant=p,
+                               **options)
+        path = Path(output) if output is not None and len(jobs) == 1 else exp.trial(s, c, p)
+        trial.save(path)
+        made.append((path, trial))
+    return made
+
+
+def record_manipulation(study: Study, exp: ExperimentDir,
+                        made: list[tuple[Path, Trial]]) -> Path | None:
+    """Run the manipulation check on simulated trials and update ``exp.manipulation``
+    (as ``evakit simulate trial --all`` does); returns the CSV, or None without rows."""
+    from evakit.sim.manipulation import CheckSettings, manipulation_check
+    from evakit.sim.manipulation_csv import update_manipulation_csv
+
+    check = CheckSettings.from_config(study.manipulation)
+    rows = [row for _, trial in made for row in manipulation_check(trial, check)]
+    return update_manipulation_csv(exp.manipulation, rows) if rows else None
+
+
+# --------------------------------------------------------------------------- stimuli
+
+
+@dataclass(frozen=True)
+class RenderedStimuli:
+    """What :func:`render_trial_stimuli` / :func:`render_identification_stimuli` made."""
+
+    rows: list[dict]
+    """The ``stimuli.csv`` rows of the stimuli rendered now."""
+    index: Path
+    listed: list[dict]
+    """Every row ``stimuli.csv`` now holds."""
+    simulated: list[Path] = field(default_factory=list)
+    """Manifests simulated first (``simulate_missing``)."""
+    options: Any = None
+
+
+def render_trial_stimuli(study: Study, exp: ExperimentDir, *, only: tuple[str, ...] = (),
+                         simulate_missing: bool = False, recorded: bool = False, jobs: int = 1,
+                         progress: bool = False, **look: Any) -> RenderedStimuli:
+    """Render the trial stimuli into ``exp.stimuli`` and update ``stimuli.csv``.
+
+    ``look`` are :func:`evakit.render.trials.options_from_study`'s (``width``, ``height``,
+    ``fps``, ``duration_s``, ``shadows``). With ``only`` just those stimuli are rendered and
+    the other rows are kept; a full render replaces the trial rows and keeps the
+    identification rows. ``recorded`` renders the live recordings of ``exp.trials`` instead
+    (from the recorded eye, see :func:`evakit.render.trials.plan_recorded`), keeping the
+    other rows.
+
+    Raises
+    ------
+    RenderError
+        (bad input) ``only`` names an unknown stimulus; manifests are missing; ``recorded``
+        and no recording.
+    """
+    from evakit.contracts.layout import identification_stem
+    from evakit.errors import RenderError
+    from evakit.render.identification_stimuli import merge_stimuli_rows
+    from evakit.render.trials import (
+        ensure_manifests,
+        options_from_study,
+        plan_recorded,
+        plan_trials,
+        render_trials,
+        write_stimuli_csv,
+    )
+
+    options = options_from_study(study, **look)
+    if recorded:
+        planned = plan_recorded(study, exp)
+        if not planned:
+            raise RenderError(f"--recorded: no live recording in {exp.trials} (record one "
+                              "with `evakit serve`)", bad_input=True)
+    else:
+        planned = plan_trials(study, exp)
+    if only:
+        known = {j.stimulus for j in planned}
+        unknown = [o for o in only if o not in known]
+        if unknown:
+            raise RenderError(f"--only: unknown stimulus {', '.join(unknown)}; expected one of "
+                              f"{', '.join(sorted(known))}", bad_input=True)
+        planned = [j for j in planned if j.stimulus in set(only)]
+    made = ensure_manifests(study, planned, exp, simulate=simulate_missing)
+    rows = render_trials(planned, exp.stimuli, options, n_jobs=jobs, progress=progress)
+    csv_path = exp.stimuli_csv
+    if only or recorded:  # the rows of stimuli not rendered now stay
+        listed = merge_stimuli_rows(csv_path, rows)
+    else:  # a full render replaces the trial rows, not the identification ones
+        listed = rows + [r for r in merge_stimuli_rows(csv_path, [])
+                         if r.get("stimulus", "").startswith(identification_stem(""))]
+    write_stimuli_csv(listed, csv_path)
+    return RenderedStimuli(rows, csv_path, listed, made, options)
+
+
+def render_identification_stimuli(study: Study, exp: ExperimentDir, *,
+                                  simulate_missing: bool = False, jobs: int = 1,
+                                  progress: bool = False, **look: Any) -> RenderedStimuli:
+    """Render the identification agents into ``exp.stimuli``, keeping the other rows of
+    ``stimuli.csv``."""
+    from evakit.render.identification_stimuli import (
+        ensure_identification_manifests,
+        merge_stimuli_rows,
+        plan_identification,
+    )
+    from evakit.render.trials import options_from_study, render_trials, write_stimuli_csv
+
+    options = options_from_study(study, **look)
+    planned = plan_identification(study, exp)
+    made = ensure_identification_manifests(study, planned, exp, simulate=simulate_missing,
+                                           duration_s=options.duration_s)
+    rows = render_trials(planned, exp.stimuli, options, n_jobs=jobs, progress=progress)
+    listed = merge_stimuli_rows(exp.stimuli_csv, rows)
+    write_stimuli_csv(listed, exp.stimuli_csv)
+    return RenderedStimuli(rows, exp.stimuli_csv, listed, made, options)
+
+
+# --------------------------------------------------------------------------- answers
+
+
+@dataclass(frozen=True)
+class SimulatedAnswers:
+    """What :func:`simulate_answers` made."""
+
+    responses: pd.DataFrame
+    identification: pd.DataFrame | None
+    written: list[Path]
+    seed: int
+    schedule_source: str
+    n_trials: int
+    n_participants: int
+
+
+def experiment_schedule(study: Study, exp: ExperimentDir, participants: int | None = None):
+    """Trials and identification plan: the experiment's files, else a fresh build.
+
+    Returns
+    -------
+    trials : DataFrame
+    plan : DataFrame or None
+    source : str
+        Where they came from (for the provenance sidecar).
+    """
+    import pandas as pd
+
+    sched = exp.schedule
+    if sched.is_file():
+        from evakit.design.schedule import read_schedule
+
+        trials = read_schedule(sched)
+        ident_path = exp.identification
+        plan = (pd.read_csv(ident_path, dtype={"participant": str, "agent": str})
+                if ident_path.is_file() else None)
+        source = str(sched)
+        if participants is not None:
+            ids = list(dict.fromkeys(trials["participant"]))
+            if participants > len(ids):
+                raise ConfigError(
+                    f"--participants {participants}: {sched} schedules only {len(ids)}",
+                    bad_input=True,
+                )
+            keep = set(ids[:participants])
+            trials = trials[trials["participant"].isin(keep)]
+            if plan is not None:
+                plan = plan[plan["participant"].isin(keep)]
+    else:
+        from evakit.design.schedule import build_schedule
+
+        built = build_schedule(study, participants=participants)
+        trials, plan = built.trials, built.identification
+        source = f"build_schedule (seed {built.seed}; no {sched} yet)"
+    return trials, plan, source
+
+
+def simulate_answers(study: Study, exp: ExperimentDir, *, seed: int | None = None,
+                     layout: str = "long", participants: int | None = None,
+                     output: str | Path | None = None,
+                     identification_output: str | Path | None = None,
+                     force: bool = False) -> SimulatedAnswers:
+    """Simulate questionnaire and identification answers along the experiment's schedule and
+    write them in ``layout`` (long, wide, qualtrics), each file with a provenance sidecar.
+
+    Existing answer files are replaced only with ``force``.
+
+    Raises
+    ------
+    ConfigError
+        (bad input) A Qualtrics export that is not .csv; more participants than scheduled.
+    OverwriteError
+        An answer file it would write exists and ``force`` is False (nothing is written).
+    """
+    from evakit.participants.identification_answers import simulate_identification
+    from evakit.participants.responses import OrdinalModel, simulate_responses
+    from evakit.store.writers import to_wide, write_qualtrics, write_table
+
+    out = Path(output) if output else exp.answers(layout)
+    if layout == "qualtrics" and out.suffix.lower() != ".csv":
+        raise ConfigError(f"{out}: a Qualtrics export is written as .csv", bad_input=True)
+    if layout == "qualtrics":
+        targets = [out, out.with_name(out.stem + ".mapping.yaml")]
+    else:
+        targets = [out, Path(identification_output) if identification_output
+                   else identification_answers_path(out)]
+    refuse_to_replace(targets, force=force, what="answers")
+    trials, plan, source = experiment_schedule(study, exp, participants)
+    seed = study.seed if seed is None else seed
+    model = OrdinalModel.from_study(study)
+    answers = simulate_responses(study, trials, seed=seed, model=model)
+    ident = simulate_identification(study, plan, seed=seed) if plan is not None else None
+    info = {
+        "generator": "evakit simulate responses",
+        "study": study.name,
+        "config": str(study.source),
+        "seed": seed,
+        "layout": layout,
+        "schedule": source,
+        "model": {"responses": model.describe(),
+                  "responses_source": _model_source(study),
+                  "identification": _confusion_info(study)},
+    }
+    written: list[Path] = []
+    if layout == "qualtrics":
+        csv_path, mapping_path = write_qualtrics(answers, ident, out, study)
+        written += [csv_path, mapping_path]
+        write_provenance(csv_path, **info)
+    else:
+        frame = answers if layout == "long" else to_wide(answers, "responses")
+        written.append(write_table(frame, out))
+        write_provenance(out, **info)
+        if ident is not None:
+            ipath = (Path(identification_output) if identification_output
+                     else identification_answers_path(out))
+            iframe = ident if layout == "long" else to_wide(ident, "identification")
+            written.append(write_table(iframe, ipath))
+            write_provenance(ipath, **info)
+    return SimulatedAnswers(answers, ident, written, seed, source, len(trials),
+                            trials["participant"].nunique())
+
+
+def _model_source(study: Study) -> dict:
+    """Where the response model comes from: the config, or a fitted file and its provenance."""
+    from evakit.config.load import load_response_model_file
+    from evakit.participants.model_file import model_file_path
+
+    path = model_file_path(study)
+    if path is None:
+        return {"config": "simulation.responses"}
+    fitted = load_response_model_file(path)
+    return {"model_file": str(path), "provenance": fitted.provenance.model_dump()}
+
+
+def _confusion_info(study: Study) -> dict:
+    from evakit.participants.identification_answers import confusion_matrix
+
+    m = confusion_matrix(study)
+    return {
+        "family": "confusion profile (desired -> answer probabilities)",
+        "default_table4": not study.simulation.identification.confusion,
+        "probabilities": {
+            d: {a: round(float(m[i, j]), 6) for j, a in enumerate(study.emotions)}
+            for i, d in enumerate(study.emotions)
+        },
+    }
