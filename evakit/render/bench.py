@@ -1,9 +1,10 @@
 """Benchmark: evakit's renderer against bare pyrender calls on the same scene, same run.
 
 Scene: a small street layout (ground with grid, a building, a car, a planter, a tree, a lamp),
-8 procedural walkers, 640x480, the participant's camera (100 deg vertical field of view),
-shadows on. The subject is :class:`evakit.render.scene.SceneRenderer` end to end: building
-the figures (meshes once, every frame's node matrices) plus ``render(i)`` for every frame. The
+8 synthesised walkers playing their gait loops, 640x480, the participant's camera (100 deg
+vertical field of view), shadows on. The subject is :class:`evakit.render.scene.SceneRenderer`
+end to end: building the figures (meshes once, every frame's node matrices) plus ``render(i)``
+for every frame. The
 baseline is bare pyrender: the same meshes and the same matrices, set with ``scene.set_pose``
 in a plain loop and drawn with ``OffscreenRenderer.render``. Both read the colour buffer back.
 """
@@ -35,18 +36,29 @@ BENCH_LAYOUT = {
 
 
 def bench_agents(n_agents: int, frames: int, fps: float = 30.0):
-    """``n_agents`` procedural walkers spread in front of the participant, alternating gender."""
+    """``n_agents`` synthesised walkers (:func:`evakit.gait.synth.synthesize_library`, seed 0)
+    playing their gait loops by distance walked, spread in front of the participant, half
+    walking towards it, half away."""
+    from evakit.gait.synth import synthesize_library
     from evakit.render.scene import AgentTrack
-    from evakit.render.walker import place, procedural_walk
+    from evakit.sim.playback import GaitPlayer, make_loop, to_world
 
-    tracks = []
-    for k in range(n_agents):
-        j = procedural_walk(frames, fps, phase=0.7 * k, speed=1.1 + 0.05 * k)
-        yaw = np.pi if k % 2 else 0.25 * (k - n_agents / 2) / max(n_agents, 1)
-        x = -4.0 + 8.0 * k / max(n_agents - 1, 1)
-        tracks.append(AgentTrack(place(j, x, 6.0 + 3.0 * (k % 3) + (4.0 if k % 2 else 0.0),
-                                       yaw), "female" if k % 2 else "male"))
-    return tracks
+    gaits = synthesize_library(n_agents, seed=0, fps=fps)
+    player = GaitPlayer([make_loop(g) for g in gaits], np.arange(n_agents),
+                        start_distance=0.7 * np.arange(n_agents))
+    speeds = player.speeds()
+    k = np.arange(n_agents)
+    heading = np.where(k % 2 == 1, np.pi, 0.25 * (k - n_agents / 2) / max(n_agents, 1))
+    start = np.stack([-4.0 + 8.0 * k / max(n_agents - 1, 1),
+                      6.0 + 3.0 * (k % 3) + np.where(k % 2 == 1, 4.0, 0.0)], axis=1)
+    direction = np.stack([np.sin(heading), np.cos(heading)], axis=1)
+    joints = []
+    for i in range(frames):
+        local = player.local_poses() if i == 0 else player.advance(speeds / fps)
+        joints.append(to_world(local, heading, start + direction * (speeds * i / fps)[:, None]))
+    joints = np.stack(joints, axis=1)  # (N, T, 16, 3)
+    return [AgentTrack(joints[a], str(gaits[a].meta.get("gender") or "male"))
+            for a in range(n_agents)]
 
 
 def _evakit_run(tracks, cam, width, height, layout, frames) -> tuple[float, float]:

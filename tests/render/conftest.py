@@ -45,7 +45,7 @@ render: {width: 96, height: 72, fps: 10, fov_deg: 70}
 
 def two_walkers(frames: int = 6, fps: float = 10.0) -> np.ndarray:
     """Joints (T, 2, 16, 3): a man walking towards the participant, a woman walking across."""
-    from evakit.render.walker import place, procedural_walk
+    from walker import place, procedural_walk
 
     a = place(procedural_walk(frames, fps), 0.6, 6.0, np.pi)
     b = place(procedural_walk(frames, fps, phase=1.0), -1.5, 5.0, np.pi / 2)

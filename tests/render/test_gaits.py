@@ -6,11 +6,11 @@ import csv
 
 import numpy as np
 from click.testing import CliRunner
+from walker import procedural_walk
 
 from evakit.cli import cli
 from evakit.gait.library import Gait, save_library
 from evakit.render.video import read_video_info
-from evakit.render.walker import procedural_walk
 
 
 def test_gait_clips_and_contact_sheet(tmp_path):

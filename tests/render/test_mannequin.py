@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from walker import place, procedural_walk
 
 from evakit.gait.skeleton import HEAD, L_FOOT, R_FOOT
 from evakit.render.mannequin import (
@@ -16,7 +17,6 @@ from evakit.render.mannequin import (
     head_angles_from_joints,
     with_skull,
 )
-from evakit.render.walker import place, procedural_walk
 
 
 def test_ground_lift_puts_the_lowest_sole_on_the_ground():

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from walker import place, procedural_walk
 
 from evakit.gait.skeleton import HEAD, L_KNEE, ROOT, SPINE
 from evakit.render.camera import participant_camera, project
 from evakit.render.mannequin import SKULL, with_skull
 from evakit.render.scene import AgentTrack, SceneRenderer, agent_colors_differ
-from evakit.render.walker import place, procedural_walk
 
 W, H = 96, 72
 

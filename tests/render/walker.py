@@ -1,4 +1,4 @@
-"""A procedural test walker for the renderer's tests and benchmark.
+"""A procedural test walker for the renderer's tests.
 
 Not a gait model (that is :mod:`evakit.gait.synth`): a sinusoidal sagittal-plane walk on the
 canonical skeleton with Winter's segment proportions (fractions of height, after Drillis &
