@@ -52,12 +52,7 @@ ALLOWED: dict[str, set[str]] = {
 }
 """Unit -> the units it may import (docs/architecture.md, "Package dependency rules")."""
 
-KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {
-    ("participants", "power"): "participants/model_file.py writes the fitted model file from "
-    "power.fit's FitResult and OBJECTIVE_TEXT (landed with the power work after these rules); "
-    "the writer belongs in power/: until it moves, this one edge (and the participants <-> "
-    "power cycle it makes) is listed here, and only here",
-}
+KNOWN_EXCEPTIONS: dict[tuple[str, str], str] = {}
 """Edges known to break the rules, each with why; nothing else may (keep this empty)."""
 
 CLICK_UNITS = {"_cli", "cli"}

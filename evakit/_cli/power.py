@@ -99,8 +99,8 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
                    f"(objective {fit.objective:.3f}; {fit.reps} studies per candidate, "
                    f"seed {fit.seed})")
     if write_model is not None:
-        from evakit.participants.model_file import write_model_file
         from evakit.power.fit import PAPER_FIXED, PILOT_FIXED
+        from evakit.power.model_file import write_model_file
 
         what = f"--pilot {pilot}" if pilot else "--fit"
         try:
