@@ -57,3 +57,42 @@ def test_schedule_refuses_to_rewrite_a_different_schedule(tmp_path, eva_config_p
     assert (exp / "schedule.csv").read_bytes() == before
     forced = CliRunner().invoke(cli, [*args, "--seed", "5", "--force"])
     assert forced.exit_code == 0 and (exp / "schedule.csv").read_bytes() != before
+
+
+# the same refusals from the library functions (a notebook, run_demo), not only from click
+
+
+def test_library_stages_refuse_without_force(tmp_path, eva_study):
+    import pytest
+
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.errors import OverwriteError
+    from evakit.flows.stages import schedule_experiment, simulate_answers
+
+    exp = ExperimentDir(tmp_path / "exp")
+    schedule_experiment(eva_study, exp, participants=4)
+    exp.database.unlink()
+    before = exp.schedule.read_bytes()
+    with pytest.raises(OverwriteError, match="would replace a different schedule"):
+        schedule_experiment(eva_study, exp, participants=4, seed=5)
+    assert exp.schedule.read_bytes() == before and not exp.database.exists()
+    simulate_answers(eva_study, exp, participants=2)
+    answers = exp.answers("long").read_bytes()
+    with pytest.raises(OverwriteError, match="holding answers"):
+        simulate_answers(eva_study, exp, participants=2, seed=9)
+    assert exp.answers("long").read_bytes() == answers
+    assert simulate_answers(eva_study, exp, participants=2, seed=9, force=True).seed == 9
+
+
+def test_run_demo_refuses_a_directory_it_did_not_make(tmp_path):
+    import pytest
+
+    from evakit.errors import OverwriteError
+    from evakit.flows.demo import DemoSettings, run_demo
+
+    real = tmp_path / "real"
+    real.mkdir()
+    (real / "responses.csv").write_text("participant,scenario,condition,item,response\n")
+    with pytest.raises(OverwriteError, match="not a directory made by evakit demo"):
+        run_demo(DemoSettings(experiment_dir=real, report_dir=tmp_path / "r", render=False))
+    assert sorted(p.name for p in real.iterdir()) == ["responses.csv"]
