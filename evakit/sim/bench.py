@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from evakit.contracts.layout import ExperimentDir
 from evakit.gait.library import Gait
 from evakit.gait.skeleton import N_JOINTS
 from evakit.sim.crowd import Steering, visibility_matrix
@@ -121,6 +122,45 @@ class BenchResult:
             "full_steps_per_s": round(self.steps_per_s, 1),
             "pref_velocities_sent_per_step": round(self.pref_sent_per_step, 1),
         }
+
+
+def walking_experiment(directory) -> ExperimentDir:
+    """An experiment directory with 8 procedural walking gaits (2 per emotion) and a ``gea.csv``.
+
+    What the live engine's tests and benchmarks run on: one male and one female
+    :func:`walking_gait` per emotion, each labelled with its emotion (every mean rating 3.0,
+    10 ratings), so a trial can be built in a second without a perception study.
+
+    Parameters
+    ----------
+    directory : str or Path
+        Where ``gaits/`` and ``gea.csv`` are written (created if missing).
+
+    Returns
+    -------
+    ExperimentDir
+    """
+    import pandas as pd
+
+    from evakit.contracts.csv_out import write_frame
+    from evakit.gait.library import save_library
+
+    exp = ExperimentDir(directory)
+    speeds = {"happy": 1.5, "angry": 1.6, "sad": 0.9, "neutral": 1.25}
+    gaits, rows = [], []
+    for k, (emotion, v) in enumerate(speeds.items()):
+        for j, gender in enumerate(("male", "female")):
+            gait_id = f"w{2 * k + j:02d}"
+            gaits.append(walking_gait(gait_id, speed=v, cycle_s=1.0 + 0.1 * j, gender=gender,
+                                      emotion=emotion, head_pitch_deg=5.0))
+            rows.append({"gait_id": gait_id, "label": emotion})
+    save_library(gaits, exp.gaits)
+    gea = pd.DataFrame(rows)
+    for e in speeds:
+        gea[f"mean_{e}"] = 3.0
+    gea["n_ratings"] = 10
+    write_frame(gea, exp.gea, index=False)
+    return exp
 
 
 def bench_crowd(agents: int, *, seed: int = 0, density: float = 0.25) -> EvaEngine:

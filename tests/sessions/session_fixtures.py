@@ -6,14 +6,10 @@ from pathlib import Path
 
 
 def gait_experiment(directory: Path) -> Path:
-    """Add the live tests' small gait library and gea.csv (tests/web/conftest.py)."""
-    import importlib.util
+    """Add the live tests' small gait library and gea.csv (``sim.bench.walking_experiment``)."""
+    from evakit.sim.bench import walking_experiment
 
-    spec = importlib.util.spec_from_file_location(
-        "web_fixtures", Path(__file__).resolve().parents[1] / "web" / "conftest.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.make_experiment(directory)
+    return walking_experiment(directory).root
 
 
 def identification_clips(exp: Path, agents: list[str]) -> None:
