@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.report.demographics import demographics_html, demographics_markdown
 from evakit.report.methods import method_notes, not_computed_lines
 from evakit.report.tables import (
     PaperTable,
@@ -348,6 +349,8 @@ def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, sett
         md += [f"> **{sim_line}**", ""]
     md += [f"# {spec.title}", ""]
     md += ["## Summary", ""] + [f"- {s}" for s in summary] + [""]
+    if res.demographics is not None:
+        md += demographics_markdown(res.demographics)
     legend = _item_legend(spec)
     md += [f"## {fig_resp.title}", "", f"![{fig_resp.title}]({fig_resp.png.name})", "",
            f"*{fig_resp.caption}* (Vector version: `{fig_resp.svg.name}`.)", ""]
@@ -478,6 +481,8 @@ def _write_html(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, settings
     h.append(f"<h1>{e(spec.title)}</h1>")
     h.append('<h2>Summary</h2><ul class="summary">' + "".join(f"<li>{e(s)}</li>" for s in summary)
              + "</ul>")
+    if res.demographics is not None:
+        h.append(demographics_html(res.demographics))
     h.append(f"<h2>{e(fig_resp.title)}</h2>{_img(fig_resp)}")
     legend = _item_legend(spec)
     if legend:
@@ -554,6 +559,8 @@ def _write_json(res, out, methods, sim_line, notes) -> Path:
         "participants_per_test": list(res.participant_notes),
         "not_computed": not_computed_lines(res),
         "identification": _identification_json(res),
+        "demographics": (res.demographics.to_dict() if res.demographics is not None
+                         else None),
         "order": {"scenarios": list(spec.scenarios), "conditions": list(spec.conditions),
                   "items": list(spec.items), "emotions": list(spec.emotions)},
         "paper_compared": res.comparison is not None,

@@ -8,7 +8,6 @@ files; :func:`report_study` (``evakit report``) reads a study's database.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import time
 from pathlib import Path
@@ -126,6 +125,7 @@ def build_report(
     source_name: str = "responses",
     manipulation=None,
     expected_answers: int | None = None,
+    demographics=None,
 ) -> ReportSummary:
     """Analyse the answers and write the whole report into ``out_dir``, atomically.
 
@@ -159,6 +159,10 @@ def build_report(
         How many answers the schedule asks for (scheduled trials x items), so the report
         counts the missing ones against it; None (``evakit analyze``): only the blank answers
         of the input are counted.
+    demographics : DemographicsSummary, optional
+        The participants' demographics (:func:`evakit.report.demographics.read_demographics`):
+        written to ``demographics.csv`` and a "Participants" section of ``report.md``,
+        ``report.html`` and ``report.json``; None: no such section.
 
     Returns
     -------
@@ -206,6 +210,7 @@ def build_report(
         versions=software_versions(),
         manipulation=manipulation,
         expected_answers=expected_answers,
+        demographics=demographics,
     )
     from evakit.report.folder import write_atomically
 
@@ -234,6 +239,7 @@ def build_report(
         answers_present=done["answers_present"],
         answers_missing=done["answers_missing"],
         removed=swap.removed,
+        demographics=demographics,
     )
 
 
@@ -260,6 +266,10 @@ def _write_files(res: ReportResults, out: Path, paper_tables_dir) -> list[Path]:
         write_csv(percent.rename_axis("desired"), "confusion.csv")
         write_csv(res.counts.rename_axis("desired"), "confusion_counts.csv")
         write_csv(ia.accuracy, "identification_accuracy.csv", index=False)
+    if res.demographics is not None:
+        from evakit.report.demographics import CSV_NAME, demographics_frame
+
+        write_csv(demographics_frame(res.demographics), CSV_NAME, index=False)
 
     res.figures.append(figures.responses_figure(res.descriptives, res.wilcoxon, spec, out))
     if res.counts is not None:
@@ -474,18 +484,12 @@ def report_study(
 
     manip = manipulation_section(ExperimentDir.for_study(study.name, experiment_dir).manipulation,
                                  study)
+    from evakit.report.demographics import read_demographics
+
     trials, _ = read_schedule(db)
     expected = len(trials) * len(study.item_ids) if len(trials) else None
-    summary = build_report(
+    return build_report(
         responses, ident, spec=spec, out_dir=out, sources=sources,
         paper_tables_dir=paper_tables_dir, source_name=str(db), manipulation=manip,
-        expected_answers=expected,
+        expected_answers=expected, demographics=read_demographics(db, study),
     )
-    from evakit.report.demographics import demographics_section
-
-    demo, files = demographics_section(db, study, out)
-    if demo is None:
-        return summary
-    return dataclasses.replace(summary, demographics=demo,
-                               files=(*summary.files, *(f for f in files
-                                                        if f not in summary.files)))

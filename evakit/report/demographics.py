@@ -1,22 +1,48 @@
-"""The demographics of browser sessions in a report (the paper's Section 5.2.3)."""
+"""The demographics of browser sessions in a report (the paper's Section 5.2.3).
+
+The summary is computed once (:func:`read_demographics`, which calls
+:func:`evakit.sessions.demographics.summarise_demographics`) and handed to the report, which
+prints that one object into ``demographics.csv`` (:func:`demographics_frame`), ``report.md``
+(:func:`demographics_markdown`), ``report.html`` (:func:`demographics_html`) and
+``report.json`` (:meth:`~evakit.sessions.demographics.DemographicsSummary.to_dict`).
+"""
 
 from __future__ import annotations
 
+import html
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from evakit.config.schema import Study
 
-
-def demographics_section(db: Path, study: Study, out: Path):
-    """Summarise ``db``'s demographics into ``out``: ``(summary, files)``.
-
-    Writes ``demographics.csv`` (``field, value, n, mean, sd, min, max``: one row per choice
-    with its count, one row per number field) and appends a "Participants" section to
-    ``report.md``. Returns ``(None, [])`` when no participant gave any demographics.
-    """
+if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
-    from evakit.contracts.csv_out import write_frame
+    from evakit.sessions.demographics import DemographicsSummary
+
+CSV_NAME = "demographics.csv"
+CSV_COLUMNS = ("field", "value", "n", "mean", "sd", "min", "max")
+NOTE = ("sd: sample standard deviation, n - 1; from the demographics answered in browser "
+        "sessions.")
+
+
+def read_demographics(db: str | Path, study: Study) -> DemographicsSummary | None:
+    """The demographics summary of the study database ``db`` for ``study``'s fields.
+
+    Parameters
+    ----------
+    db : str or Path
+        The study database (opened read-only).
+    study : Study
+        Its ``session.demographics`` fields say what is counted (choices) and summarised
+        (integers).
+
+    Returns
+    -------
+    DemographicsSummary or None
+        None when the database has no ``demographics`` table (schema before v3) or no
+        participant gave any demographics.
+    """
     from evakit.sessions.demographics import summarise_demographics
     from evakit.store.database import open_readonly
 
@@ -28,19 +54,29 @@ def demographics_section(db: Path, study: Study, out: Path):
     finally:
         conn.close()
     if summary is None or summary.n == 0:
-        return None, []
-    rows = [{"field": f, "value": v, "n": n} for f, counts in summary.counts.items()
-            for v, n in counts.items()]
-    rows += [{"field": f, **s} for f, s in summary.numbers.items()]
-    csv_path = write_frame(pd.DataFrame(rows, columns=["field", "value", "n", "mean", "sd",
-                                                       "min", "max"]),
-                           out / "demographics.csv", index=False, float_format="%.4g")
-    md = out / "report.md"
-    files = [csv_path]
-    if md.is_file():
-        with md.open("a", encoding="utf-8") as f:
-            f.write("\n## Participants\n\n" + "\n".join(summary.lines())
-                    + "\n\n(sd: sample standard deviation, n - 1; from the demographics "
-                    "answered in browser sessions.)\n")
-        files.append(md)
-    return summary, files
+        return None
+    return summary
+
+
+def demographics_frame(summary: DemographicsSummary) -> pd.DataFrame:
+    """``demographics.csv``: ``field, value, n, mean, sd, min, max``, one row per choice with
+    its count and one row per number field."""
+    import pandas as pd
+
+    frame = pd.DataFrame(summary.rows(), columns=list(CSV_COLUMNS))
+    for col in ("n", "min", "max"):  # counts and range are whole numbers (blank: none)
+        frame[col] = frame[col].astype("Int64")
+    return frame
+
+
+def demographics_markdown(summary: DemographicsSummary) -> list[str]:
+    """The "Participants" section of ``report.md``, as lines."""
+    return ["## Participants", "", *summary.lines(), "", f"({NOTE})", ""]
+
+
+def demographics_html(summary: DemographicsSummary) -> str:
+    """The "Participants" section of ``report.html``."""
+    e = html.escape
+    items = "".join(f"<li>{e(t)}</li>" for t in summary.field_texts())
+    return (f'<h2 id="participants">Participants</h2><p>{e(summary.headline())}</p>'
+            f'<ul class="summary">{items}</ul><p class="note">{e(NOTE)}</p>')

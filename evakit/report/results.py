@@ -108,5 +108,8 @@ class ReportResults:
     """The stimuli's manipulation check (:mod:`evakit.report.manipulation`), or None."""
     expected_answers: int | None = None
     """Answers the schedule asks for (trials x items); None without a schedule (analyze)."""
+    demographics: object | None = None
+    """The participants' :class:`~evakit.sessions.demographics.DemographicsSummary` (from the
+    study database's browser sessions), or None."""
     files_written: tuple[str, ...] = ()
     """Names of the files written before the documents (listed in ``report.json``)."""

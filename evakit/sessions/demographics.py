@@ -45,20 +45,41 @@ class DemographicsSummary:
     numbers: dict[str, dict[str, float | int | None]] = field(default_factory=dict)
     """Integer field -> ``n, mean, sd`` (sample, n - 1), ``min, max``."""
 
-    def lines(self) -> list[str]:
-        """Markdown lines for the report."""
-        out = [f"Participants with demographics: {self.n}."]
+    def field_texts(self) -> list[str]:
+        """One line of text per field: ``gender: female 2, male 1, ...``, ``age: n = 3, mean
+        30.33, sd 4.51, range 26-35`` (the report's Markdown and HTML both print these)."""
+        out = []
         for fid, counts in self.counts.items():
-            given = ", ".join(f"{k} {v}" for k, v in counts.items())
-            out.append(f"- {fid}: {given}")
+            out.append(f"{fid}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
         for fid, s in self.numbers.items():
             if s["n"]:
                 sd = "n/a" if s["sd"] is None else f"{s['sd']:.2f}"
-                out.append(f"- {fid}: n = {s['n']}, mean {s['mean']:.2f}, sd {sd}, "
+                out.append(f"{fid}: n = {s['n']}, mean {s['mean']:.2f}, sd {sd}, "
                            f"range {s['min']}-{s['max']}")
             else:
-                out.append(f"- {fid}: no answers")
+                out.append(f"{fid}: no answers")
         return out
+
+    def headline(self) -> str:
+        """The line before the fields: how many participants gave any demographics."""
+        return f"Participants with demographics: {self.n}."
+
+    def lines(self) -> list[str]:
+        """Markdown lines for the report."""
+        return [self.headline(), *(f"- {t}" for t in self.field_texts())]
+
+    def rows(self) -> list[dict]:
+        """The rows of ``demographics.csv``: ``field, value, n`` per choice (its count), then
+        ``field, n, mean, sd, min, max`` per number field."""
+        out: list[dict] = [{"field": f, "value": v, "n": n}
+                           for f, counts in self.counts.items() for v, n in counts.items()]
+        out += [{"field": f, **s} for f, s in self.numbers.items()]
+        return out
+
+    def to_dict(self) -> dict:
+        """The summary as plain JSON data (``report.json``'s ``demographics``)."""
+        return {"n": self.n, "counts": {f: dict(c) for f, c in self.counts.items()},
+                "numbers": {f: dict(s) for f, s in self.numbers.items()}}
 
 
 def summarise_demographics(conn: sqlite3.Connection, study: Study) -> DemographicsSummary:

@@ -9,6 +9,7 @@ page (docs/running-a-session.md uses them).
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import sqlite3
@@ -159,3 +160,8 @@ def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path):
     assert result.exit_code == 0, result.output
     md = (out / "report.md").read_text()
     assert "Participants with demographics: 1." in md and "age: n = 1, mean 27.00" in md
+    assert "<li>age: n = 1, mean 27.00, sd n/a, range 27-27</li>" in (
+        out / "report.html").read_text()
+    demo = json.loads((out / "report.json").read_text())["demographics"]
+    assert demo["n"] == 1 and demo["counts"]["gender"]["male"] == 1
+    assert demo["numbers"]["age"] == {"n": 1, "mean": 27.0, "sd": None, "min": 27, "max": 27}
