@@ -48,7 +48,7 @@ def clean_env(**extra: str) -> dict[str, str]:
     """The environment of the installed evakit: no venv, no shared data, no checkout hints."""
     env = {k: v for k, v in os.environ.items()
            if k not in ("VIRTUAL_ENV", "UV_PROJECT_ENVIRONMENT", "PYTHONPATH", "PYTHONHOME",
-                        "EVAKIT_SHARED_DATA", "EVAKIT_PAPER_TABLES")}
+                        "EVAKIT_SHARED_DATA", "EVAKIT_PAPER_TABLES", "EVAKIT_THREE_DIR")}
     env["PYTHONDONTWRITEBYTECODE"] = "1"
     env.update(extra)
     return env
@@ -132,3 +132,18 @@ def test_tiny_demo_writes_a_report(installed):
     assert "paper's tables were not found" in result.stdout
     assert "EVAKIT_SHARED_DATA" in result.stdout
     assert not (report / "paper_comparison.csv").exists()
+
+
+def test_serve_from_the_wheel_says_how_to_get_three_js(installed):
+    # the wheel holds no node_modules: serve used to name <site-packages>/../node_modules and
+    # scripts/setup.sh; it must refuse at start (no port bound, so no hang) with the fix
+    work, bin_dir, _ = installed
+    result = subprocess.run([str(bin_dir / "evakit"), "serve", "eva2019", "-e", "exp-serve",
+                             "--port", "0"], cwd=work, env=clean_env(), capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "needs three.js 0.187.0" in result.stderr
+    assert ("EVAKIT_THREE_DIR is not set and evakit runs from an installed package"
+            in result.stderr)
+    assert "npm install --prefix DIR three@0.187.0" in result.stderr
+    assert "Traceback" not in result.stderr

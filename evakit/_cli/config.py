@@ -5,11 +5,12 @@ from __future__ import annotations
 import click
 
 from evakit._cli.errors import os_errors_as
+from evakit._cli.options import config_argument
 from evakit.errors import ConfigError
 
 
 @click.command("validate")
-@click.argument("config", type=click.Path(dir_okay=False))
+@config_argument()
 @os_errors_as(ConfigError)
 def validate_command(config: str) -> None:
     """Check a study config and its scenario layouts; print a summary.

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option
+from evakit._cli.options import config_option, experiment_dir_option
 from evakit.flows.demo import DEFAULT_STUDY
 
 
@@ -17,9 +17,8 @@ def _progress(line: str) -> None:
 
 
 @click.command("demo")
-@click.option("-c", "--config", type=click.Path(dir_okay=False, path_type=Path),
-              default=DEFAULT_STUDY, show_default="eva2019, built in",
-              help="Study config: a YAML file or a built-in study's name.")
+@config_option("Study config: a YAML file or a built-in study's name.", "-c", "--config",
+               default=DEFAULT_STUDY, show_default="eva2019, built in")
 @experiment_dir_option()
 @click.option("-o", "--output-dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Report folder [default: reports/<study name>/].")

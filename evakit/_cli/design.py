@@ -7,12 +7,12 @@ from pathlib import Path
 import click
 
 from evakit._cli.errors import os_errors_as
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_argument, experiment_dir_option, seed_option
 from evakit.errors import ScheduleError
 
 
 @click.command("schedule")
-@click.argument("config", type=click.Path(dir_okay=False))
+@config_argument()
 @experiment_dir_option()
 @click.option("--participants", type=click.IntRange(min=1), default=None,
               help="Number of participants (default: the config's participants.count).")

@@ -7,7 +7,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.errors import os_errors_as
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_option, experiment_dir_option, seed_option
 from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
 
@@ -32,13 +32,8 @@ DEFAULT_STUDY = "eva2019"
     default=None,
     help="Library folder [default: <experiment dir>/gaits].",
 )
-@click.option(
-    "--config",
-    "config",
-    type=click.Path(dir_okay=False, path_type=Path),
-    default=None,
-    help="Study config: takes seed, library size and experiment dir.",
-)
+@config_option("Study config (a YAML file or a built-in study's name): takes seed, library "
+               "size and experiment dir.")
 @experiment_dir_option(
     "Experiment directory [default: experiments/<study name>/, else experiments/eva2019/]."
 )

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_option, experiment_dir_option, seed_option
 from evakit._cli.overwrite import force_option
 from evakit.contracts.emotions import EMOTIONS
 from evakit.contracts.layout import ExperimentDir
@@ -132,13 +132,8 @@ def features_command(library: Path | None, output: Path | None,
 )
 @experiment_dir_option("Experiment directory: RATINGS defaults to its ratings.csv, the output "
                        "to its gea.csv [default with -c: experiments/<study name>/].")
-@click.option(
-    "-c",
-    "--config",
-    type=_file_in,
-    default=None,
-    help="Study config: threshold (perception.threshold) and rating scale.",
-)
+@config_option("Study config (a YAML file or a built-in study's name): threshold "
+               "(perception.threshold) and rating scale.", "-c", "--config")
 @click.option(
     "--threshold",
     type=float,
@@ -364,13 +359,8 @@ def predict_command(
 @experiment_dir_option("Experiment directory: LIBRARY defaults to its gaits/, the output to "
                        "its ratings.csv [default with -c: experiments/<study name>/].")
 @seed_option("Seed [default: the config's seed, or 0].")
-@click.option(
-    "-c",
-    "--config",
-    type=_file_in,
-    default=None,
-    help="Study config: ratings_per_gait and rating scale (perception section), seed.",
-)
+@config_option("Study config (a YAML file or a built-in study's name): ratings_per_gait "
+               "and rating scale (perception section), seed.", "-c", "--config")
 @force_option("ratings (the output file)")
 def ratings_command(
     library: Path | None, output: Path | None, experiment_dir: Path | None, seed: int | None,

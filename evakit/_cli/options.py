@@ -5,6 +5,9 @@
   seed is a clean usage error (exit 2) on every command.
 - :func:`experiment_dir_option`: ``-e/--experiment-dir`` (a folder, ``Path``).
 - :func:`output_file_option`, :func:`output_dir_option`: ``-o`` for a file or a folder.
+- :func:`config_argument`, :func:`config_option`: a study CONFIG, a YAML file or the name of a
+  built-in study (``eva2019``), resolved by :class:`StudyConfigType` through
+  :func:`evakit.config.builtin.find_study_config`, so every command takes the same values.
 """
 
 from __future__ import annotations
@@ -17,7 +20,6 @@ import click
 
 SEED_MAX = 2**32 - 1
 """Largest seed: numpy's ``RandomState`` and scikit-learn's ``random_state`` take < 2**32."""
-
 
 
 class SeedType(click.IntRange):
@@ -56,6 +58,46 @@ def experiment_dir_option(
     """``-e/--experiment-dir``: the experiment directory (``Path`` or None)."""
     return click.option("-e", "--experiment-dir", "experiment_dir",
                         type=click.Path(file_okay=False, path_type=Path), default=None,
+                        help=help)
+
+
+class StudyConfigType(click.ParamType):
+    """A study config: an existing YAML file, or the name of a built-in study (``eva2019``).
+
+    Converts to the config file's ``Path`` (a built-in study's name to the packaged file, an
+    existing path unchanged), resolved by :func:`evakit.config.builtin.find_study_config` as
+    :func:`evakit.config.load_study` does. Neither an existing file nor a built-in study's
+    name is a usage error (exit 2) that names both.
+    """
+
+    name = "config"
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Path:
+        from evakit.config.builtin import builtin_study_names, find_study_config
+
+        path = find_study_config(value)
+        if path.is_file():
+            return path
+        what = "is a folder" if path.is_dir() else "no such file"
+        self.fail(f"{value}: {what}; expected a YAML study file or the name of a built-in "
+                  f"study ({', '.join(builtin_study_names()) or 'none'})", param, ctx)
+
+
+STUDY_CONFIG = StudyConfigType()
+"""The click type of every study CONFIG argument and ``--config`` option."""
+
+
+def config_argument(required: bool = True) -> Decorator:
+    """The ``CONFIG`` argument: a YAML study file or a built-in study's name (``Path``)."""
+    return click.argument("config", type=STUDY_CONFIG, required=required, metavar="CONFIG")
+
+
+def config_option(help: str, *names: str, required: bool = False,
+                  default: str | None = None, show_default: str | bool = False) -> Decorator:
+    """``--config`` (or ``names``): a YAML study file or a built-in study's name (``Path``)."""
+    return click.option(*(names or ("--config",)), "config", type=STUDY_CONFIG,
+                        required=required, default=default, show_default=show_default,
                         help=help)
 
 

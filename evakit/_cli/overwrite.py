@@ -14,7 +14,8 @@ from evakit.contracts.overwrite import refuse_to_replace
 __all__ = ["force_option", "refuse_to_replace"]
 
 
-def force_option(what: str = "answer files"):
-    """The ``--force`` flag of a command that may replace ``what``."""
-    return click.option("--force", is_flag=True,
-                        help=f"Replace existing {what} (without it, the command refuses).")
+def force_option(what: str = "answer files", help: str | None = None):
+    """The ``--force`` flag of a command that may replace ``what`` (``help``: the whole help
+    text instead)."""
+    return click.option("--force", is_flag=True, help=help or
+                        f"Replace existing {what} (without it, the command refuses).")

@@ -5,13 +5,13 @@ from __future__ import annotations
 import click
 
 from evakit._cli.errors import os_errors_as
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_argument, experiment_dir_option, seed_option
 from evakit._cli.overwrite import force_option
 from evakit.errors import SimulationError
 
 
 @click.command("responses")
-@click.argument("config", type=click.Path(dir_okay=False))
+@config_argument()
 @experiment_dir_option()
 @click.option("-o", "--output", type=click.Path(dir_okay=False), default=None,
               help="Answer file (.csv, or .xlsx for long/wide; default: in the experiment "

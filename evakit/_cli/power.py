@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from evakit._cli.errors import os_errors_as
-from evakit._cli.options import seed_option
+from evakit._cli.options import config_argument, seed_option
 from evakit.errors import PowerError
 
 DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
@@ -13,7 +13,7 @@ DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
 
 
 @click.command("power")
-@click.argument("config", type=click.Path(dir_okay=False))
+@config_argument()
 @click.option("--participants", "participants_spec", default=None, metavar="N|A,B|START:STOP:STEP",
               help="Participant counts: 30, 20,30,40 or 10:60:2 (inclusive; default: the "
                    "config's participants.count, 10:60:2 with --replicate).")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option
+from evakit._cli.options import config_argument, experiment_dir_option
 from evakit.errors import RenderError
 
 
@@ -44,7 +44,7 @@ def _look_options(func):
 
 
 @click.command("trials")
-@click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@config_argument()
 @_stimulus_options("Trials")
 @click.option("--only", multiple=True, metavar="STIMULUS",
               help="Render only these stimuli (e.g. crossing__eva-g); repeatable.")
@@ -91,7 +91,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
 
 
 @click.command("identification")
-@click.argument("config", type=click.Path(exists=True, dir_okay=False, path_type=Path))
+@config_argument()
 @_stimulus_options("Agents")
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing agent manifests first (needs <exp>/gaits and gea.csv).")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_argument, experiment_dir_option, seed_option
 
 MISSING_HELP = (
     "Missing answers in the post hoc pairs and descriptives: pairwise (each pair on everyone "
@@ -113,7 +113,7 @@ def analyze_command(responses, identification, output_dir, alpha, correction, p_
 
 
 @click.command("report")
-@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@config_argument()
 @experiment_dir_option("Experiment folder holding study.sqlite [default: experiments/<name>/].")
 @click.option("-o", "--output-dir", "output_dir", type=click.Path(file_okay=False,
               path_type=Path), default=None, help="Report folder [default: reports/<name>/].")

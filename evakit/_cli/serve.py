@@ -6,11 +6,11 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option
+from evakit._cli.options import config_argument, experiment_dir_option
 
 
 @click.command("serve")
-@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@config_argument()
 @experiment_dir_option("Experiment directory: gaits/, gea.csv; recordings go to its trials/ "
                        "[default: experiments/<study name>/].")
 @click.option("--host", default="127.0.0.1", show_default=True,

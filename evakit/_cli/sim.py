@@ -7,11 +7,11 @@ from pathlib import Path
 
 import click
 
-from evakit._cli.options import experiment_dir_option, seed_option
+from evakit._cli.options import config_argument, experiment_dir_option, seed_option
 
 
 @click.command("trial")
-@click.argument("config", type=click.Path(dir_okay=False, path_type=Path))
+@config_argument()
 @click.option("--scenario", "scenario", help="Scenario id (e.g. crossing).")
 @click.option("--condition", "condition", help="Condition id (e.g. eva-g).")
 @click.option(

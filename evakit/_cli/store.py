@@ -7,7 +7,8 @@ from pathlib import Path
 import click
 
 from evakit._cli.errors import os_errors_as
-from evakit._cli.options import experiment_dir_option
+from evakit._cli.options import config_argument, config_option, experiment_dir_option
+from evakit._cli.overwrite import force_option
 from evakit.errors import IngestError, StoreError
 
 _FORMATS = ("long", "wide", "qualtrics", "xlsx")
@@ -16,8 +17,8 @@ _FORMATS = ("long", "wide", "qualtrics", "xlsx")
 def _ingest_options(func):
     options = [
         click.argument("file", type=click.Path(dir_okay=False)),
-        click.option("--config", "config", required=True, type=click.Path(dir_okay=False),
-                     help="The study config (ids, scales and labels to check against)."),
+        config_option("The study config (ids, scales and labels to check against): a YAML "
+                      "file or a built-in study's name.", required=True),
         experiment_dir_option(),
         click.option("--format", "fmt", type=click.Choice(_FORMATS), default=None,
                      help="Layout of FILE (default: detected from its name and header)."),
@@ -31,6 +32,9 @@ def _ingest_options(func):
                           "ImportIds in row 3; 1 when rows 2-3 were deleted)."),
         click.option("--replace", is_flag=True,
                      help="Replace stored answers this file changes (old values are logged)."),
+        force_option(help="Let the rejects file <stem>.rejects.csv replace a file of that name "
+                     "beside FILE that evakit did not write (without it, that file is kept and "
+                     "the rejects are only listed)."),
     ]
     for option in reversed(options):
         func = option(func)
@@ -38,7 +42,7 @@ def _ingest_options(func):
 
 
 def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
-            participant_column, sheet, header_rows, replace) -> None:
+            participant_column, sheet, header_rows, replace, force) -> None:
     from evakit.config import load_study
     from evakit.store.ingest import ingest_file
 
@@ -46,7 +50,7 @@ def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
     result = ingest_file(
         file, study, kind=kind, experiment_dir=experiment_dir, fmt=fmt, mapping=mapping,
         participant_column=participant_column, sheet=sheet, header_rows=header_rows,
-        replace=replace,
+        replace=replace, force=force,
     )
     click.echo(result.summary())
 
@@ -55,13 +59,14 @@ def _ingest(kind: str, file: str, config: str, experiment_dir, fmt, mapping,
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_responses_command(file, config, experiment_dir, fmt, mapping, participant_column,
-                             sheet, header_rows, replace) -> None:
+                             sheet, header_rows, replace, force) -> None:
     """Ingest questionnaire answers (all-or-nothing).
 
     FILE is long (participant, scenario, condition, item, response), wide (participant +
     <scenario>.<condition>.<item> columns), a Qualtrics export (with a mapping YAML), or an
     XLSX workbook of those. Answers may be numbers or the scale's labels. Bad values are all
-    reported and written to <stem>.rejects.csv; the database is then unchanged (exit 2).
+    reported and written to <stem>.rejects.csv (never over a file of that name that evakit did
+    not write, unless --force); the database is then unchanged (exit 2).
 
     \b
     Example:
@@ -70,14 +75,14 @@ def ingest_responses_command(file, config, experiment_dir, fmt, mapping, partici
           --format qualtrics --mapping export.mapping.yaml
     """
     _ingest("responses", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
-            header_rows, replace)
+            header_rows, replace, force)
 
 
 @click.command("identification")
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
-                                  participant_column, sheet, header_rows, replace) -> None:
+                                  participant_column, sheet, header_rows, replace, force) -> None:
     """Ingest emotion-identification answers (all-or-nothing).
 
     FILE is long (participant, agent, [emotion], response), wide (participant + one column
@@ -90,14 +95,14 @@ def ingest_identification_command(file, config, experiment_dir, fmt, mapping,
           --config configs/eva2019.yaml
     """
     _ingest("identification", file, config, experiment_dir, fmt, mapping, participant_column,
-            sheet, header_rows, replace)
+            sheet, header_rows, replace, force)
 
 
 @click.command("ratings")
 @_ingest_options
 @os_errors_as(IngestError)
 def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participant_column,
-                           sheet, header_rows, replace) -> None:
+                           sheet, header_rows, replace, force) -> None:
     """Ingest perception-study ratings (all-or-nothing).
 
     FILE is long (gait_id, rater, emotion, rating), wide (gait_id, rater + one column per
@@ -109,11 +114,11 @@ def ingest_ratings_command(file, config, experiment_dir, fmt, mapping, participa
       evakit ingest ratings experiments/eva2019/ratings.csv --config configs/eva2019.yaml
     """
     _ingest("ratings", file, config, experiment_dir, fmt, mapping, participant_column, sheet,
-            header_rows, replace)
+            header_rows, replace, force)
 
 
 @click.command("status")
-@click.argument("config", required=False, type=click.Path(dir_okay=False))
+@config_argument(required=False)
 @experiment_dir_option()
 @os_errors_as(StoreError)
 def status_command(config: str | None, experiment_dir: Path | None) -> None:

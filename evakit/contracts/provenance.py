@@ -100,6 +100,19 @@ def write_provenance(
     return side
 
 
+def is_evakit_sidecar(side: str | Path) -> bool:
+    """Whether the file ``side`` is a sidecar evakit wrote: a JSON object whose ``generator``
+    names an evakit program (every :func:`write_provenance` call does). A sidecar a user wrote
+    by hand, or any other file of that name, is not (:func:`evakit.contracts.overwrite.
+    refuse_to_replace_foreign` then keeps it without ``--force``)."""
+    try:
+        data = json.loads(Path(side).read_text(encoding="utf-8"))
+    except (OSError, ValueError):  # a folder, unreadable, not UTF-8, not JSON
+        return False
+    generator = data.get("generator") if isinstance(data, dict) else None
+    return isinstance(generator, str) and generator.startswith("evakit")
+
+
 def read_provenance(path: str | Path) -> Provenance:
     """Read the sidecar of the data file ``path``.
 

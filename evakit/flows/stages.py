@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 from evakit.contracts.csv_out import write_frame
 from evakit.contracts.layout import ExperimentDir, identification_answers_path
-from evakit.contracts.overwrite import refuse_to_replace
-from evakit.contracts.provenance import write_provenance
+from evakit.contracts.overwrite import refuse_to_replace, refuse_to_replace_foreign
+from evakit.contracts.provenance import is_evakit_sidecar, sidecar_path, write_provenance
 from evakit.errors import ConfigError, GaitError, GeaError, OverwriteError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -229,6 +229,7 @@ def simulate_perception_study(library: str | Path, output: str | Path, *, seed: 
     from evakit.participants.raters import PerceptionModel, ratings_provenance, simulate_ratings
 
     refuse_to_replace([output], force=force, what="perception ratings")
+    _refuse_foreign_sidecars([output], force=force)
     perception, scale = perception_settings(study)
     gaits = load_library(library)
     model = PerceptionModel()
@@ -542,6 +543,7 @@ def simulate_answers(study: Study, exp: ExperimentDir, *, seed: int | None = Non
         targets = [out, Path(identification_output) if identification_output
                    else identification_answers_path(out)]
     refuse_to_replace(targets, force=force, what="answers")
+    _refuse_foreign_sidecars(targets[:1] if layout == "qualtrics" else targets, force=force)
     trials, plan, source = experiment_schedule(study, exp, participants)
     seed = study.seed if seed is None else seed
     model = OrdinalModel.from_study(study)
@@ -575,6 +577,13 @@ def simulate_answers(study: Study, exp: ExperimentDir, *, seed: int | None = Non
             write_provenance(ipath, **info)
     return SimulatedAnswers(answers, ident, written, seed, source, len(trials),
                             trials["participant"].nunique())
+
+
+def _refuse_foreign_sidecars(data_files: list[Path | str | None], *, force: bool) -> None:
+    """Refuse (before anything is written) to replace a ``<file>.provenance.json`` beside
+    these data files that evakit did not write, unless ``force``."""
+    refuse_to_replace_foreign([sidecar_path(p) for p in data_files if p is not None],
+                              ours=is_evakit_sidecar, force=force, what="a provenance sidecar")
 
 
 def _model_source(study: Study) -> dict:

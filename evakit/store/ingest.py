@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from evakit.contracts.answers import SPECS, Records, read_records
 from evakit.contracts.layout import ExperimentDir
 from evakit.contracts.provenance import read_provenance
-from evakit.errors import IngestError
+from evakit.errors import IngestError, OverwriteError
 from evakit.store.database import (
     ScheduleRecord,
     check_study,
@@ -34,6 +34,7 @@ from evakit.store.validate import (
     Reject,
     format_rejects,
     rejects_path,
+    remove_stale_rejects,
     validate_records,
     write_rejects,
 )
@@ -119,6 +120,7 @@ def ingest_file(
     header_rows: int | None = None,
     replace: bool = False,
     db_path: str | Path | None = None,
+    force: bool = False,
 ) -> IngestResult:
     """Ingest one file of answers into the study database, all-or-nothing.
 
@@ -142,6 +144,11 @@ def ingest_file(
         record). Without it, any changed answer refuses the whole file.
     db_path : str or Path, optional
         Default ``<experiment dir>/study.sqlite``.
+    force : bool, default False
+        Let the rejects file ``<stem>.rejects.csv`` replace a file of that name beside the
+        input that evakit did not write (without it, such a file is left as it is and the
+        error says so). A clean ingest deletes the input's rejects file only when evakit
+        wrote it, whatever ``force``.
 
     Returns
     -------
@@ -150,7 +157,8 @@ def ingest_file(
     Raises
     ------
     IngestError
-        Bad values (all listed, also in ``<stem>.rejects.csv`` beside the input), changed
+        Bad values (all listed, also in ``<stem>.rejects.csv`` beside the input unless a
+        file of that name is not evakit's, see ``force``), changed
         answers without ``replace``, no schedule for responses/identification. The database
         is unchanged.
     StoreError
@@ -184,26 +192,24 @@ def ingest_file(
                 "the identification plan, so run 'evakit schedule CONFIG' first"
             )
         context = _context(trials, plan, gait_ids)
-        checked = (context, _validate_or_fail(records, study, context, path))
+        checked = (context, _validate_or_fail(records, study, context, path, force=force))
 
     created = not db.exists()
     try:
         result, recorded = _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest,
-                                      provenance, replace, path)
+                                      provenance, replace, path, force)
     except BaseException:
         if created:
             _remove_database(db)  # a failed first ingest leaves no database behind
         raise
     result.schedule = recorded
     result.simulated = simulated
-    stale = rejects_path(path)
-    if stale.exists():
-        stale.unlink()
+    remove_stale_rejects(path)  # only a rejects file evakit wrote; a user's file stays
     return result
 
 
 def _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest, provenance, replace,
-               path):
+               path, force):
     """The transaction of :func:`ingest_file`: ``(result, schedule record or None)``."""
     conn = open_database(db)
     try:
@@ -225,9 +231,9 @@ def _ingest_in(db, records, study, exp, kind, gait_ids, checked, digest, provena
             if checked is not None and checked[0] == context:
                 rows = checked[1]  # validated above against this very schedule
             else:
-                rows = _validate_or_fail(records, study, context, path)
+                rows = _validate_or_fail(records, study, context, path, force=force)
             result = _write(conn, records, rows, digest, provenance, replace, path, db,
-                            source=str(path.resolve()))
+                            source=str(path.resolve()), force=force)
     finally:
         conn.close()
     return result, recorded
@@ -352,11 +358,11 @@ def write_answers_in(
 
 
 def _validate_or_fail(records: Records, study: Study, context: Context, path: Path,
-                      rejects_file: bool = True) -> list:
+                      rejects_file: bool = True, force: bool = False) -> list:
     rows, rejects = validate_records(records, study, context)
     if rejects:
         _fail(path, rejects, f"{len(rejects)} bad value(s); nothing was ingested",
-              rejects_file=rejects_file)
+              rejects_file=rejects_file, force=force)
     if not rows:
         hint = ""
         if records.ignored_columns:
@@ -375,13 +381,19 @@ def _validate_or_fail(records: Records, study: Study, context: Context, path: Pa
 
 
 def _fail(path: Path, rejects: list[Reject], what: str, hint: str = "",
-          rejects_file: bool = True) -> None:
+          rejects_file: bool = True, force: bool = False) -> None:
+    """Raise the :class:`IngestError` listing ``rejects``, after writing them all to the
+    input's rejects file (``rejects_file``); a file of that name that evakit did not write is
+    replaced only with ``force``, else the message says it was left alone."""
     if not rejects_file:
         raise IngestError(f"{path}: {what}{hint}:\n  " + format_rejects(rejects),
                           rejects=rejects)
     target = rejects_path(path)
     try:
-        where = f"all of them are listed in {write_rejects(rejects, target)}"
+        where = f"all of them are listed in {write_rejects(rejects, target, force=force)}"
+    except OverwriteError:
+        where = (f"they were not written to {target}: a file of that name exists and evakit "
+                 "did not write it; pass --force to replace it")
     except OSError as exc:
         where = f"could not write {target}: {exc.strerror or exc}"
     raise IngestError(f"{path}: {what} ({where}){hint}:\n  " + format_rejects(rejects),
@@ -400,6 +412,7 @@ def _write(
     *,
     source: str,
     rejects_file: bool = True,
+    force: bool = False,
 ) -> IngestResult:
     kind = records.kind
     table, keys, value_col = _TABLES[kind]
@@ -439,7 +452,7 @@ def _write(
             path, rejects, f"{len(changed)} answer(s) differ from those already stored; "
             "nothing was ingested",
             hint="; pass --replace to replace them (the old values are kept in the ingest log)",
-            rejects_file=rejects_file,
+            rejects_file=rejects_file, force=force,
         )
     if not added and not changed:
         prev = conn.execute(

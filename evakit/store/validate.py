@@ -7,6 +7,7 @@ expected); validation never stops at the first one, so a researcher fixes a file
 from __future__ import annotations
 
 import difflib
+import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -14,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evakit.contracts.answers import SPECS, Records, parse_integer, printable
+from evakit.contracts.overwrite import refuse_to_replace_foreign
 
 if TYPE_CHECKING:  # pragma: no cover
     from evakit.config.schema import Scale, Study
@@ -321,23 +323,69 @@ def _ignore_foreign_wide_columns(records: Records, study: Study, context: Contex
         records.ignored_columns.extend(c for c in foreign if c not in records.ignored_columns)
 
 
-def write_rejects(rejects: list[Reject], path: Path) -> Path:
+REJECTS_HEADER = (",".join(REJECT_COLUMNS) + "\r\n").encode("ascii")
+"""The first line of every rejects file evakit writes (how it tells its own from a user's)."""
+
+
+def is_rejects_file(path: Path) -> bool:
+    """Whether ``path`` is a rejects file evakit wrote: a file whose first line is exactly
+    ``file,row,column,value,expected`` with the CRLF :func:`write_rejects` ends it with."""
+    try:
+        with Path(path).open("rb") as fh:
+            return fh.readline(len(REJECTS_HEADER) + 1) == REJECTS_HEADER
+    except OSError:  # a folder, unreadable: not ours
+        return False
+
+
+def write_rejects(rejects: list[Reject], path: Path, *, force: bool = False) -> Path:
     """Write rejects as CSV (``file, row, column, value, expected``), spreadsheet-safe.
 
     Written through :func:`evakit.contracts.csv_out.write_rows`: a bad value such as
-    ``=cmd|' /C calc'!A0`` is stored as ``'=cmd|' /C calc'!A0`` (see that module).
+    ``=cmd|' /C calc'!A0`` is stored as ``'=cmd|' /C calc'!A0`` (see that module). The file
+    goes to a temporary name beside ``path`` and is moved into place, so a failed write leaves
+    no half file and whatever was at ``path`` as it was.
+
+    Raises
+    ------
+    OverwriteError
+        ``path`` exists and is not a rejects file evakit wrote (:func:`is_rejects_file`), and
+        ``force`` is False: a user's own file of that name is never replaced without consent.
+    OSError
+        The file cannot be written (the temporary file is removed).
     """
     from evakit.contracts.csv_out import write_rows
 
-    return write_rows(
-        path, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
-        header=REJECT_COLUMNS, lineterminator="\r\n",
-    )
+    path = Path(path)
+    refuse_to_replace_foreign([path], ours=is_rejects_file, force=force, what="a rejects file")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        write_rows(
+            tmp, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
+            header=REJECT_COLUMNS, lineterminator="\r\n",
+        )
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
 
 
 def rejects_path(input_path: Path) -> Path:
     """``<input stem>.rejects.csv`` beside the input."""
     return input_path.with_name(input_path.stem + ".rejects.csv")
+
+
+def remove_stale_rejects(input_path: Path) -> Path | None:
+    """After a clean ingest, delete the input's rejects file if evakit wrote it.
+
+    Returns the file removed, or None; a file of that name that evakit did not write
+    (:func:`is_rejects_file`) is left alone.
+    """
+    target = rejects_path(Path(input_path))
+    if target.is_file() and is_rejects_file(target):
+        target.unlink()
+        return target
+    return None
 
 
 def format_rejects(rejects: list[Reject], limit: int = MESSAGE_LIMIT) -> str:

@@ -65,21 +65,16 @@ def is_loopback(host: str) -> bool:
 
 
 def three_dir() -> Path:
-    """Where ``npm ci`` put three.js (``<repo>/node_modules/three``).
+    """Where the viewer's three.js is (:func:`evakit.web.three_js.find_three`).
 
     Raises
     ------
     ServeError
-        three.js is not installed.
+        three.js is not installed (or not the pinned version); the message says how to fix it.
     """
-    root = Path(__file__).resolve().parents[2]
-    d = root / "node_modules" / "three"
-    if not (d / "build" / "three.module.js").is_file():
-        raise ServeError(
-            f"three.js is not installed in {d.parent}: run scripts/setup.sh (it runs `npm ci` "
-            "from package-lock.json), then start evakit serve again"
-        )
-    return d
+    from evakit.web.three_js import find_three
+
+    return find_three()
 
 
 def create_app(settings: ServerSettings):
@@ -88,13 +83,15 @@ def create_app(settings: ServerSettings):
     Raises
     ------
     ServeError
-        three.js is missing, or the experiment lacks its gait library or ``gea.csv``.
+        three.js is missing (checked first, see :mod:`evakit.web.three_js`), or the experiment
+        lacks its gait library or ``gea.csv``.
     """
     from starlette.applications import Starlette
 
     from evakit.web.auth import TokenMiddleware, new_token
     from evakit.web.routes import assets, perception, sessions, trials
 
+    three = three_dir()  # first: a missing viewer library stops the start, before any bind
     if settings.stimuli not in ("live", "video"):
         raise ServeError(f"stimuli '{settings.stimuli}' must be live or video")
     exp = ExperimentDir(settings.experiment_dir)
@@ -112,7 +109,7 @@ def create_app(settings: ServerSettings):
         raise ServeError(f"{exp}: the perception study needs the study database (run "
                          "`evakit schedule` first)")
     routes = [*trials.routes(settings), *session_routes, *perception.routes(settings),
-              *assets.routes(three_dir())]
+              *assets.routes(three)]
     app = Starlette(routes=routes)
     app.state.settings = settings
     if settings.token:

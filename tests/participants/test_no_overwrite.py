@@ -96,3 +96,45 @@ def test_run_demo_refuses_a_directory_it_did_not_make(tmp_path):
     with pytest.raises(OverwriteError, match="not a directory made by evakit demo"):
         run_demo(DemoSettings(experiment_dir=real, report_dir=tmp_path / "r", render=False))
     assert sorted(p.name for p in real.iterdir()) == ["responses.csv"]
+
+
+# a sidecar is named after the data file: one a user wrote is never replaced without --force
+
+
+def test_a_provenance_sidecar_evakit_did_not_write_is_kept(tmp_path, eva_study):
+    import pytest
+
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.contracts.provenance import is_evakit_sidecar
+    from evakit.errors import OverwriteError
+    from evakit.flows.stages import simulate_answers
+
+    exp = ExperimentDir(tmp_path / "exp")
+    out = tmp_path / "answers.csv"
+    mine = tmp_path / "answers.csv.provenance.json"
+    mine.write_text('{"simulated": false, "note": "pilot answers, typed in by RA"}\n')
+    with pytest.raises(OverwriteError) as info:
+        simulate_answers(eva_study, exp, participants=2, output=out)
+    assert f"evakit did not write with a provenance sidecar:\n  {mine}" in info.value.message
+    assert not out.exists() and "typed in by RA" in mine.read_text()  # nothing written
+    made = simulate_answers(eva_study, exp, participants=2, output=out, force=True)
+    assert out in made.written and is_evakit_sidecar(mine)
+    # evakit's own sidecar, left without its data file, is replaced without --force
+    for data in made.written:
+        data.unlink()
+    simulate_answers(eva_study, exp, participants=2, output=out, seed=9)
+    assert '"seed": 9' in mine.read_text()
+
+
+def test_simulate_ratings_keeps_a_user_s_sidecar(tmp_path, eva_config_path):
+    exp = tmp_path / "exp"
+    synth = CliRunner().invoke(cli, ["gait", "synth", "--config", str(eva_config_path), "-e",
+                                     str(exp), "--n", "8"])
+    assert synth.exit_code == 0, synth.output
+    mine = exp / "ratings.csv.provenance.json"
+    mine.write_text("not json at all")
+    args = ["simulate", "ratings", "-c", str(eva_config_path), "-e", str(exp)]
+    refused = CliRunner().invoke(cli, args)
+    assert refused.exit_code == 2 and str(mine) in refused.output
+    assert mine.read_text() == "not json at all" and not (exp / "ratings.csv").exists()
+    assert CliRunner().invoke(cli, [*args, "--force"]).exit_code == 0

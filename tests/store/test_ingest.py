@@ -468,7 +468,7 @@ def test_rejects_beside_a_read_only_input(tmp_path, eva_study, exp, rows_csv, mo
 
     path = rows_csv(tmp_path / "bad.csv", [HEADER, ["P99", "garden", "eva-g", "Q1", "4"]])
 
-    def refuse(rejects, target):
+    def refuse(rejects, target, **kw):
         raise PermissionError(13, "Permission denied")
 
     monkeypatch.setattr(ingest_module, "write_rejects", refuse)

@@ -1,0 +1,128 @@
+"""``<stem>.rejects.csv`` is written beside the input: never over (nor deleting) a file of that
+name that evakit did not write, unless ``--force``; and never half-written."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from evakit.cli import cli
+from evakit.errors import IngestError
+from evakit.store import validate
+from evakit.store.ingest import ingest_file
+from evakit.store.validate import is_rejects_file
+
+CONFIG = Path(__file__).resolve().parents[2] / "configs" / "eva2019.yaml"
+HEADER = ["participant", "scenario", "condition", "item", "response"]
+MINE = b"my notes on the rejected participants\r\nP99: withdrew\r\n"
+
+
+@pytest.fixture
+def bad(tmp_path, rows_csv):
+    """An answer file with one bad value (P99 is not scheduled)."""
+    return rows_csv(tmp_path / "bad.csv", [HEADER, ["P99", "garden", "eva-g", "Q1", "4"]])
+
+
+def _rows(path: Path) -> list[dict]:
+    with path.open(newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_a_user_s_file_of_that_name_is_kept(tmp_path, eva_study, exp, bad):
+    # it used to be replaced by the rejects without a word
+    mine = tmp_path / "bad.rejects.csv"
+    mine.write_bytes(MINE)
+    with pytest.raises(IngestError) as info:
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    msg = info.value.message
+    assert (f"they were not written to {mine}: a file of that name exists and evakit did not "
+            "write it; pass --force to replace it") in msg
+    assert "bad.csv:2: column 'participant': 'P99'" in msg  # the rejects are still listed
+    assert info.value.exit_code == 2
+    assert mine.read_bytes() == MINE
+    assert not (exp / "study.sqlite").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv", "bad.rejects.csv", "exp"]
+
+
+def test_force_replaces_it(tmp_path, eva_study, exp, bad):
+    mine = tmp_path / "bad.rejects.csv"
+    mine.write_bytes(MINE)
+    with pytest.raises(IngestError, match="all of them are listed in .*bad.rejects.csv"):
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp, force=True)
+    assert [(r["row"], r["column"], r["value"]) for r in _rows(mine)] == [
+        ("2", "participant", "P99")]
+
+
+def test_the_command_refuses_then_forces(tmp_path, exp, bad):
+    mine = tmp_path / "bad.rejects.csv"
+    mine.write_bytes(MINE)
+    args = ["ingest", "responses", str(bad), "--config", str(CONFIG), "-e", str(exp)]
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 2, result.output
+    assert f"not written to {mine}" in result.output and "--force" in result.output
+    assert mine.read_bytes() == MINE
+    result = CliRunner().invoke(cli, [*args, "--force"])
+    assert result.exit_code == 2 and f"all of them are listed in {mine}" in result.output
+    assert is_rejects_file(mine)
+
+
+def test_evakit_s_own_rejects_file_is_replaced(tmp_path, eva_study, exp, bad, rows_csv):
+    with pytest.raises(IngestError):
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    rows_csv(bad, [HEADER, ["P98", "garden", "eva-g", "Q1", "4"]])
+    with pytest.raises(IngestError, match="all of them are listed in"):
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    assert [r["value"] for r in _rows(tmp_path / "bad.rejects.csv")] == ["P98"]
+
+
+def test_a_clean_ingest_deletes_only_evakit_s_rejects_file(tmp_path, eva_study, exp, answers):
+    good = tmp_path / "answers.csv"
+    answers.to_csv(good, index=False)
+    mine = tmp_path / "answers.rejects.csv"
+    mine.write_bytes(MINE)
+    ingest_file(good, eva_study, kind="responses", experiment_dir=exp)
+    assert mine.read_bytes() == MINE  # it used to be deleted as a stale rejects file
+    # evakit's own stale rejects file goes
+    validate.write_rejects([validate.Reject("answers.csv", 2, "item", "Q9", "an item")], mine,
+                           force=True)
+    ingest_file(good, eva_study, kind="responses", experiment_dir=exp)
+    assert not mine.exists()
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_half_file(tmp_path, eva_study, exp, bad,
+                                                            monkeypatch):
+    with pytest.raises(IngestError):
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    target = tmp_path / "bad.rejects.csv"
+    before = target.read_bytes()
+    from evakit.contracts import csv_out
+
+    real = csv_out.write_rows
+
+    def half(path, rows, **kw):  # the disk fills after the header
+        real(path, [], **kw)
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(csv_out, "write_rows", half)
+    with pytest.raises(IngestError, match="could not write .*bad.rejects.csv: No space left"):
+        ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    assert target.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv", "bad.rejects.csv", "exp"]
+
+
+@pytest.mark.parametrize("text, ours", [
+    (b"file,row,column,value,expected\r\nbad.csv,2,item,Q9,x\r\n", True),
+    (b"file,row,column,value,expected\r\n", True),
+    (b"file,row,column,value,expected\n", False),  # not how evakit ends its lines
+    (b"file,row,column,value,expected,note\r\n", False),
+    (MINE, False),
+    (b"", False),
+])
+def test_what_counts_as_evakit_s_rejects_file(tmp_path, text, ours):
+    path = tmp_path / "x.rejects.csv"
+    path.write_bytes(text)
+    assert is_rejects_file(path) is ours
+    assert is_rejects_file(tmp_path) is False  # a folder
