@@ -1,7 +1,10 @@
 """Whole participant sessions run in a browser (``evakit serve``), as plain Python.
 
 - :mod:`evakit.sessions.pages`: a participant's pages from the recorded schedule and config;
-- :mod:`evakit.sessions.progress`: which pages are done, who may write (the open tab);
+- :mod:`evakit.sessions.progress`: which pages are done, reopened pages;
+- :mod:`evakit.sessions.tabs`: the one-tab rule (only one tab writes; another can take over)
+  of sessions and the perception study alike;
+- :mod:`evakit.sessions.perception`: the gait perception study's clips and ratings;
 - :mod:`evakit.sessions.submit`: one submitted page into the study database through the
   ingest checks (:func:`evakit.store.ingest.write_answers_in`);
 - :mod:`evakit.sessions.demographics`: the demographics answers and their summary;

@@ -4,7 +4,9 @@ Each rater sees ``n`` gait clips (``evakit render gaits``: ``gait_clips/gait_cli
 for that rater from a seeded generator (the study seed and the rater id), one at a time, and
 rates each on every emotion of the config on the perception scale. Answers go through the
 ingest checks (:func:`evakit.store.ingest.write_answers_in`, kind ``ratings``) into the
-``ratings`` table that ``evakit gea label`` reads.
+``ratings`` table that ``evakit gea label`` reads. As in a session, only one browser tab
+writes for a rater and another tab can take over (:mod:`evakit.sessions.tabs`, the same
+rule and code as the sessions').
 """
 
 from __future__ import annotations
@@ -20,10 +22,14 @@ from evakit.config.schema import Study
 from evakit.contracts.answers import Cell, Record, Records
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import IngestError, ServeError
-from evakit.sessions.progress import now
-from evakit.sessions.submit import SessionRefusedError
+from evakit.sessions.clock import now
+from evakit.sessions.refusal import SessionRefusedError
+from evakit.sessions.tabs import rater_writer, require_tab
 from evakit.store.database import transaction
 from evakit.store.ingest import write_answers_in
+
+CONTROL_FIELDS = ("gait", "client")
+"""Form fields a rating page sends besides the ratings: the clip and the tab's id."""
 
 
 def gait_clips(experiment_dir: str | Path) -> dict[str, Path]:
@@ -69,27 +75,34 @@ def next_gait(conn, study: Study, rater: str, plan: list[str]) -> str | None:
 
 def submit_rating(conn: sqlite3.Connection, study: Study, rater: str, plan: list[str],
                   form: dict[str, str], *, db: Path) -> bool:
-    """Store one clip's ratings (``form``: ``gait`` and one field per emotion).
+    """Store one clip's ratings (``form``: ``gait``, ``client`` the tab's id, and one field
+    per emotion).
 
     Returns False for a no-op re-submit.
 
     Raises
     ------
     SessionRefusedError
+        409 another tab writes for this rater (:func:`evakit.sessions.tabs.require_tab`),
         404 a gait not in the rater's plan, 409 not the current clip or changed ratings,
-        400 a missing, unknown or out-of-scale field.
+        400 a missing, unknown or out-of-scale field. The database is unchanged.
     """
-    gait = form.get("gait", "")
-    if gait not in plan:
-        raise SessionRefusedError(404, f"gait '{gait[:40]}' is not one of this rater's clips")
-    unknown = sorted(set(form) - {"gait", *study.emotions})
-    if unknown:
-        raise SessionRefusedError(400, f"no field(s) {', '.join(u[:40] for u in unknown[:5])}"
-                                  f"; expected gait and {', '.join(study.emotions)}")
-    missing = [e for e in study.emotions if not form.get(e, "").strip()]
-    if missing:
-        raise SessionRefusedError(400, f"rate every emotion: {', '.join(missing)} not rated")
+    gait, client = form.get("gait", ""), form.get("client", "")
     with transaction(conn):
+        require_tab(conn, rater_writer(rater), client)
+        if gait not in plan:
+            raise SessionRefusedError(404, f"gait '{gait[:40]}' is not one of this rater's "
+                                      "clips")
+        unknown = sorted(set(form) - {*CONTROL_FIELDS, *study.emotions})
+        if unknown:
+            raise SessionRefusedError(400, f"no field(s) "
+                                      f"{', '.join(u[:40] for u in unknown[:5])}; expected "
+                                      f"{', '.join(CONTROL_FIELDS)} and "
+                                      f"{', '.join(study.emotions)}")
+        missing = [e for e in study.emotions if not form.get(e, "").strip()]
+        if missing:
+            raise SessionRefusedError(400, f"rate every emotion: {', '.join(missing)} not "
+                                      "rated")
         done = rated(conn, study, rater)
         current = next((g for g in plan if g not in done), None)
         if gait not in done and gait != current:
@@ -105,7 +118,7 @@ def submit_rating(conn: sqlite3.Connection, study: Study, rater: str, plan: list
             result = write_answers_in(
                 conn, records, study, source=f"web:perception/{rater}/{gait}", db=db,
                 provenance={"source": "web", "study": "perception", "rater": rater,
-                            "gait": gait, "time": now()})
+                            "gait": gait, "client": client, "time": now()})
         except IngestError as exc:
             if "differ from those already stored" in exc.message:
                 raise SessionRefusedError(409, f"clip {gait} is rated already with other "

@@ -2,19 +2,17 @@
 
 from __future__ import annotations
 
-import secrets
 import sqlite3
 from dataclasses import dataclass
-from datetime import UTC, datetime
 
 from evakit.config.schema import Study
+from evakit.sessions.clock import now
 from evakit.sessions.pages import Page, session_pages
+from evakit.sessions.tabs import open_tab, participant_writer, writing_tab
 from evakit.store.database import transaction
 
-
-def now() -> str:
-    """The current UTC time as ISO 8601 (seconds)."""
-    return datetime.now(UTC).isoformat(timespec="seconds")
+__all__ = ["Progress", "current_page", "done_pages", "now", "open_client", "progress",
+           "reopen_page", "reopened_pages", "writing_client"]
 
 
 def done_pages(conn: sqlite3.Connection, study: Study, participant: str) -> set[str]:
@@ -69,28 +67,21 @@ def progress(conn: sqlite3.Connection, study: Study, participant: str) -> Progre
     """``participant``'s progress."""
     pages = [p for p in session_pages(conn, study, participant) if p.kind != "end"]
     done = done_pages(conn, study, participant)
-    row = conn.execute("SELECT opened FROM web_clients WHERE participant = ?",
-                       (participant,)).fetchone()
+    holder = writing_tab(conn, participant_writer(participant))
     return Progress(participant, sum(p.id in done for p in pages), len(pages),
-                    current_page(conn, study, participant).id, row[0] if row else None)
+                    current_page(conn, study, participant).id, holder[1] if holder else None)
 
 
 def open_client(conn: sqlite3.Connection, participant: str) -> str:
-    """Make a new client (browser tab) id the only one that may write for ``participant``."""
-    client = secrets.token_urlsafe(12)
-    with transaction(conn):
-        conn.execute(
-            "INSERT INTO web_clients(participant, client, opened) VALUES (?, ?, ?) "
-            "ON CONFLICT(participant) DO UPDATE SET client = excluded.client, "
-            "opened = excluded.opened", (participant, client, now()))
-    return client
+    """Make a new client (browser tab) id the only one that may write for ``participant``
+    (:func:`evakit.sessions.tabs.open_tab` of the participant)."""
+    return open_tab(conn, participant_writer(participant))
 
 
 def writing_client(conn: sqlite3.Connection, participant: str) -> tuple[str, str] | None:
-    """``(client id, opened)`` of the tab that may write, or None."""
-    row = conn.execute("SELECT client, opened FROM web_clients WHERE participant = ?",
-                       (participant,)).fetchone()
-    return (row[0], row[1]) if row else None
+    """``(client id, opened)`` of the tab that may write, or None
+    (:func:`evakit.sessions.tabs.writing_tab` of the participant)."""
+    return writing_tab(conn, participant_writer(participant))
 
 
 def reopen_page(conn: sqlite3.Connection, study: Study, participant: str, page_id: str) -> None:

@@ -16,25 +16,21 @@ from pathlib import Path
 
 from evakit.config.schema import Study
 from evakit.contracts.answers import Cell, Record, Records
-from evakit.errors import IngestError, ServeError
+from evakit.errors import IngestError
+from evakit.sessions.clock import now
 from evakit.sessions.demographics import check_demographics
 from evakit.sessions.pages import Page, session_pages
-from evakit.sessions.progress import done_pages, now, reopened_pages, writing_client
+from evakit.sessions.progress import done_pages, reopened_pages
+from evakit.sessions.refusal import SessionRefusedError
+from evakit.sessions.tabs import participant_writer, require_tab
 from evakit.store.database import transaction
 from evakit.store.ingest import write_answers_in
 
+__all__ = ["CONTROL_FIELDS", "SessionRefusedError", "SubmitResult", "answer_fields",
+           "submit_page"]
+
 CONTROL_FIELDS = ("page", "client")
 """Form fields every page sends besides its answers."""
-
-
-class SessionRefusedError(ServeError):
-    """A submitted page refused: ``status`` is the HTTP status to answer with."""
-
-    bad_input_default = True
-
-    def __init__(self, status: int, message: str) -> None:
-        super().__init__(message)
-        self.status = status
 
 
 @dataclass(frozen=True)
@@ -84,13 +80,7 @@ def submit_page(conn: sqlite3.Connection, study: Study, participant: str,
     """
     page_id, client = form.get("page", ""), form.get("client", "")
     with transaction(conn):
-        holder = writing_client(conn, participant)
-        if holder is None or holder[0] != client:
-            raise SessionRefusedError(409, (
-                f"this session of {participant} was opened in another window or tab"
-                + (f" at {holder[1]}" if holder else "")
-                + "; only that one can save answers. Close this one and continue there, or "
-                "reload this page to continue here instead"))
+        require_tab(conn, participant_writer(participant), client)
         pages = {p.id: p for p in session_pages(conn, study, participant)}
         page = pages.get(page_id)
         if page is None or page.kind == "end":

@@ -15,7 +15,9 @@ Tables (schema version in ``PRAGMA user_version``, see :data:`MIGRATIONS`):
 - ``web_pages(participant, page, client, time, ingest_id)``: every page a participant finished
   in a browser session; ``web_clients(participant, client, opened)``: the one browser tab that
   may write for a participant; ``web_reopened(participant, page, time)``: pages the researcher
-  reopened for a changed answer.
+  reopened for a changed answer;
+- ``web_rater_clients(rater, client, opened)`` (v4): the one browser tab that may write for a
+  rater of the perception study (``evakit serve --perception``).
 
 Connections run in WAL mode with foreign keys on; every write is one ``BEGIN IMMEDIATE ...
 COMMIT`` transaction (:func:`transaction`), so a crash part-way leaves the file as it was. A
@@ -143,6 +145,14 @@ MIGRATIONS: tuple[Migration, ...] = (
                 participant TEXT NOT NULL REFERENCES participants(id),
                 page TEXT NOT NULL, time TEXT NOT NULL,
                 PRIMARY KEY (participant, page))""",
+        ),
+    ),
+    Migration(
+        4,
+        "perception study: the one browser tab that may write for a rater",
+        (
+            """CREATE TABLE web_rater_clients (
+                rater TEXT PRIMARY KEY, client TEXT NOT NULL, opened TEXT NOT NULL)""",
         ),
     ),
 )

@@ -1,4 +1,5 @@
-"""The online gait perception study (Section 3.3) over HTTP: raters, clips, ratings table."""
+"""The online gait perception study (Section 3.3) over HTTP: raters, clips, ratings table,
+and the one-tab rule it shares with the sessions (:mod:`evakit.sessions.tabs`)."""
 
 from __future__ import annotations
 
@@ -15,15 +16,56 @@ from evakit.sessions.perception import rater_gaits
 from evakit.web.app import ServerSettings, create_app
 
 N = 3
+LINK = re.compile(r"/perception/(R[0-9a-f]+)\?key=([A-Za-z0-9_-]+)")
 
 
 @pytest.fixture
-def perception(short, sexp):
+def app(short, sexp):
     gait_experiment(sexp)
     ids = gait_clip_files(sexp)
     app = create_app(ServerSettings(study=short, experiment_dir=sexp, stimuli="video",
                                     researcher_token="R", perception_clips=N))
+    return app, ids
+
+
+@pytest.fixture
+def perception(app):
+    app, ids = app
     return TestClient(app), ids
+
+
+class Rater:
+    """One browser tab of a rater: a new rater from ``/perception``, or another tab opening
+    the link of ``rater``/``key`` (it is then not the writing tab)."""
+
+    def __init__(self, client: TestClient, rater: str | None = None,
+                 key: str | None = None) -> None:
+        self.c = client
+        if rater is None:
+            r = client.get("/perception")
+            self.rater, self.key = LINK.search(str(r.url)).groups()
+        else:
+            self.rater, self.key = rater, key
+            r = client.get(self.url)
+        self.status, self.html = r.status_code, r.text
+        m = re.search(r"client=([A-Za-z0-9_-]+)", str(r.url))
+        self.client_id = m.group(1) if m else None
+
+    @property
+    def url(self) -> str:
+        return f"/perception/{self.rater}?key={self.key}"
+
+    def page(self):
+        return self.c.get(f"{self.url}&client={self.client_id}")
+
+    def post(self, form: dict, client_id: str | None = None):
+        return self.c.post(self.url, data={"client": client_id or self.client_id, **form},
+                           follow_redirects=False)
+
+    def take_over(self) -> str:
+        r = self.c.post(f"/perception/{self.rater}/open?key={self.key}")
+        self.client_id = re.search(r"client=([A-Za-z0-9_-]+)", str(r.url)).group(1)
+        return self.client_id
 
 
 def dump(db) -> str:
@@ -40,31 +82,32 @@ def test_raters_rate_their_clips_into_the_ratings_table(perception, short, sexp)
     given = {}
     raters = []
     for r_i in range(2):
-        r = client.get("/perception")
-        rater, key = re.search(r"/perception/(R[0-9a-f]+)\?key=([A-Za-z0-9_-]+)",
-                               str(r.url)).groups()
+        tab = Rater(client)
+        assert tab.status == 200 and tab.client_id
+        rater = tab.rater
         raters.append(rater)
         plan = rater_gaits(short, rater, ids, N)
         assert len(set(plan)) == N and set(plan) <= set(ids)
         assert plan == rater_gaits(short, rater, ids, N)  # seeded: the same every time
         for k in range(N):
-            text = client.get(f"/perception/{rater}?key={key}").text
+            text = tab.page().text
             assert f"Clip {k + 1} of {N}" in text
             gait = re.search(r"name='gait' value='([^']+)'", text).group(1)
+            assert f"name='client' value='{tab.client_id}'" in text
             assert gait == plan[k]
-            assert client.get(f"/perception/{rater}/clip/{gait}?key={key}").content[4:8] == \
-                b"ftyp"
+            assert client.get(f"/perception/{rater}/clip/{gait}?key={tab.key}").content[4:8] \
+                == b"ftyp"
             form = {e: str(1 + (j + k + r_i) % 5) for j, e in enumerate(short.emotions)}
             given.update({(gait, rater, e): int(v) for e, v in form.items()})
-            assert client.post(f"/perception/{rater}?key={key}", data={"gait": gait, **form},
-                               follow_redirects=False).status_code == 303
-        assert "You rated all" in client.get(f"/perception/{rater}?key={key}").text
+            assert tab.post({"gait": gait, **form}).status_code == 303
+        assert "You rated all" in tab.page().text
     conn = sqlite3.connect(db)
     stored = {(g, r, e): v for g, r, e, v in conn.execute(
         "SELECT gait_id, rater, emotion, rating FROM ratings")}
     assert stored == given
     assert conn.execute("SELECT count(*) FROM ingests WHERE kind='ratings' AND format='web'"
                         ).fetchone()[0] == 2 * N
+    assert {r for (r,) in conn.execute("SELECT rater FROM web_rater_clients")} == set(raters)
     conn.close()
     out = sexp / "gea_web.csv"
     result = CliRunner().invoke(cli, ["gea", "label", str(db), "-c", str(short.source),
@@ -74,20 +117,17 @@ def test_raters_rate_their_clips_into_the_ratings_table(perception, short, sexp)
 
 
 @pytest.mark.parametrize("case", ["not my clip", "out of scale", "missing emotion",
-                                  "unknown field", "later clip", "changed", "wrong key"])
+                                  "unknown field", "later clip", "changed", "wrong key",
+                                  "no tab", "forged tab"])
 def test_hostile_ratings_are_refused(perception, short, sexp, case):
     client, ids = perception
-    r = client.get("/perception")
-    rater, key = re.search(r"/perception/(R[0-9a-f]+)\?key=([A-Za-z0-9_-]+)",
-                           str(r.url)).groups()
-    plan = rater_gaits(short, rater, ids, N)
+    tab = Rater(client)
+    plan = rater_gaits(short, tab.rater, ids, N)
     good = {e: "3" for e in short.emotions}
-    url = f"/perception/{rater}?key={key}"
-    client.post(url, data={"gait": plan[0], **good})
+    tab.post({"gait": plan[0], **good})
     db = sexp / "study.sqlite"
     before = dump(db)
-    assert client.post(url, data={"gait": plan[0], **good},
-                       follow_redirects=False).status_code == 303  # replay: no-op
+    assert tab.post({"gait": plan[0], **good}).status_code == 303  # replay: no-op
     assert dump(db) == before
     other = next(g for g in ids if g not in plan)
     form, expected = {
@@ -98,8 +138,52 @@ def test_hostile_ratings_are_refused(perception, short, sexp, case):
         "later clip": ({"gait": plan[2], **good}, 409),
         "changed": ({"gait": plan[0], **good, short.emotions[1]: "5"}, 409),
         "wrong key": ({"gait": plan[1], **good}, 403),
+        "no tab": ({"gait": plan[1], **good}, 409),
+        "forged tab": ({"gait": plan[1], **good}, 409),
     }[case]
-    target = url if case != "wrong key" else f"/perception/{rater}?key={'A' * 22}"
-    r = client.post(target, data=form, follow_redirects=False)
+    if case == "wrong key":
+        r = client.post(f"/perception/{tab.rater}?key={'A' * 22}",
+                        data={"client": tab.client_id, **form}, follow_redirects=False)
+    elif case == "no tab":
+        r = client.post(tab.url, data=form, follow_redirects=False)
+    elif case == "forged tab":
+        r = tab.post(form, client_id="A" * 16)
+    else:
+        r = tab.post(form)
     assert r.status_code == expected, r.text
     assert dump(db) == before
+
+
+def test_a_raters_second_tab_is_refused_until_it_takes_over(app, short, sexp):
+    app, ids = app
+    first = Rater(TestClient(app))
+    plan = rater_gaits(short, first.rater, ids, N)
+    db = sexp / "study.sqlite"
+    good = {e: "4" for e in short.emotions}
+    assert first.post({"gait": plan[0], **good}).status_code == 303
+    # a second tab (another browser: its own cookies) opens the same link
+    second = Rater(TestClient(app), first.rater, first.key)
+    assert second.status == 409 and second.client_id is None
+    assert "open in another window" in second.html and "Continue here" in second.html
+    assert f"action='/perception/{first.rater}/open?key={first.key}'" in second.html
+    before = dump(db)
+    r = second.post({"gait": plan[1], **good})  # it has no tab id: its write is refused
+    assert r.status_code == 409 and "another window or tab" in r.text
+    assert dump(db) == before
+    assert first.page().status_code == 200  # the first tab still writes
+    new_id = second.take_over()
+    assert new_id != first.client_id
+    assert "Clip 2 of 3" in second.page().text
+    before = dump(db)
+    r = first.post({"gait": plan[1], **good})  # the old tab has lost the right to write
+    assert r.status_code == 409 and "another window or tab" in r.text
+    assert dump(db) == before
+    old = first.page()
+    assert old.status_code == 409 and "Continue here" in old.text
+    assert second.post({"gait": plan[1], **good}).status_code == 303
+    conn = sqlite3.connect(db)
+    assert conn.execute("SELECT count(*) FROM ratings WHERE gait_id = ? AND rater = ?",
+                        (plan[1], first.rater)).fetchone()[0] == len(short.emotions)
+    (prov,) = conn.execute("SELECT provenance FROM ingests ORDER BY id DESC").fetchone()
+    conn.close()
+    assert f'"client": "{new_id}"' in prov

@@ -32,7 +32,7 @@ def test_new_database_has_schema_wal_and_foreign_keys(tmp_path):
     db = tmp_path / "sub" / "study.sqlite"
     conn = open_database(db)
     try:
-        assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 3
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 4
         assert conn.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
         assert conn.execute("PRAGMA foreign_keys").fetchone()[0] == 1
         assert {"participants", "schedule", "identification_plan", "responses",
@@ -112,6 +112,28 @@ def test_migrate_v1_database_forward(tmp_path):
     conn = open_database(db)
     assert apply_migrations(conn) == []
     conn.close()
+
+
+def test_migrate_v3_session_database_forward(tmp_path):
+    """A v3 database with a browser session's open tab gains the raters' tab table (v4) and
+    keeps the session's tab, so the participant's tab still writes after the upgrade."""
+    from evakit.sessions.tabs import participant_writer, rater_writer, writing_tab
+
+    db = tmp_path / "study.sqlite"
+    conn = sqlite3.connect(db, isolation_level=None)
+    conn.execute("PRAGMA foreign_keys = ON")
+    assert apply_migrations(conn, target=3) == [1, 2, 3]
+    conn.execute("INSERT INTO participants VALUES ('P01', 1)")
+    conn.execute("INSERT INTO web_clients VALUES ('P01', 'tab-1', '2026-01-01T00:00:00+00:00')")
+    conn.close()
+    conn = open_database(db)
+    try:
+        assert conn.execute("PRAGMA user_version").fetchone()[0] == SCHEMA_VERSION == 4
+        assert writing_tab(conn, participant_writer("P01")) == (
+            "tab-1", "2026-01-01T00:00:00+00:00")
+        assert writing_tab(conn, rater_writer("R0")) is None
+    finally:
+        conn.close()
 
 
 def test_migrations_are_contiguous():

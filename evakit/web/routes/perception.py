@@ -2,31 +2,38 @@
 
 ==================================================  =============================================
 ``GET  /perception``                                a new rater: an id, then its first clip
-``GET  /perception/{rater}``                        the rater's next clip (``?key=`` its key)
+``GET  /perception/{rater}``                        the rater's next clip (``?key=`` its key,
+                                                    ``&client=`` the tab that may write)
 ``POST /perception/{rater}``                        one clip's ratings, every emotion 1..5
+``POST /perception/{rater}/open``                   make this tab the one that writes
 ``GET  /perception/{rater}/clip/{gait}``            the rendered clip (``gait_clips.csv``)
 ==================================================  =============================================
 
 Served when ``evakit serve --perception N`` is given: each rater gets ``N`` clips drawn for
 them (:func:`evakit.sessions.perception.rater_gaits`). Ratings go through the ingest checks into
-the ``ratings`` table (``evakit gea label`` reads it).
+the ``ratings`` table (``evakit gea label`` reads it). Only one tab writes for a rater, and
+another tab can take over: the sessions' rule, through the same functions
+(:mod:`evakit.sessions.tabs`) and the same take-over page.
 """
 
 from __future__ import annotations
 
 import asyncio
 import secrets
+from urllib.parse import urlencode
 
 from starlette.responses import FileResponse, RedirectResponse, Response
 from starlette.routing import Route
 
 from evakit.contracts.layout import ExperimentDir
+from evakit.errors import EvakitError
 from evakit.sessions.keys import key_matches, rater_key, session_secret
 from evakit.sessions.perception import gait_clips, next_gait, rater_gaits, submit_rating
-from evakit.sessions.submit import SessionRefusedError
+from evakit.sessions.refusal import SessionRefusedError
+from evakit.sessions.tabs import open_tab, rater_writer, visit
 from evakit.store.database import open_database
 from evakit.web.app import ServerSettings
-from evakit.web.routes.sessions import esc, page_html, read_form, refusal
+from evakit.web.routes.sessions import elsewhere_page, esc, page_html, read_form, refusal
 
 
 def routes(settings: ServerSettings) -> list:
@@ -49,8 +56,8 @@ def routes(settings: ServerSettings) -> list:
     def ok(rater: str, request) -> bool:
         return key_matches(secret, rater, request.query_params.get("key"), kind="rater")
 
-    def link(rater: str) -> str:
-        return f"/perception/{rater}?key={rater_key(secret, rater)}"
+    def link(rater: str, **extra) -> str:
+        return f"/perception/{rater}?{urlencode({'key': rater_key(secret, rater), **extra})}"
 
     def run(fn):
         def work():
@@ -68,8 +75,19 @@ def routes(settings: ServerSettings) -> list:
         rater = request.path_params["rater"]
         if not ok(rater, request):
             return refusal(403, "this rating link is not valid")
+        client = request.query_params.get("client")
         plan = rater_gaits(study, rater, clips, n)
-        gait = await run(lambda c: next_gait(c, study, rater, plan))
+
+        def work(c):
+            tab = visit(c, rater_writer(rater), client)
+            return tab, (next_gait(c, study, rater, plan) if tab.state == "writer" else None)
+        tab, gait = await run(work)
+        if tab.state == "opened":
+            return RedirectResponse(link(rater, client=tab.client), status_code=303)
+        if tab.state == "elsewhere":
+            return elsewhere_page(rater_writer(rater), tab.opened,
+                                  f"/perception/{rater}/open?"
+                                  f"{urlencode({'key': request.query_params['key']})}")
         if gait is None:
             return page_html("Thank you", "<h1 id='title'>Thank you</h1><p id='end-text'>"
                              f"You rated all {len(plan)} clips.</p>")
@@ -86,7 +104,8 @@ def routes(settings: ServerSettings) -> list:
                 f"{esc(gait)}?key={esc(request.query_params['key'])}' autoplay muted loop "
                 "playsinline controls aria-label='The gait clip'></video>"
                 f"<form method='post' action='{esc(link(rater))}'>"
-                f"<input type='hidden' name='gait' value='{esc(gait)}'>{fields}"
+                f"<input type='hidden' name='gait' value='{esc(gait)}'>"
+                f"<input type='hidden' name='client' value='{esc(client)}'>{fields}"
                 "<button type='submit'>Continue</button></form>")
         return page_html("Perception study", body)
 
@@ -95,14 +114,24 @@ def routes(settings: ServerSettings) -> list:
         if not ok(rater, request):
             return refusal(403, "this rating link is not valid")
         form, problem = await read_form(request)
+        back = link(rater, client=form.get("client", "")) if form else link(rater)
         if problem:
-            return refusal(*problem, back=link(rater))
+            return refusal(*problem, back=back)
         plan = rater_gaits(study, rater, clips, n)
         try:
             await run(lambda c: submit_rating(c, study, rater, plan, form, db=db))
         except SessionRefusedError as exc:
-            return refusal(exc.status, exc.message, back=link(rater))
-        return RedirectResponse(link(rater), status_code=303)
+            return refusal(exc.status, exc.message, back=back)
+        except EvakitError as exc:  # the database busy or unreadable: as a session says it
+            return refusal(503 if "try again" in exc.message else 500, exc.message, back=back)
+        return RedirectResponse(back, status_code=303)
+
+    async def take_over(request) -> Response:
+        rater = request.path_params["rater"]
+        if not ok(rater, request):
+            return refusal(403, "this rating link is not valid")
+        client = await run(lambda c: open_tab(c, rater_writer(rater)))
+        return RedirectResponse(link(rater, client=client), status_code=303)
 
     async def clip(request) -> Response:
         rater, gait = request.path_params["rater"], request.path_params["gait"]
@@ -117,5 +146,6 @@ def routes(settings: ServerSettings) -> list:
         Route("/perception", start),
         Route("/perception/{rater}", show, methods=["GET"]),
         Route("/perception/{rater}", submit, methods=["POST"]),
+        Route("/perception/{rater}/open", take_over, methods=["POST"]),
         Route("/perception/{rater}/clip/{gait}", clip),
     ]

@@ -36,14 +36,10 @@ from evakit.contracts.layout import ExperimentDir, identification_stem, trial_st
 from evakit.errors import EvakitError
 from evakit.sessions.keys import key_matches, participant_key, session_secret
 from evakit.sessions.pages import Page, scheduled_participants, session_pages
-from evakit.sessions.progress import (
-    current_page,
-    open_client,
-    progress,
-    reopen_page,
-    writing_client,
-)
-from evakit.sessions.submit import SessionRefusedError, submit_page
+from evakit.sessions.progress import current_page, progress, reopen_page
+from evakit.sessions.refusal import SessionRefusedError
+from evakit.sessions.submit import submit_page
+from evakit.sessions.tabs import Writer, open_tab, participant_writer, visit
 from evakit.store.database import open_database
 from evakit.web.app import ServerSettings
 
@@ -74,6 +70,19 @@ def refusal(status: int, message: str, back: str | None = None) -> HTMLResponse:
     return page_html(f"{status}: not saved", f"<h1>Not saved ({status})</h1>"
                      f"<p class='error' role='alert' id='message'>{esc(message)}</p>{link}",
                      status)
+
+
+def elsewhere_page(who: Writer, opened: str | None, open_action: str) -> HTMLResponse:
+    """The page a tab gets when another tab writes for ``who`` (409), with the take-over
+    button (a POST to ``open_action``; :func:`evakit.sessions.tabs.open_tab`)."""
+    what = who.what
+    return page_html("Open in another window", (
+        f"<h1>This {esc(who.noun)} is open in another window</h1>"
+        f"<p role='alert' id='message'>{esc(what[0].upper() + what[1:])} was opened in "
+        f"another window or tab at {esc(opened)}; only one window can save answers. Please "
+        "continue there.</p><p>If that window was closed or crashed, continue here instead:</p>"
+        f"<form method='post' action='{esc(open_action)}'><button>Continue here</button>"
+        "</form>"), 409)
 
 
 class SessionServer:
@@ -179,27 +188,16 @@ def routes(settings: ServerSettings) -> list:
 
         def work():
             with srv.connect() as conn:
-                holder = writing_client(conn, p)
-                if holder is None:
-                    return ("redirect", open_client(conn, p))
-                if client != holder[0]:
-                    return ("elsewhere", holder[1])
-                return ("page", current_page(conn, study, p),
-                        progress(conn, study, p))
-        state = await asyncio.to_thread(work)
-        if state[0] == "redirect":
-            return RedirectResponse(srv.link(p, client=state[1]), status_code=303)
-        if state[0] == "elsewhere":
-            return page_html("Session open elsewhere", (
-                "<h1>This session is open in another window</h1>"
-                f"<p role='alert' id='message'>Participant {esc(p)}'s session was opened in "
-                f"another window or tab at {esc(state[1])}; only one window can save "
-                "answers. Please continue there.</p>"
-                "<p>If that window was closed or crashed, continue here instead:</p>"
-                f"<form method='post' action='/session/{esc(p)}/open?key="
-                f"{esc(request.query_params['key'])}'><button>Continue here</button></form>"),
-                409)
-        page, prog = state[1], state[2]
+                tab = visit(conn, participant_writer(p), client)
+                if tab.state != "writer":
+                    return tab, None, None
+                return tab, current_page(conn, study, p), progress(conn, study, p)
+        tab, page, prog = await asyncio.to_thread(work)
+        if tab.state == "opened":
+            return RedirectResponse(srv.link(p, client=tab.client), status_code=303)
+        if tab.state == "elsewhere":
+            return elsewhere_page(participant_writer(p), tab.opened, f"/session/{p}/open?"
+                                  f"{urlencode({'key': request.query_params['key']})}")
         resp = page_html(f"{study.title or study.name}", render_page(srv, p, client, page, prog))
         resp.set_cookie(PARTICIPANT_COOKIE, f"{p}:{request.query_params['key']}",
                         httponly=True, samesite="strict", path="/")
@@ -212,7 +210,7 @@ def routes(settings: ServerSettings) -> list:
 
         def work():
             with srv.connect() as conn:
-                return open_client(conn, p)
+                return open_tab(conn, participant_writer(p))
         client = await asyncio.to_thread(work)
         return RedirectResponse(srv.link(p, client=client), status_code=303)
 
