@@ -10,9 +10,12 @@ WebSocket with Starlette's methods (``receive``, ``send_bytes``, ``send_text``).
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import contextlib
+import gc
 import json
 import math
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +32,42 @@ LIVE_RATE_HZ = 90.0
 """Engine steps per second of a live trial (a headset's display rate)."""
 MAX_PARTICIPANT_SPEED = 3.0
 """Fastest participant ground speed (m/s) passed to RVO2 (faster estimates are clipped)."""
+LIVE_SWITCH_INTERVAL_S = 0.001
+"""The interpreter's thread switch interval while serving (Python's default is 5 ms).
+
+A trial being built, or a recording being saved, runs in a worker thread that holds the GIL
+while it runs Python code; the event loop stepping the other sessions waits up to one switch
+interval for the GIL every time it has released it (each socket read, write or wait), so with
+the default a step can wait several times 5 ms."""
+STARVED_FRACTION = 0.5
+"""A late step counts as *starved* when the server process used less CPU time than this
+fraction of the step's lateness while it waited (it was off the CPU, not busy)."""
+
+
+def prepare_process_for_live(switch_interval_s: float = LIVE_SWITCH_INTERVAL_S) -> int:
+    """Tune this interpreter for real-time sessions; call once, after start-up, before serving.
+
+    Sets the thread switch interval (:data:`LIVE_SWITCH_INTERVAL_S`) and moves every object
+    alive after start-up (the imported modules, the app, the scenery: about 120,000 objects)
+    out of the cyclic garbage collector's reach with :func:`gc.freeze`. A full collection then
+    visits only what the sessions made since, instead of stopping every session for the whole
+    heap (measured 30-200 ms on the shared 2 cores, see docs/live.md). Objects made later are
+    collected as before; a session's objects are freed when it ends.
+
+    Parameters
+    ----------
+    switch_interval_s : float
+        Seconds a thread may hold the GIL while another waits for it.
+
+    Returns
+    -------
+    int
+        Objects frozen (:func:`gc.get_freeze_count`).
+    """
+    sys.setswitchinterval(switch_interval_s)
+    gc.collect()
+    gc.freeze()
+    return gc.get_freeze_count()
 
 
 def start_quaternion(layout: Layout) -> np.ndarray:
@@ -43,6 +82,47 @@ def start_quaternion(layout: Layout) -> np.ndarray:
     return np.array([0.0, math.sin(yaw / 2), 0.0, math.cos(yaw / 2)])
 
 
+class PoseLog:
+    """Every accepted pose (seconds since the trial's start, client ms, eye xyz, quaternion
+    xyzw) in a float64 array allocated for the trial's expected pose count.
+
+    Kept as one array rather than a list of rows so that a session makes no lasting Python
+    objects per pose (lists of rows fed the cyclic garbage collector 90-360 objects a second);
+    a client sending faster than expected doubles the array when it is full.
+
+    Parameters
+    ----------
+    capacity : int
+        Rows allocated at first (the trial's frames: one pose per step at the display rate).
+    """
+
+    WIDTH = 9
+
+    def __init__(self, capacity: int) -> None:
+        self._rows = np.empty((max(int(capacity), 1), self.WIDTH), dtype=np.float64)
+        self.count = 0
+
+    def __len__(self) -> int:
+        return self.count
+
+    def append(self, t: float, client_ms: float, eye: np.ndarray, quat: np.ndarray) -> None:
+        """Add one pose."""
+        if self.count == self._rows.shape[0]:
+            grown = np.empty((2 * self.count, self.WIDTH), dtype=np.float64)
+            grown[:self.count] = self._rows
+            self._rows = grown
+        row = self._rows[self.count]
+        row[0] = t
+        row[1] = client_ms
+        row[2:5] = eye
+        row[5:9] = quat
+        self.count += 1
+
+    def array(self) -> np.ndarray:
+        """The poses so far, float64 [P, 9] (a copy)."""
+        return self._rows[:self.count].copy()
+
+
 @dataclass
 class LiveStats:
     """What a live session measured (kept in the recording's ``meta.live``)."""
@@ -50,6 +130,12 @@ class LiveStats:
     steps: int = 0
     late_steps: int = 0
     """Steps that started more than one period after their scheduled time."""
+    very_late_steps: int = 0
+    """Steps that started more than two periods after their scheduled time."""
+    starved_late_steps: int = 0
+    """Late steps during whose wait the server process used less CPU time than
+    :data:`STARVED_FRACTION` of the lateness: it was waiting for a CPU (other processes had
+    the cores), not busy with its own work (another session, a garbage collection, a build)."""
     max_lateness_ms: float = 0.0
     unsent_frames: int = 0
     """Frames recorded but not sent because the next step was due already (catching up)."""
@@ -58,6 +144,17 @@ class LiveStats:
     pose_to_frame_ms: list[float] = field(default_factory=list)
     """For every pose used: its arrival to the end of sending the frame that used it (ms)."""
 
+    def count_lateness(self, lateness_s: float, period_s: float, starved: bool) -> None:
+        """Count a step that started ``lateness_s`` after its time (``starved``: the server
+        process was mostly off the CPU while it waited, see :attr:`starved_late_steps`)."""
+        if lateness_s > period_s:
+            self.late_steps += 1
+            if lateness_s > 2 * period_s:
+                self.very_late_steps += 1
+            if starved:
+                self.starved_late_steps += 1
+        self.max_lateness_ms = max(self.max_lateness_ms, lateness_s * 1e3)
+
     def summary(self) -> dict:
         """Counts and percentiles (ms) as JSON-ready values."""
         def pct(values, q):
@@ -65,6 +162,8 @@ class LiveStats:
 
         return {
             "steps": self.steps, "late_steps": self.late_steps,
+            "very_late_steps": self.very_late_steps,
+            "starved_late_steps": self.starved_late_steps,
             "max_lateness_ms": round(self.max_lateness_ms, 3),
             "unsent_frames": self.unsent_frames,
             "step_ms_p50": pct(self.step_ms, 50), "step_ms_p99": pct(self.step_ms, 99),
@@ -129,7 +228,7 @@ class LiveTrial:
         self.velocity = np.zeros(2)
         self.eyes = np.empty((self.frames, 3), dtype=np.float32)
         self.quats = np.empty((self.frames, 4), dtype=np.float32)
-        self.pose_log: list[list[float]] = []
+        self.pose_log = PoseLog(self.frames)
         self.stats = LiveStats()
         self._last_pose: tuple[float, np.ndarray] | None = None
         self._fresh: list[float] = []
@@ -157,7 +256,7 @@ class LiveTrial:
         self.eye, self.quat = pose.eye, pose.quat
         self.echo_ms = pose.client_ms
         self._fresh.append(now)
-        self.pose_log.append([now - self.t0, pose.client_ms, *pose.eye, *pose.quat])
+        self.pose_log.append(now - self.t0, pose.client_ms, pose.eye, pose.quat)
 
     def receive(self, message, now: float) -> bool:
         """Handle one client message (bytes or str); returns False when it asks to end."""
@@ -193,7 +292,7 @@ class LiveTrial:
     def trial(self) -> Trial:
         """What was recorded so far, as a trial manifest with the pose track."""
         f = self.recorder.count
-        log = np.array(self.pose_log, dtype=np.float64).reshape(-1, 9)
+        log = self.pose_log.array()
         area = self.layout.participant.tracking_region()
         meta = {
             "live": {
@@ -241,12 +340,22 @@ class LiveTrial:
         }
 
 
+_SAVER = concurrent.futures.ThreadPoolExecutor(max_workers=4, thread_name_prefix="evakit-save")
+"""Where recordings are saved, off the event loop (threads start when first used)."""
+
+
+def save_recording(live: LiveTrial, path: Path) -> Path:
+    """Save what ``live`` recorded so far as its trial manifest at ``path``; returns the path."""
+    return live.trial().save(path)
+
+
 async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
     """Step ``live`` in real time over ``ws`` until it ends; save the recording.
 
     The trial ends when every frame is stepped, the client sends ``{"type": "end"}`` or the
     socket closes; what was recorded is saved to ``save_to`` in each case (when at least one
-    frame was stepped). Returns the saved path (None when nothing was saved).
+    frame was stepped), in a worker thread so that the other sessions keep stepping. Returns
+    the saved path (None when nothing was saved).
     """
     stop = asyncio.Event()
 
@@ -274,20 +383,27 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
     start = time.perf_counter()
     live.t0 = start
     closed = False
+    starved = False
+    last_wall, last_cpu = start, time.process_time()  # when the previous step started
     try:
         while not live.done and not stop.is_set():
             due = start + live.stats.steps * period
             delay = due - time.perf_counter()
             if delay > 0:
-                try:
-                    await asyncio.wait_for(stop.wait(), timeout=delay)
+                # a plain sleep (an end or a disconnect is seen at the next step): waiting on
+                # the stop event with a timeout made and cancelled a task every step
+                await asyncio.sleep(delay)
+                if stop.is_set():
                     break
-                except TimeoutError:
-                    pass
-            lateness = time.perf_counter() - due
-            if lateness > period:
-                live.stats.late_steps += 1
-            live.stats.max_lateness_ms = max(live.stats.max_lateness_ms, lateness * 1e3)
+            now, cpu = time.perf_counter(), time.process_time()
+            lateness = now - due
+            # the lateness that built up since the previous step started: the server process
+            # had the CPU for at most (cpu - last_cpu) of it
+            built_up = now - max(due, last_wall)
+            if built_up > 0.5 * period:
+                starved = cpu - last_cpu < STARVED_FRACTION * built_up
+            live.stats.count_lateness(lateness, period, starved)
+            last_wall, last_cpu = now, cpu
             frame = live.step()
             if not live.done and time.perf_counter() >= start + live.stats.steps * period:
                 # behind schedule: the next step is due already, so this frame is recorded but
@@ -304,6 +420,12 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
             live.frame_sent(time.perf_counter())
         if live.done:
             live.ended_by = "completed"
+    except asyncio.CancelledError:
+        # the server stops this session (shutting down, a test client closing): keep what was
+        # recorded, saved at once on this thread
+        if save_to is not None and live.recorder.count > 0:
+            save_recording(live, save_to)
+        raise
     finally:
         stop.set()
         reader.cancel()
@@ -311,7 +433,14 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
             await reader
     saved = None
     if save_to is not None and live.recorder.count > 0:
-        saved = live.trial().save(save_to)
+        # in a worker thread: the manipulation check and the compression took 5-30 ms on the
+        # event loop, a stall for every other session
+        job = _SAVER.submit(save_recording, live, save_to)
+        try:
+            saved = await asyncio.shield(asyncio.wrap_future(job))
+        except asyncio.CancelledError:
+            job.result()  # stopped while saving: wait for the file (never left half-written)
+            raise
     if not closed:
         try:
             await ws.send_text(json.dumps({

@@ -39,6 +39,21 @@ def server_url(sock: socket.socket, host: str, token: str | None) -> str:
     return f"http://{shown}:{port}/" + (f"?token={token}" if token else "")
 
 
+def uvicorn_config(app, log_level: str):
+    """uvicorn's settings for ``app``.
+
+    WebSocket messages are sent uncompressed (``ws_per_message_deflate=False``): the agent
+    frames are float32 joints that deflate shrinks by about 13 % (1632 to about 1430 bytes) for
+    about 0.15-0.3 ms of zlib per frame on the event loop (more than the engine step itself),
+    and as much again in the viewer; no keep-alive pings (a live trial streams all the time);
+    messages above 64 KiB are refused (a pose is 64 bytes).
+    """
+    import uvicorn
+
+    return uvicorn.Config(app, log_level=log_level, ws_max_size=64 * 1024,
+                          ws_ping_interval=None, ws_per_message_deflate=False, lifespan="off")
+
+
 def run_server(settings: ServerSettings, host: str, port: int, *,
                on_ready: Callable[[str], None] = print, log_level: str = "warning") -> None:
     """Serve ``settings`` until interrupted (Ctrl-C).
@@ -56,15 +71,15 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             f"--host {host} is reachable from other machines: give --token (or let evakit "
             "serve make one; see --help)"
         )
+    from evakit.web.live import prepare_process_for_live
     from evakit.web.scene import warm_scenes
 
     app = create_app(settings)
     warm_scenes(settings.study)
+    prepare_process_for_live()
     sock = bind(host, port)
     try:
-        config = uvicorn.Config(app, log_level=log_level, ws_max_size=64 * 1024,
-                                ws_ping_interval=None, lifespan="off")
-        server = uvicorn.Server(config)
+        server = uvicorn.Server(uvicorn_config(app, log_level))
         on_ready(server_url(sock, host, settings.token))
         server.run(sockets=[sock])
     finally:
@@ -91,9 +106,7 @@ def serving(settings: ServerSettings, host: str = "127.0.0.1", port: int = 0,
     app = create_app(settings)
     warm_scenes(settings.study)
     sock = bind(host, port)
-    config = uvicorn.Config(app, log_level="warning", ws_max_size=64 * 1024,
-                            ws_ping_interval=None, lifespan="off")
-    server = uvicorn.Server(config)
+    server = uvicorn.Server(uvicorn_config(app, "warning"))
     thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
     thread.start()
     try:

@@ -162,13 +162,17 @@ def routes(settings: ServerSettings) -> list:
         settings.active.add(path)
         try:
             exp = ExperimentDir(settings.experiment_dir)
-            try:
-                layout = load_layout(study.layout_path(s))
-                trial = await asyncio.to_thread(
-                    LiveTrial, study, layout, s, c, participant, library_dir=exp.gaits,
-                    gea_path=exp.gea, rate_hz=settings.rate_hz,
+            def build() -> LiveTrial:
+                # all of it in a worker thread, the layout's YAML too (30-100 ms of Python that
+                # stalled every running session when it ran on the event loop)
+                return LiveTrial(
+                    study, load_layout(study.layout_path(s)), s, c, participant,
+                    library_dir=exp.gaits, gea_path=exp.gea, rate_hz=settings.rate_hz,
                     duration_s=settings.duration_s,
                 )
+
+            try:
+                trial = await asyncio.to_thread(build)
             except EvakitError as exc:
                 await ws.accept()
                 await ws.send_json({"type": "error", "status": 500, "message": exc.message})
