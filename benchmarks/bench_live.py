@@ -9,8 +9,17 @@
   bare WebSocket echo server (websockets, same machine) answering the same messages at once.
   Target: p95 <= 15 ms (a 90 Hz engine adds up to one 11.1 ms step period by design).
 - **4 sessions**: four live trials at once on one server, each client at 90 Hz; the server's
-  own count of late steps (a step starting more than one period after its time) and its worst
-  lateness, against one session alone. Target: no late step.
+  own count of late steps (a step starting more than one period after its time), of very late
+  ones (more than two periods), of late steps that were *starved* (the server process had less
+  CPU time than half the lateness while the step waited: the OS had given its core to another
+  process) and its worst lateness, against one session alone in the same run. Target: no late
+  step. A second row starts the four sessions 1 s apart, so that every trial is built and
+  every recording saved while the others step (what a lab does).
+
+The clients run in this process, the server in another, on the same cores: with four clients
+at 90 Hz the measuring process takes a share of the CPU the server would have alone, and any
+other load on the machine (see the load average in the first row) shows up as starved steps.
+
 
 Usage: ``python benchmarks/bench_live.py [--quick]``
 """
@@ -32,6 +41,8 @@ import numpy as np
 from live_support import CONFIG, make_experiment, served
 
 RATE = 90.0
+STAGGER_S = 1.0
+"""Seconds between the starts of the staggered sessions."""
 
 
 def step_times(seconds: float) -> tuple[np.ndarray, np.ndarray]:
@@ -139,6 +150,17 @@ async def echo_latencies(port: int, seconds: float) -> list[float]:
     return out
 
 
+def lateness(metas: list[dict]) -> dict:
+    """The lateness counts of some sessions' ``meta.live`` (summed) and the worst lateness."""
+    steps = sum(m["steps"] for m in metas)
+    late = sum(m["late_steps"] for m in metas)
+    very = sum(m["very_late_steps"] for m in metas)
+    starved = sum(m["starved_late_steps"] for m in metas)
+    worst = max(m["max_lateness_ms"] for m in metas)
+    return {"worst_ms": worst, "text": f"{late} of {steps} steps > 1 period late, {very} > 2 "
+            f"periods, {starved} of the late starved, worst {worst:.0f} ms"}
+
+
 def live_meta(exp: Path, participant: str) -> dict:
     """The ``meta.live`` of a participant's recording (the server's own step timings)."""
     from evakit.sim.trial import load_trial
@@ -180,6 +202,15 @@ def run(quick: bool = False) -> list[dict]:
 
         many = asyncio.run(four())
         four_live = [live_meta(exp, f"M{k}") for k in range(4)]
+
+        async def staggered():
+            async def one_after(k: int):
+                await asyncio.sleep(k * STAGGER_S)
+                return await live_client(url, f"S{k}", session_s)
+            return await asyncio.gather(*(one_after(k) for k in range(4)))
+
+        asyncio.run(staggered())
+        stagger_live = [live_meta(exp, f"S{k}") for k in range(4)]
     lat = np.array(one["latency_ms"])
     rows.append({
         "benchmark": f"pose in -> agents out p95, loopback, 90 Hz ({len(lat)} poses; p50 "
@@ -190,20 +221,23 @@ def run(quick: bool = False) -> list[dict]:
         "baseline_median_s": float(np.percentile(base, 95)) / 1e3,
         "ratio": float(np.percentile(lat, 95) / np.percentile(base, 95)),
     })
-    late = sum(m["late_steps"] for m in four_live)
-    worst = max(m["max_lateness_ms"] for m in four_live)
     lat4 = np.concatenate([r["latency_ms"] for r in many])
-    rows.append({
-        "benchmark": f"4 live sessions at once: {late} late steps of "
-                     f"{sum(m['steps'] for m in four_live)} (1 alone: {alone['late_steps']}), "
-                     f"{sum(m['unsent_frames'] for m in four_live)} frames not sent; "
-                     f"pose->frame p95 {np.percentile(lat4, 95):.1f} ms",
-        "subject": "worst step lateness, 4 sessions",
-        "baseline": "worst step lateness, 1 session",
-        "subject_median_s": worst / 1e3,
-        "baseline_median_s": alone["max_lateness_ms"] / 1e3,
-        "ratio": worst / max(alone["max_lateness_ms"], 1e-6),
-    })
+    one_s = lateness([alone])
+    for name, metas, extra in (
+        ("4 live sessions at once", four_live,
+         f"; {sum(m['unsent_frames'] for m in four_live)} frames not sent; pose->frame p95 "
+         f"{np.percentile(lat4, 95):.1f} ms"),
+        (f"4 live sessions started {STAGGER_S:g} s apart", stagger_live, ""),
+    ):
+        four_s = lateness(metas)
+        rows.append({
+            "benchmark": f"{name}: {four_s['text']} (1 alone: {one_s['text']}){extra}",
+            "subject": "worst step lateness, 4 sessions",
+            "baseline": "worst step lateness, 1 session (same run)",
+            "subject_median_s": four_s["worst_ms"] / 1e3,
+            "baseline_median_s": one_s["worst_ms"] / 1e3,
+            "ratio": four_s["worst_ms"] / max(one_s["worst_ms"], 1e-6),
+        })
     return rows
 
 

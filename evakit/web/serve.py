@@ -43,10 +43,10 @@ def uvicorn_config(app, log_level: str):
     """uvicorn's settings for ``app``.
 
     WebSocket messages are sent uncompressed (``ws_per_message_deflate=False``): the agent
-    frames are float32 joints that deflate shrinks by about 13 % (1632 to about 1430 bytes) for
-    about 0.15-0.3 ms of zlib per frame on the event loop (more than the engine step itself),
-    and as much again in the viewer; no keep-alive pings (a live trial streams all the time);
-    messages above 64 KiB are refused (a pose is 64 bytes).
+    frames are float32 joints that deflate shrinks by under a fifth (1632 to about 1330 bytes
+    for 8 agents) for about 15 us of zlib CPU time per frame on the event loop, and as much
+    again in the viewer, which loopback and a lab network do not need; no keep-alive pings (a
+    live trial streams all the time); messages above 64 KiB are refused (a pose is 64 bytes).
     """
     import uvicorn
 
