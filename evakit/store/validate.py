@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -357,8 +358,13 @@ def write_rejects(rejects: list[Reject], path: Path, *, force: bool = False) -> 
 
     path = Path(path)
     refuse_to_replace_foreign([path], ours=is_rejects_file, force=force, what="a rejects file")
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)  # a new name of its own (O_EXCL): no other file is written over
+    tmp = Path(name)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide it from the user's group
         write_rows(
             tmp, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
             header=REJECT_COLUMNS, lineterminator="\r\n",

@@ -126,3 +126,15 @@ def test_what_counts_as_evakit_s_rejects_file(tmp_path, text, ours):
     path.write_bytes(text)
     assert is_rejects_file(path) is ours
     assert is_rejects_file(tmp_path) is False  # a folder
+
+
+def test_the_rejects_file_has_the_usual_permissions(tmp_path, eva_study, exp, bad):
+    import os
+
+    umask = os.umask(0o022)
+    try:
+        with pytest.raises(IngestError):
+            ingest_file(bad, eva_study, kind="responses", experiment_dir=exp)
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "bad.rejects.csv").stat().st_mode & 0o777 == 0o644
