@@ -281,6 +281,51 @@ def find_strides(positions: np.ndarray, fps: float, foot: str = "left") -> list[
     return strides
 
 
+def find_all_strides(
+    positions: np.ndarray, fps: float, *, require: bool = True
+) -> list[Stride]:
+    """Every complete stride of both feet, in time order (the left foot first at a tie).
+
+    The one stride detection of evakit: :func:`walk_cycle`, the walk checks
+    (:func:`evakit.gait.walk.check_walk`) and the per-stride predictions of the GEA all take
+    their strides from here.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (T, 16, 3)
+        Canonical joint positions in metres, Y up.
+    fps : float
+        Frames per second.
+    require : bool, default True
+        Raise when the clip holds no complete stride (else return an empty list).
+
+    Returns
+    -------
+    list of Stride
+        :func:`find_strides` of the left and the right foot, sorted by ``(start, foot)``.
+
+    Raises
+    ------
+    GaitError
+        ``require`` and the clip holds no complete stride (two strikes of the same foot); the
+        message gives the clip's length and the strikes found of each foot.
+    """
+    p = _check(positions, fps)
+    strides = sorted(
+        find_strides(p, fps, "left") + find_strides(p, fps, "right"),
+        key=lambda s: (s.start, s.foot),
+    )
+    if require and not strides:
+        n_left = len(find_foot_strikes(p, fps, "left"))
+        n_right = len(find_foot_strikes(p, fps, "right"))
+        raise GaitError(
+            f"the clip ({p.shape[0]} frames, {p.shape[0] / fps:.2f} s at {fps:g} fps) holds no "
+            f"complete stride: found {n_left} left and {n_right} right foot strike(s), but a "
+            "stride needs two strikes of the same foot (usually at least 1.5 s of walking)"
+        )
+    return strides
+
+
 def walk_cycle(positions: np.ndarray, fps: float) -> Stride:
     """The stride the features use: the complete stride (either foot) nearest the clip's middle.
 
@@ -294,6 +339,8 @@ def walk_cycle(positions: np.ndarray, fps: float) -> Stride:
     Returns
     -------
     Stride
+        Of :func:`find_all_strides`; at equal distance from the middle the left foot's, then
+        the earlier.
 
     Raises
     ------
@@ -301,15 +348,7 @@ def walk_cycle(positions: np.ndarray, fps: float) -> Stride:
         The clip holds no complete stride (two strikes of the same foot).
     """
     p = _check(positions, fps)
-    strides = find_strides(p, fps, "left") + find_strides(p, fps, "right")
-    if not strides:
-        n_left = len(find_foot_strikes(p, fps, "left"))
-        n_right = len(find_foot_strikes(p, fps, "right"))
-        raise GaitError(
-            f"the clip ({p.shape[0]} frames, {p.shape[0] / fps:.2f} s at {fps:g} fps) holds no "
-            f"complete stride: found {n_left} left and {n_right} right foot strike(s), but a "
-            "stride needs two strikes of the same foot (usually at least 1.5 s of walking)"
-        )
+    strides = find_all_strides(p, fps)
     middle = (p.shape[0] - 1) / 2.0
     return min(strides, key=lambda s: (abs((s.start + s.end) / 2.0 - middle), s.foot != "left"))
 
@@ -332,7 +371,7 @@ def mean_speed(positions: np.ndarray, fps: float) -> float:
         if len(s) >= 2:
             spans.append((int(s[-1] - s[0]), int(s[0]), int(s[-1])))
     if not spans:
-        walk_cycle(p, fps)  # raises the standard message
+        find_all_strides(p, fps)  # raises the standard message
     _, a, b = max(spans)
     return walking_speed(p, fps, a, b)
 

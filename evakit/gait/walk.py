@@ -252,18 +252,13 @@ def check_walk(positions: np.ndarray, fps: float, *, trim: bool = True) -> WalkC
     GaitError
         The (trimmed) clip holds no complete stride.
     """
-    from evakit.gait.cycle import find_strides, mean_speed, walk_cycle
+    from evakit.gait.cycle import find_all_strides, mean_speed
     from evakit.gait.speed import forward_speed, path_speed
 
     p = np.asarray(positions, dtype=np.float64)
     cut = trim_rest(p, fps) if trim else Trim(0, p.shape[0])
     q = p[cut.start : cut.stop]
-    strides = sorted(
-        find_strides(q, fps, "left") + find_strides(q, fps, "right"),
-        key=lambda s: (s.start, s.foot),
-    )
-    if not strides:
-        walk_cycle(q, fps)  # raises the standard "no complete stride" message
+    strides = find_all_strides(q, fps)
     durations = np.array([s.duration_s for s in strides])
     cycle = float(np.median(durations))
     speed = forward_speed(q, fps, window_s=cycle)

@@ -214,13 +214,10 @@ def predict_strides(model: PepModel, gait: Gait) -> pd.DataFrame:
     GaitError
         The gait holds no complete stride.
     """
-    from evakit.gait.cycle import find_strides
+    from evakit.gait.cycle import find_all_strides
     from evakit.gait.features import compute_features
 
-    strides = find_strides(gait.positions, gait.fps, "left") + find_strides(
-        gait.positions, gait.fps, "right"
-    )
-    strides.sort(key=lambda s: (s.start, s.foot))
+    strides = find_all_strides(gait.positions, gait.fps, require=False)
     if not strides:
         raise GaitError(f"gait '{gait.gait_id}' holds no complete stride")
     ids = [f"{gait.gait_id}:{s.foot}:{s.start}" for s in strides]

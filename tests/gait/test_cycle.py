@@ -14,6 +14,7 @@ from evakit.gait import skeleton as sk
 from evakit.gait.cycle import (
     Stride,
     cycle_summary,
+    find_all_strides,
     find_foot_strikes,
     find_strides,
     mean_speed,
@@ -216,6 +217,20 @@ def test_walk_cycle_is_the_central_stride():
     assert summary["cycle_s"] == cycle.duration_s
     assert summary["stride_m"] == cycle.length_m
     assert summary["speed_mps"] == pytest.approx(1.3, rel=0.02)
+
+
+def test_all_strides_are_both_feet_in_time_order():
+    fps = 60.0
+    p, truth = make_walk(fps=fps, duration=6.0, phase=0.3)
+    every = find_all_strides(p, fps)
+    assert sorted(every, key=lambda s: (s.start, s.foot)) == every
+    assert [s for s in every if s.foot == "left"] == find_strides(p, fps, "left")
+    assert [s for s in every if s.foot == "right"] == find_strides(p, fps, "right")
+    assert len(every) == len(truth["left"]) + len(truth["right"]) - 2
+    short, _ = make_walk(fps=fps, duration=0.9, cycle=1.1)
+    assert find_all_strides(short, fps, require=False) == []
+    with pytest.raises(GaitError, match="holds no complete stride: found 1 left and 1 right"):
+        find_all_strides(short, fps)
 
 
 def test_clip_too_short_for_a_stride_is_refused():
