@@ -14,6 +14,8 @@ checks it), so any layer may use it:
   reader).
 - :mod:`evakit.contracts.safe_yaml`: strict YAML reading (bounded alias expansion, no
   duplicate keys, UTF-8 with a line number).
+- :mod:`evakit.contracts.tables`: the one strict table reader (CSV and XLSX cells with their
+  lines; data tables with checked number columns), that answers and data tables go through.
 - :mod:`evakit.contracts.shared_data`: where the shared data folder (the paper's tables, the
   acted mocap walks) is: ``$EVAKIT_SHARED_DATA``, else a checkout's ``../shared/data``.
 

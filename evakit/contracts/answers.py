@@ -6,7 +6,8 @@ goes through :func:`read_records` (cells with their positions, for ingestion) or
 number and column name it came from, so a problem is named exactly. Nothing here knows the
 study: :mod:`evakit.store.validate` checks the values against the config and schedule.
 
-The reader is strict; a file that cannot be read exactly is refused, naming its line:
+The reader is strict (its tables are read by :mod:`evakit.contracts.tables`, the one strict
+table reader); a file that cannot be read exactly is refused, naming its line:
 
 - CSV: a quoted cell that runs over a line break (a stray ``"`` that swallows the rows after
   it, closed or not), a row with more or fewer cells than the header (an unquoted comma in a
@@ -32,15 +33,23 @@ qualtrics  a Qualtrics CSV/XLSX export (three header rows) plus a YAML mapping o
 
 from __future__ import annotations
 
-import csv
-import io
 import json
-import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+# the strict table reader; its names stay importable from here (answers' own API)
+from evakit.contracts.tables import (  # noqa: F401
+    FLOAT_DIGITS,
+    Table,
+    check_table,
+    column_positions,
+    parse_integer,
+    parse_number,
+    printable,
+    read_table,
+)
 from evakit.errors import IngestError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -124,40 +133,6 @@ def is_blank(text: str) -> bool:
     return text.strip().lower() in BLANKS
 
 
-_INTEGER = re.compile(r"[+-]?[0-9]+(?:\.0*)?")
-_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)")
-FLOAT_DIGITS = 15
-"""Significant digits a float holds exactly: a number written with more is refused."""
-
-
-def parse_integer(text: str) -> int | None:
-    """An integer written plainly: ``'5'``, ``'+5'``, ``'-2'``, ``'5.0'``; else None.
-
-    ``'0_7'``, ``'1e0'``, ``'5.5'``, ``'4.9999999999999999'``, ``'inf'`` and ``'0x7'`` are
-    not integers (Python's ``float`` would read several of them as one).
-    """
-    t = text.strip()
-    if not _INTEGER.fullmatch(t):
-        return None
-    return int(t.split(".", 1)[0])
-
-
-def parse_number(text: str) -> float | None:
-    """A finite decimal number written plainly (``'4'``, ``'-1.5'``, ``'.5'``); else None.
-
-    No exponents, digit separators, ``inf`` or ``nan``, and no more than
-    :data:`FLOAT_DIGITS` significant digits, so the float is the number written.
-    """
-    t = text.strip()
-    if not _DECIMAL.fullmatch(t):
-        return None
-    digits = t.lstrip("+-").replace(".", "").lstrip("0").rstrip("0")
-    if len(digits) > FLOAT_DIGITS:
-        return None
-    value = float(t)
-    return value if math.isfinite(value) else None
-
-
 @dataclass(frozen=True, slots=True)
 class Cell:
     """A value with where it came from: spreadsheet row (1-based, header = 1) and column name."""
@@ -193,195 +168,6 @@ class Records:
 
     def skip(self, reason: str, n: int = 1) -> None:
         self.skipped[reason] = self.skipped.get(reason, 0) + n
-
-
-@dataclass
-class Table:
-    """The cells of a sheet as text, with their spreadsheet row numbers."""
-
-    path: Path
-    rows: list[tuple[int, list[str]]]
-    """``(row number, cells)`` for every non-empty row, header rows included."""
-    multiline: dict[int, tuple[int, int]] = field(default_factory=dict)
-    """CSV only: row number -> (first line, last line) of a row whose quoted cell holds a line
-    break. Only a Qualtrics header row may (question texts); anywhere else it is refused."""
-    xlsx: bool = False
-
-
-# --------------------------------------------------------------------------- tables
-
-
-def read_table(path: Path, *, xlsx: bool, sheet: str | None = None) -> Table:
-    """Read a CSV or XLSX sheet as text cells with spreadsheet row numbers.
-
-    Raises
-    ------
-    IngestError
-        Missing file, not UTF-8, NUL bytes, a quote that does not close on its line, or an
-        unreadable workbook; the message names the line.
-    """
-    if not path.is_file():
-        raise IngestError(f"{path}: no such file")
-    return _read_xlsx(path, sheet) if xlsx else _read_csv(path)
-
-
-def _read_csv(path: Path) -> Table:
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise IngestError(
-            f"{path}:{line}: not UTF-8 text (byte {exc.start}); expected a UTF-8 CSV file "
-            "(save it from the spreadsheet as 'CSV UTF-8')"
-        ) from exc
-    if "\x00" in text:
-        line = text[: text.index("\x00")].count("\n") + 1
-        raise IngestError(
-            f"{path}:{line}: a NUL byte; expected a text CSV file (is it a binary or UTF-16 "
-            "file? save it as 'CSV UTF-8')"
-        )
-    first = text.split("\n", 1)[0]
-    delimiter = ","
-    if "," not in first:
-        for d in (";", "\t"):
-            if d in first:
-                delimiter = d
-                break
-    rows: list[tuple[int, list[str]]] = []
-    multiline: dict[int, tuple[int, int]] = {}
-    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter, strict=True)
-    last_line = 0
-    number = 0
-    try:
-        for number, cells in enumerate(reader, start=1):
-            first_line = last_line + 1
-            last_line = reader.line_num
-            cells = [c.strip() for c in cells]
-            if last_line > first_line:
-                multiline[number] = (first_line, last_line)
-            if any(cells):
-                rows.append((number, cells))
-    except csv.Error as exc:
-        line = reader.line_num
-        start = last_line + 1
-        if "end of data" in str(exc) or line > start:
-            raise IngestError(
-                f"{path}:{start}: a quote (\") opens a cell that never closes (it would swallow "
-                f"lines {start}-{line}, the rest of the file); expected every quoted cell to "
-                "close on its line: remove the stray quote or double it (\"\")"
-            ) from exc
-        raise IngestError(
-            f"{path}:{line}: not a valid CSV line ({exc}); expected cells separated by "
-            f"'{delimiter}', quoted cells closed before the next separator"
-        ) from exc
-    return Table(path, rows, multiline)
-
-
-def _read_xlsx(path: Path, sheet: str | None) -> Table:
-    import openpyxl
-
-    try:
-        book = openpyxl.load_workbook(path, read_only=True, data_only=True)
-    except Exception as exc:  # openpyxl raises many kinds (zipfile, KeyError, ...)
-        raise IngestError(f"{path}: not a readable XLSX workbook ({exc})") from exc
-    try:
-        if sheet is None:
-            ws = book.worksheets[0]
-        elif sheet in book.sheetnames:
-            ws = book[sheet]
-        else:
-            raise IngestError(
-                f"{path}: no sheet '{sheet}'; the workbook has {', '.join(book.sheetnames)}"
-            )
-        rows = []
-        for number, values in enumerate(ws.iter_rows(values_only=True), start=1):
-            cells = [_cell_text(v) for v in values]
-            if any(cells):
-                rows.append((number, cells))
-    finally:
-        book.close()
-    return Table(path, rows, xlsx=True)
-
-
-def _cell_text(value: Any) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return str(value)
-    if isinstance(value, float):
-        if value.is_integer():
-            return str(int(value))
-        return repr(value)  # the shortest text that reads back as the same float
-    if hasattr(value, "isoformat"):
-        return value.isoformat()
-    return str(value).strip()
-
-
-def check_table(table: Table, header_rows: int = 1) -> None:
-    """Refuse rows that cannot be read exactly: line breaks in cells, ragged rows.
-
-    Parameters
-    ----------
-    table : Table
-    header_rows : int, default 1
-        Rows from the top that are headers; the first is the column names. Only these may
-        hold a quoted line break (a Qualtrics question text).
-
-    Raises
-    ------
-    IngestError
-        A quoted cell that runs over lines (below the header rows), or a row whose number of
-        cells differs from the header's (CSV), or that has values beyond the header's last
-        column (XLSX). The message names the line.
-    """
-    if not table.rows:
-        return
-    header_numbers = {n for n, _ in table.rows[:header_rows]}
-    for number, (first, last) in sorted(table.multiline.items()):
-        if number in header_numbers:
-            continue
-        raise IngestError(
-            f"{table.path}:{first}: a quoted cell runs over {last - first + 1} lines "
-            f"({first}-{last}), so {last - first} line(s) would be read as part of one cell; "
-            "expected one row per line: a stray quote (\") opened it (remove it or double it "
-            "as \"\"), or a cell holds a line break (remove it)"
-        )
-    header_number, header = table.rows[0]
-    width = len(header)
-    while table.xlsx and width and not header[width - 1]:
-        width -= 1
-    for number, cells in table.rows[1:]:
-        if table.xlsx:
-            extra = [c for c in cells[width:] if c]
-            if extra:
-                raise IngestError(
-                    f"{table.path}: row {number}: a value ('{printable(extra[0])}') beyond the "
-                    f"last header column (the header, row {header_number}, has {width}); "
-                    "expected every value under a named column"
-                )
-            continue
-        if len(cells) != width:
-            more = len(cells) > width
-            raise IngestError(
-                f"{table.path}:{number}: {len(cells)} cells, but the header (line "
-                f"{header_number}) has {width}; expected one cell per column ("
-                + ("an unquoted comma in a cell shifts the cells after it: quote that cell"
-                   if more else "a cell is missing: add empty cells for missing values")
-                + ")"
-            )
-
-
-_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
-
-
-def printable(text: str) -> str:
-    """``text`` with control characters escaped (``\\x1b``, ``\\n``), safe to echo.
-
-    A value read from a file may hold terminal escape sequences; echoed raw they could
-    rewrite the terminal. Printable text (any script) is kept as is.
-    """
-    return _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), str(text))
 
 
 # --------------------------------------------------------------------------- detection
@@ -510,17 +296,7 @@ def _is_blank(text: str, blanks: frozenset[str] = BLANKS) -> bool:
 
 
 def _columns(table: Table, header_row: int, cells: list[str]) -> dict[str, int]:
-    seen: dict[str, int] = {}
-    for i, name in enumerate(cells):
-        if not name:
-            continue
-        if name in seen:
-            raise IngestError(
-                f"{table.path}: row {header_row}: column '{name}' appears twice (columns "
-                f"{seen[name] + 1} and {i + 1}); expected unique column names"
-            )
-        seen[name] = i
-    return seen
+    return column_positions(table, header_row, cells)
 
 
 def _get(cells: list[str], i: int) -> str:

@@ -549,6 +549,10 @@ PAPER_METHOD_NAMES: dict[str, str] = {
 }
 
 
+def _bad_paper_table(message: str) -> GeaError:
+    return GeaError(message, bad_input=True)
+
+
 def table2(
     evaluation: Evaluation, paper_table: str | Path | None
 ) -> tuple[pd.DataFrame, list[str]]:
@@ -566,18 +570,30 @@ def table2(
     table : DataFrame
         ``method, accuracy_percent, source`` (``paper`` or ``this library``).
     notes : list of str
+
+    Raises
+    ------
+    GeaError
+        (bad input) ``paper_table`` exists but cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a ragged row, a stray quote, a
+        missing or repeated column or method, an accuracy that is not a number).
     """
     import pandas as pd
+
+    from evakit.contracts.tables import read_data_table
 
     notes = []
     rows = []
     if paper_table is not None and Path(paper_table).is_file():
-        published = pd.read_csv(paper_table)
-        for _, r in published.iterrows():
+        published = read_data_table(
+            paper_table, columns=("method", "accuracy_percent"), numbers=("accuracy_percent",),
+            key=("method",), error=_bad_paper_table, what="the paper's Table 2 (PEP accuracy)",
+        )
+        for r in published.rows:
             rows.append(
                 {
-                    "method": str(r["method"]),
-                    "accuracy_percent": float(r["accuracy_percent"]),
+                    "method": r["method"],
+                    "accuracy_percent": published.number(r, "accuracy_percent"),
                     "source": "paper",
                 }
             )

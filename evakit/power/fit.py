@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from evakit.errors import PowerError
+from evakit.errors import AnalysisError, PowerError
 
 FIT_STREAM = 0xF17
 """Keeps the fit's random stream apart from the other stages' (same seed)."""
@@ -167,7 +167,10 @@ def paper_targets(study, tables_dir=None) -> FitTargets:
     """
     from evakit.report.paper import load_paper_tables, paper_tables_missing
 
-    tables = load_paper_tables(tables_dir)
+    try:
+        tables = load_paper_tables(tables_dir)
+    except AnalysisError as exc:  # a table that cannot be read exactly
+        raise PowerError(exc.message, bad_input=True) from exc
     if tables is None:
         raise PowerError(f"{paper_tables_missing(tables_dir)} (expected table3_friedman.csv "
                          f"and table5_wilcoxon.csv there)", bad_input=True)
@@ -178,20 +181,20 @@ def paper_targets(study, tables_dir=None) -> FitTargets:
     chi2 = np.full((len(S), len(I)), np.nan)
     p = np.full((len(S), len(I), len(pairs)), np.nan)
     upper = np.zeros(p.shape, dtype=bool)
-    t3 = tables.directory / "table3_friedman.csv"
-    for k, row in enumerate(tables.table3.itertuples(index=False), start=2):
-        s, i = _index(t3, k, "scenario", row.scenario, S), _index(t3, k, "item", row.item, I)
-        chi2[s, i] = _number(t3, k, "chi2", row.chi2)
-    t5 = tables.directory / "table5_wilcoxon.csv"
-    for k, row in enumerate(tables.table5.itertuples(index=False), start=2):
-        s, i = _index(t5, k, "scenario", row.scenario, S), _index(t5, k, "item", row.item, I)
-        a, b = _index(t5, k, "a", row.a, C), _index(t5, k, "b", row.b, C)
+    table3, table5 = tables.read["table3"], tables.read["table5"]
+    for row in table3.rows:
+        s, i = _index(table3, row, "scenario", S), _index(table3, row, "item", I)
+        chi2[s, i] = _number(table3, row, "chi2")
+    for row in table5.rows:
+        s, i = _index(table5, row, "scenario", S), _index(table5, row, "item", I)
+        a, b = _index(table5, row, "a", C), _index(table5, row, "b", C)
         j = pairs.index((min(a, b), max(a, b)))
-        if row.p.upper() == "NA":
-            continue
-        value = _number(t5, k, "p", row.p)
+        if table5.number(row, "p") is None:
+            continue  # NA: no test (the reader allows no other text in p)
+        value = _number(table5, row, "p")
         upper[s, i, j] = value == 0.0
         p[s, i, j] = PRINTED_ZERO_P if value == 0.0 else value
+    t3, t5 = table3.path, table5.path
     if np.isnan(chi2).any():
         s, i = np.argwhere(np.isnan(chi2))[0]
         raise PowerError(f"{t3}: no row for scenario {S[s]}, item {I[i]}", bad_input=True)
@@ -203,20 +206,23 @@ PAPER_SOURCE = ("Randhavane et al., SAP 2019, Table 3 (Friedman chi2) and Table 
                 "(Wilcoxon p), 30 participants")
 
 
-def _index(path, line, column, value, known) -> int:
+def _cell(table, row, column) -> str:
+    """``path:line:column: column 'name'`` of a cell of a paper table, for messages."""
+    return f"{table.path}:{row.line}:{table.columns.index(column) + 1}: column '{column}'"
+
+
+def _index(table, row, column, known) -> int:
+    value = row[column]
     if value not in known:
-        raise PowerError(f"{path}: line {line}: column {column}: unknown id '{value}'; "
+        raise PowerError(f"{_cell(table, row, column)}: unknown id '{value}'; "
                          f"expected one of {', '.join(known)}", bad_input=True)
     return known.index(value)
 
 
-def _number(path, line, column, text) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        value = float("nan")
-    if not np.isfinite(value) or value < 0:
-        raise PowerError(f"{path}: line {line}: column {column}: '{text}' is not a "
+def _number(table, row, column) -> float:
+    value = table.number(row, column)
+    if value is None or value < 0:
+        raise PowerError(f"{_cell(table, row, column)}: '{row[column]}' is not a "
                          f"non-negative number", bad_input=True)
     return value
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from evakit.contracts.emotions import EMOTIONS
 from evakit.contracts.shared_data import not_found_where, shared_data_path
 from evakit.errors import AnalysisError
 from evakit.report.tables import (
@@ -31,6 +32,7 @@ from evakit.report.tables import (
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
 
+    from evakit.contracts.tables import DataTable
     from evakit.report.spec import ReportSpec
 
 PAPER_ID = "eva2019"
@@ -43,11 +45,62 @@ PAPER_ALPHA = 0.05
 PAPER_POSTHOC_ALPHA = 0.05 / 3
 """The paper's Bonferroni threshold for the three pairs of a cell (printed as 0.017)."""
 
-_FILES = {
-    "table3": ("table3_friedman.csv", ("scenario", "item", "chi2", "p")),
-    "table4": ("table4_confusion_percent.csv", ("desired",)),
-    "table5": ("table5_wilcoxon.csv", ("scenario", "item", "a", "b", "p")),
+
+@dataclass(frozen=True)
+class PaperTableFile:
+    """One published table's file: its columns, which hold numbers, and the tokens allowed."""
+
+    name: str
+    title: str
+    columns: tuple[str, ...]
+    numbers: tuple[str, ...] = ()
+    other_columns_are_numbers: bool = False
+    tokens: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    key: tuple[str, ...] = ()
+
+    def read(self, directory: Path) -> DataTable:
+        """Read the file strictly (:func:`evakit.contracts.tables.read_data_table`).
+
+        Raises
+        ------
+        AnalysisError
+            (bad input) The file is missing or cannot be read exactly: a ragged row, a stray
+            quote, a column missing or named twice, a number cell that is not a number (the
+            message names the file, line and column).
+        """
+        from evakit.contracts.tables import read_data_table
+
+        path = directory / self.name
+        if not path.is_file():
+            raise AnalysisError(
+                f"{path}: missing; the paper-tables folder {directory} must hold {self.name}",
+                bad_input=True,
+            )
+        return read_data_table(
+            path, columns=self.columns, numbers=self.numbers,
+            other_columns_are_numbers=self.other_columns_are_numbers,
+            tokens=dict(self.tokens), key=self.key, error=_bad_table, what=self.title,
+        )
+
+
+def _bad_table(message: str) -> AnalysisError:
+    return AnalysisError(message, bad_input=True)
+
+
+PAPER_FILES: dict[str, PaperTableFile] = {
+    "table3": PaperTableFile("table3_friedman.csv", "the paper's Table 3 (Friedman tests)",
+                             ("scenario", "item", "chi2", "p"), numbers=("chi2", "p"),
+                             key=("scenario", "item")),
+    "table4": PaperTableFile("table4_confusion_percent.csv",
+                             "the paper's Table 4 (identification row percentages)",
+                             ("desired", *EMOTIONS), other_columns_are_numbers=True,
+                             numbers=EMOTIONS, key=("desired",)),
+    "table5": PaperTableFile("table5_wilcoxon.csv", "the paper's Table 5 (Wilcoxon tests)",
+                             ("scenario", "item", "a", "b", "p"), numbers=("p",),
+                             tokens=(("p", (NA,)),), key=("scenario", "item", "a", "b")),
 }
+"""The files :func:`load_paper_tables` reads (``NA``: no test, the Friedman test was not
+significant; Table 4 has a row and a column of percentages per emotion of the paper)."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +111,8 @@ class PaperTables:
     table3: pd.DataFrame
     table4: pd.DataFrame
     table5: pd.DataFrame
+    read: dict[str, DataTable] = field(default_factory=dict, repr=False)
+    """The tables as read, each row with its line (``"table3"`` ...), for messages."""
 
 
 @dataclass(frozen=True)
@@ -94,34 +149,23 @@ def paper_tables_missing(directory: str | Path | None = None) -> str:
 
 
 def load_paper_tables(directory: str | Path | None = None) -> PaperTables | None:
-    """Read the paper's tables, or None when the folder is absent.
+    """Read the paper's tables (:data:`PAPER_FILES`), strictly, or None when the folder is absent.
+
+    Every cell is read exactly or the folder is refused: the comparison and the response
+    model fitted to the paper are never built on part of a table.
 
     Raises
     ------
     AnalysisError
-        The folder exists but a table file is missing or lacks its columns.
+        (bad input) The folder exists but a table file is missing or cannot be read exactly
+        (:meth:`PaperTableFile.read`; the message names the file, line and column).
     """
-    import pandas as pd
-
     directory = Path(directory) if directory is not None else default_paper_tables_dir()
     if directory is None or not directory.is_dir():
         return None
-    frames = {}
-    for key, (name, columns) in _FILES.items():
-        path = directory / name
-        if not path.is_file():
-            raise AnalysisError(
-                f"{path}: missing; the paper-tables folder {directory} must hold {name}"
-            )
-        df = pd.read_csv(path, dtype=str, keep_default_na=False)
-        missing = [c for c in columns if c not in df.columns]
-        if missing:
-            raise AnalysisError(
-                f"{path}: line 1: missing column(s) {', '.join(missing)}; expected "
-                f"{', '.join(columns)}"
-            )
-        frames[key] = df.apply(lambda col: col.str.strip())
-    return PaperTables(directory=directory, **frames)
+    read = {key: spec.read(directory) for key, spec in PAPER_FILES.items()}
+    frames = {key: table.text_frame() for key, table in read.items()}
+    return PaperTables(directory=directory, read=read, **frames)
 
 
 def _float(text: str) -> float:

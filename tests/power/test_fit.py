@@ -104,10 +104,10 @@ def test_paper_targets_errors_name_file_and_line(eva_study, paper_tables_dir, tm
         (tmp_path / name).write_text((paper_tables_dir / name).read_text())
     t3 = tmp_path / "table3_friedman.csv"
     t3.write_text(t3.read_text().replace("garden,Q1,4.67", "garden,Q1,x"))
-    with pytest.raises(PowerError, match=r"table3_friedman.csv: line 7: column chi2: 'x'"):
+    with pytest.raises(PowerError, match=r"table3_friedman.csv:7:3: column 'chi2': 'x' is not"):
         paper_targets(eva_study, tmp_path)
     t3.write_text(t3.read_text().replace("garden,Q1,x", "gardn,Q1,4.67"))
-    with pytest.raises(PowerError, match=r"line 7: column scenario: unknown id 'gardn'"):
+    with pytest.raises(PowerError, match=r":7:1: column 'scenario': unknown id 'gardn'"):
         paper_targets(eva_study, tmp_path)
     with pytest.raises(PowerError, match="tables were not found at"):
         paper_targets(eva_study, tmp_path / "absent")

@@ -1,0 +1,520 @@
+"""The one strict reader of tables: CSV (and XLSX) cells as text, each with its line.
+
+Every table evakit reads from a user or from the data folder goes through here: answer files
+(:mod:`evakit.contracts.answers` builds its layouts on :func:`read_table` and
+:func:`check_table`) and data tables such as the paper's published tables
+(:func:`read_data_table`). A file that cannot be read *exactly* is refused, never read in
+part; the message names the file, line (and column where there is one) and what was expected:
+
+- text that is not UTF-8, or a NUL byte;
+- a quote (``"``) that opens a cell and never closes (it would swallow the rest of the file),
+  or a quoted cell that runs over a line break (a stray quote that closes lines later);
+- a row with more or fewer cells than the header (an unquoted comma shifts every cell after
+  it; a missing separator drops one);
+- data tables also: a column name that is empty or appears twice, a missing column, no rows,
+  and a cell of a number column that is not a plain finite number (:func:`parse_number`:
+  ``1,5``, ``inf``, ``nan``, ``0x7``, ``1_000`` or more digits than a float holds are refused;
+  where a table allows them, listed tokens such as ``NA`` are kept as text).
+
+Cells are stripped of surrounding blanks; rows whose cells are all empty are skipped.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from collections.abc import Callable, Collection, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from evakit.errors import IngestError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+ErrorFactory = Callable[[str], Exception]
+"""What a reader raises: an exception class (or any callable) taking the message."""
+
+_INTEGER = re.compile(r"[+-]?[0-9]+(?:\.0*)?")
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)")
+_EXPONENT = re.compile(r"[eE][+-]?[0-9]{1,3}")
+FLOAT_DIGITS = 15
+"""Significant digits a float holds exactly: a number written with more is refused."""
+
+
+def parse_integer(text: str) -> int | None:
+    """An integer written plainly: ``'5'``, ``'+5'``, ``'-2'``, ``'5.0'``; else None.
+
+    ``'0_7'``, ``'1e0'``, ``'5.5'``, ``'4.9999999999999999'``, ``'inf'`` and ``'0x7'`` are
+    not integers (Python's ``float`` would read several of them as one).
+    """
+    t = text.strip()
+    if not _INTEGER.fullmatch(t):
+        return None
+    return int(t.split(".", 1)[0])
+
+
+def parse_number(text: str, *, exponent: bool = False) -> float | None:
+    """A finite decimal number written plainly (``'4'``, ``'-1.5'``, ``'.5'``); else None.
+
+    No digit separators, ``inf`` or ``nan``, and no more than :data:`FLOAT_DIGITS`
+    significant digits, so the float is the number written.
+
+    Parameters
+    ----------
+    text : str
+    exponent : bool, default False
+        Also accept a decimal exponent (``'1.5e-05'``, as ``%g`` writes small numbers).
+        Answers never have one; data tables may.
+    """
+    t = text.strip()
+    mantissa, power = t, ""
+    if exponent:
+        m = re.search(r"[eE]", t)
+        if m is not None:
+            mantissa, power = t[: m.start()], t[m.start():]
+            if not _EXPONENT.fullmatch(power):
+                return None
+    if not _DECIMAL.fullmatch(mantissa):
+        return None
+    digits = mantissa.lstrip("+-").replace(".", "").lstrip("0").rstrip("0")
+    if len(digits) > FLOAT_DIGITS:
+        return None
+    value = float(mantissa + power)
+    return value if math.isfinite(value) else None
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters escaped (``\\x1b``, ``\\n``), safe to echo.
+
+    A value read from a file may hold terminal escape sequences; echoed raw they could
+    rewrite the terminal. Printable text (any script) is kept as is.
+    """
+    return _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), str(text))
+
+
+# --------------------------------------------------------------------------- text cells
+
+
+@dataclass
+class Table:
+    """The cells of a sheet as text, with their spreadsheet row numbers."""
+
+    path: Path
+    rows: list[tuple[int, list[str]]]
+    """``(row number, cells)`` for every non-empty row, header rows included (a CSV row's
+    number is its line: a row that runs over lines is refused by :func:`check_table`)."""
+    multiline: dict[int, tuple[int, int]] = field(default_factory=dict)
+    """CSV only: row number -> (first line, last line) of a row whose quoted cell holds a line
+    break. Only a Qualtrics header row may (question texts); anywhere else it is refused."""
+    quote_columns: dict[int, int] = field(default_factory=dict)
+    """CSV only: row number -> the character column (1-based) of the quote that opens the cell
+    running over lines, on the row's first line."""
+    xlsx: bool = False
+
+
+def read_table(
+    path: Path,
+    *,
+    xlsx: bool,
+    sheet: str | None = None,
+    delimiter: str | None = None,
+    error: ErrorFactory = IngestError,
+) -> Table:
+    """Read a CSV or XLSX sheet as text cells with spreadsheet row numbers.
+
+    Parameters
+    ----------
+    path : Path
+    xlsx : bool
+        Read a workbook (else a CSV file).
+    sheet : str, optional
+        XLSX only: the sheet (default the first).
+    delimiter : str, optional
+        CSV only: the separator. Default: ``,``, or ``;`` or a tab when the first line has no
+        comma but one of those.
+    error : exception class or callable, default IngestError
+        Raised with the message for every problem.
+
+    Raises
+    ------
+    error
+        Missing file, not UTF-8, NUL bytes, a quote that does not close on its line, or an
+        unreadable workbook; the message names the line.
+    """
+    if not path.is_file():
+        raise error(f"{path}: no such file")
+    if xlsx:
+        return _read_xlsx(path, sheet, error)
+    return _read_csv(path, delimiter, error)
+
+
+def _read_csv(path: Path, delimiter: str | None, error: ErrorFactory) -> Table:
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        raise error(
+            f"{path}:{line}: not UTF-8 text (byte {exc.start}); expected a UTF-8 CSV file "
+            "(save it from the spreadsheet as 'CSV UTF-8')"
+        ) from exc
+    if "\x00" in text:
+        line = text[: text.index("\x00")].count("\n") + 1
+        raise error(
+            f"{path}:{line}: a NUL byte; expected a text CSV file (is it a binary or UTF-16 "
+            "file? save it as 'CSV UTF-8')"
+        )
+    if delimiter is None:
+        first = text.split("\n", 1)[0]
+        delimiter = ","
+        if "," not in first:
+            for d in (";", "\t"):
+                if d in first:
+                    delimiter = d
+                    break
+    rows: list[tuple[int, list[str]]] = []
+    multiline: dict[int, tuple[int, int]] = {}
+    quote_columns: dict[int, int] = {}
+    lines = text.splitlines()
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter, strict=True)
+    last_line = 0
+    number = 0
+    try:
+        for number, cells in enumerate(reader, start=1):
+            first_line = last_line + 1
+            last_line = reader.line_num
+            cells = [c.strip() for c in cells]
+            if last_line > first_line:
+                multiline[number] = (first_line, last_line)
+                column = _open_quote_column(lines[first_line - 1], delimiter)
+                if column:
+                    quote_columns[number] = column
+            if any(cells):
+                rows.append((number, cells))
+    except csv.Error as exc:
+        line = reader.line_num
+        start = last_line + 1
+        if "end of data" in str(exc) or line > start:
+            column = _open_quote_column(lines[start - 1] if start <= len(lines) else "",
+                                        delimiter)
+            where = f"{path}:{start}:{column}" if column else f"{path}:{start}"
+            raise error(
+                f"{where}: a quote (\") opens a cell that never closes (it would swallow "
+                f"lines {start}-{line}, the rest of the file); expected every quoted cell to "
+                "close on its line: remove the stray quote or double it (\"\")"
+            ) from exc
+        raise error(
+            f"{path}:{line}: not a valid CSV line ({exc}); expected cells separated by "
+            f"'{delimiter}', quoted cells closed before the next separator"
+        ) from exc
+    return Table(path, rows, multiline, quote_columns)
+
+
+def _open_quote_column(line: str, delimiter: str) -> int | None:
+    """The 1-based character column of the quote that opens a cell left open at the end of
+    ``line`` (None when every quoted cell of the line closes)."""
+    opened: int | None = None
+    cell_start = True
+    i = 0
+    while i < len(line):
+        c = line[i]
+        if opened is not None:
+            if c == '"':
+                if line[i + 1 : i + 2] == '"':
+                    i += 2
+                    continue
+                opened = None
+                cell_start = False
+        elif c == '"' and cell_start:
+            opened = i
+        else:
+            cell_start = c == delimiter
+        i += 1
+    return None if opened is None else opened + 1
+
+
+def _read_xlsx(path: Path, sheet: str | None, error: ErrorFactory) -> Table:
+    import openpyxl
+
+    try:
+        book = openpyxl.load_workbook(path, read_only=True, data_only=True)
+    except Exception as exc:  # openpyxl raises many kinds (zipfile, KeyError, ...)
+        raise error(f"{path}: not a readable XLSX workbook ({exc})") from exc
+    try:
+        if sheet is None:
+            ws = book.worksheets[0]
+        elif sheet in book.sheetnames:
+            ws = book[sheet]
+        else:
+            raise error(
+                f"{path}: no sheet '{sheet}'; the workbook has {', '.join(book.sheetnames)}"
+            )
+        rows = []
+        for number, values in enumerate(ws.iter_rows(values_only=True), start=1):
+            cells = [_cell_text(v) for v in values]
+            if any(cells):
+                rows.append((number, cells))
+    finally:
+        book.close()
+    return Table(path, rows, xlsx=True)
+
+
+def _cell_text(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(value)
+    if isinstance(value, float):
+        if value.is_integer():
+            return str(int(value))
+        return repr(value)  # the shortest text that reads back as the same float
+    if hasattr(value, "isoformat"):
+        return value.isoformat()
+    return str(value).strip()
+
+
+def check_table(table: Table, header_rows: int = 1, *, error: ErrorFactory = IngestError) -> None:
+    """Refuse rows that cannot be read exactly: line breaks in cells, ragged rows.
+
+    Parameters
+    ----------
+    table : Table
+    header_rows : int, default 1
+        Rows from the top that are headers; the first is the column names. Only these may
+        hold a quoted line break (a Qualtrics question text).
+    error : exception class or callable, default IngestError
+
+    Raises
+    ------
+    error
+        A quoted cell that runs over lines (below the header rows), or a row whose number of
+        cells differs from the header's (CSV), or that has values beyond the header's last
+        column (XLSX). The message names the line.
+    """
+    if not table.rows:
+        return
+    header_numbers = {n for n, _ in table.rows[:header_rows]}
+    for number, (first, last) in sorted(table.multiline.items()):
+        if number in header_numbers:
+            continue
+        column = table.quote_columns.get(number)
+        where = f"{table.path}:{first}:{column}" if column else f"{table.path}:{first}"
+        raise error(
+            f"{where}: a quoted cell runs over {last - first + 1} lines "
+            f"({first}-{last}), so {last - first} line(s) would be read as part of one cell; "
+            "expected one row per line: a stray quote (\") opened it (remove it or double it "
+            "as \"\"), or a cell holds a line break (remove it)"
+        )
+    header_number, header = table.rows[0]
+    width = len(header)
+    while table.xlsx and width and not header[width - 1]:
+        width -= 1
+    for number, cells in table.rows[1:]:
+        if table.xlsx:
+            extra = [c for c in cells[width:] if c]
+            if extra:
+                raise error(
+                    f"{table.path}: row {number}: a value ('{printable(extra[0])}') beyond the "
+                    f"last header column (the header, row {header_number}, has {width}); "
+                    "expected every value under a named column"
+                )
+            continue
+        if len(cells) != width:
+            more = len(cells) > width
+            raise error(
+                f"{table.path}:{number}: {len(cells)} cells, but the header (line "
+                f"{header_number}) has {width}; expected one cell per column ("
+                + ("an unquoted comma in a cell shifts the cells after it: quote that cell"
+                   if more else "a cell is missing: add empty cells for missing values")
+                + ")"
+            )
+
+
+def column_positions(
+    table: Table, header_row: int, cells: list[str], *, error: ErrorFactory = IngestError
+) -> dict[str, int]:
+    """Column name -> 0-based position in ``cells`` (a header row); empty names are skipped.
+
+    Raises
+    ------
+    error
+        A name that appears twice (both columns named).
+    """
+    seen: dict[str, int] = {}
+    for i, name in enumerate(cells):
+        if not name:
+            continue
+        if name in seen:
+            raise error(
+                f"{table.path}:{header_row}:{i + 1}: column '{name}' appears twice (columns "
+                f"{seen[name] + 1} and {i + 1}); expected unique column names"
+            )
+        seen[name] = i
+    return seen
+
+
+# --------------------------------------------------------------------------- data tables
+
+
+@dataclass(frozen=True)
+class DataRow:
+    """One row of a data table: its line and its cells by column name (stripped text)."""
+
+    line: int
+    cells: Mapping[str, str]
+
+    def __getitem__(self, column: str) -> str:
+        return self.cells[column]
+
+
+@dataclass(frozen=True)
+class DataTable:
+    """A CSV data table read by :func:`read_data_table`: every cell checked, kept as text."""
+
+    path: Path
+    columns: tuple[str, ...]
+    """The header, in file order."""
+    rows: tuple[DataRow, ...]
+    numbers: frozenset[str]
+    """The columns checked as numbers (:meth:`number` reads them)."""
+
+    def column(self, name: str) -> list[str]:
+        """The texts of column ``name``, in file order."""
+        return [row.cells[name] for row in self.rows]
+
+    def number(self, row: DataRow, column: str) -> float | None:
+        """The number in a checked number cell, or None for an allowed token or a blank."""
+        if column not in self.numbers:
+            raise KeyError(f"{column} is not a number column of {self.path}")
+        return parse_number(row.cells[column], exponent=True)
+
+    def text_frame(self) -> pd.DataFrame:
+        """The table as a DataFrame of stripped strings (the columns in file order)."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {c: [row.cells[c] for row in self.rows] for c in self.columns},
+            columns=list(self.columns), dtype=object,
+        )
+
+
+NUMBER_EXPECTED = (
+    "a plain finite decimal number (such as 0.05, 12.3 or 1.5e-05; no thousands separator, "
+    f"inf or nan, at most {FLOAT_DIGITS} significant digits)"
+)
+
+
+def read_data_table(
+    path: str | Path,
+    *,
+    columns: Sequence[str],
+    numbers: Collection[str] = (),
+    other_columns_are_numbers: bool = False,
+    tokens: Mapping[str, Collection[str]] | None = None,
+    blank_numbers: bool = False,
+    key: Sequence[str] = (),
+    error: ErrorFactory = IngestError,
+    what: str = "table",
+) -> DataTable:
+    """Read a comma-separated data table strictly: every cell, or an error naming where.
+
+    Parameters
+    ----------
+    path : str or Path
+        A UTF-8 CSV file, first line the column names.
+    columns : sequence of str
+        Columns the table must have (others are kept).
+    numbers : collection of str
+        Columns whose every cell must be a number (:func:`parse_number`, exponents allowed).
+    other_columns_are_numbers : bool, default False
+        Every column not in ``columns`` is a number column too (a matrix's cells).
+    tokens : mapping of str to collection of str, optional
+        Column -> texts accepted in that number column besides numbers (``{"p": ("NA",)}``),
+        compared exactly after stripping.
+    blank_numbers : bool, default False
+        Accept an empty cell in a number column.
+    key : sequence of str, optional
+        Columns (of ``columns``) that identify a row: two rows with the same values there
+        are refused (a row repeated by a copy-paste would silently replace the first).
+    error : exception class or callable, default IngestError
+        Raised with the message for every problem.
+    what : str, default "table"
+        What the table is, for the messages (``"the paper's Table 3"``).
+
+    Returns
+    -------
+    DataTable
+        The cells as stripped text, each row with its line.
+
+    Raises
+    ------
+    error
+        Anything :func:`read_table` or :func:`check_table` refuses; a column name that is
+        empty or appears twice; a missing column; no rows; a number cell that is not a number
+        (``path:line:column: ...``, with the column's name and what was expected); two rows
+        with the same ``key``.
+
+    Examples
+    --------
+    >>> t = read_data_table("table3_friedman.csv", columns=("scenario", "item", "chi2", "p"),
+    ...                     numbers=("chi2", "p"))  # doctest: +SKIP
+    >>> t.number(t.rows[0], "chi2")  # doctest: +SKIP
+    9.75
+    """
+    path = Path(path)
+    table = read_table(path, xlsx=False, delimiter=",", error=error)
+    if not table.rows:
+        raise error(f"{path}: the file is empty; expected {what} with the columns "
+                    f"{', '.join(columns)}")
+    check_table(table, error=error)
+    header_line, header = table.rows[0]
+    for i, name in enumerate(header):
+        if not name:
+            raise error(f"{path}:{header_line}:{i + 1}: column {i + 1} has no name; expected "
+                        f"{what} with named columns ({', '.join(columns)})")
+    positions = column_positions(table, header_line, header, error=error)
+    missing = [c for c in columns if c not in positions]
+    if missing:
+        raise error(f"{path}:{header_line}: missing column(s) {', '.join(missing)}; expected "
+                    f"{what} with the columns {', '.join(columns)}")
+    if len(table.rows) < 2:
+        raise error(f"{path}: no rows below the header; expected {what}")
+    checked = set(numbers)
+    if other_columns_are_numbers:
+        checked |= set(header) - set(columns)
+    allowed = {c: frozenset(v) for c, v in (tokens or {}).items()}
+    rows = []
+    seen: dict[tuple[str, ...], int] = {}
+    for line, cells in table.rows[1:]:
+        if key:
+            ident = tuple(cells[positions[c]] for c in key)
+            if ident in seen:
+                desc = ", ".join(f"{c}={printable(v)}" for c, v in zip(key, ident, strict=True))
+                raise error(
+                    f"{path}:{line}: the same {', '.join(key)} as line {seen[ident]} ({desc}); "
+                    f"expected one row for each {' x '.join(key)} in {what}"
+                )
+            seen[ident] = line
+        for name in header:
+            if name not in checked:
+                continue
+            text = cells[positions[name]]
+            if text in allowed.get(name, ()) or (blank_numbers and text == ""):
+                continue
+            if parse_number(text, exponent=True) is None:
+                also = sorted(allowed.get(name, ()))
+                extra = (" or " + ", ".join(f"'{t}'" for t in also)) if also else ""
+                extra += " or an empty cell" if blank_numbers else ""
+                raise error(
+                    f"{path}:{line}:{positions[name] + 1}: column '{name}': "
+                    f"'{printable(text)}' is not a number; expected {NUMBER_EXPECTED}{extra}"
+                )
+        rows.append(DataRow(line, dict(zip(header, cells, strict=True))))
+    return DataTable(path, tuple(header), tuple(rows), frozenset(checked))
