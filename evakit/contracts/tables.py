@@ -420,6 +420,7 @@ def read_data_table(
     tokens: Mapping[str, Collection[str]] | None = None,
     blank_numbers: bool = False,
     key: Sequence[str] = (),
+    allow_no_rows: bool = False,
     error: ErrorFactory = IngestError,
     what: str = "table",
 ) -> DataTable:
@@ -443,6 +444,8 @@ def read_data_table(
     key : sequence of str, optional
         Columns (of ``columns``) that identify a row: two rows with the same values there
         are refused (a row repeated by a copy-paste would silently replace the first).
+    allow_no_rows : bool, default False
+        Accept a header without rows (the caller says what an empty table means).
     error : exception class or callable, default IngestError
         Raised with the message for every problem.
     what : str, default "table"
@@ -457,9 +460,9 @@ def read_data_table(
     ------
     error
         Anything :func:`read_table` or :func:`check_table` refuses; a column name that is
-        empty or appears twice; a missing column; no rows; a number cell that is not a number
-        (``path:line:column: ...``, with the column's name and what was expected); two rows
-        with the same ``key``.
+        empty or appears twice; a missing column; no rows (unless ``allow_no_rows``); a
+        number cell that is not a number (``path:line:column: ...``, with the column's name
+        and what was expected); two rows with the same ``key``.
 
     Examples
     --------
@@ -484,7 +487,7 @@ def read_data_table(
     if missing:
         raise error(f"{path}:{header_line}: missing column(s) {', '.join(missing)}; expected "
                     f"{what} with the columns {', '.join(columns)}")
-    if len(table.rows) < 2:
+    if len(table.rows) < 2 and not allow_no_rows:
         raise error(f"{path}: no rows below the header; expected {what}")
     checked = set(numbers)
     if other_columns_are_numbers:

@@ -21,6 +21,10 @@ RATING_COLUMNS: tuple[str, ...] = ("gait_id", "rater", "emotion", "rating")
 """Columns of a rating table."""
 
 
+def _bad_ratings(message: str) -> GeaError:
+    return GeaError(message, bad_input=True)
+
+
 def read_ratings(
     source: str | Path | pd.DataFrame,
     *,
@@ -55,6 +59,7 @@ def read_ratings(
     """
     import pandas as pd
 
+    lines: list[int] | None = None  # the CSV line of each row
     if isinstance(source, pd.DataFrame):
         frame, where, first_line = source.copy(), "ratings", 0
         row_word = "row"
@@ -67,10 +72,12 @@ def read_ratings(
 
             frame, where, first_line, row_word = read_db_ratings(path), str(path), 0, "row"
         else:
-            try:
-                frame = pd.read_csv(path, dtype=str, keep_default_na=False)
-            except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
-                raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
+            from evakit.contracts.tables import read_data_table
+
+            table = read_data_table(path, columns=RATING_COLUMNS, allow_no_rows=True,
+                                    error=_bad_ratings, what="a long ratings table")
+            frame = table.text_frame()
+            lines = [row.line for row in table.rows]
             where, first_line, row_word = str(path), 2, "line"
     missing = [c for c in RATING_COLUMNS if c not in frame.columns]
     if missing:
@@ -82,8 +89,9 @@ def read_ratings(
     frame = frame[list(RATING_COLUMNS)].reset_index(drop=True)
 
     def fail(i: int, column: str, expected: str, got: object) -> None:
+        row = lines[i] if lines is not None else i + first_line
         raise GeaError(
-            f"{where}, {row_word} {i + first_line}, column '{column}': expected {expected}, "
+            f"{where}, {row_word} {row}, column '{column}': expected {expected}, "
             f"got {got!r}",
             bad_input=True,
         )

@@ -87,18 +87,20 @@ def ensure_identification_manifests(
     return made
 
 
+def _bad_index(message: str) -> RenderError:
+    return RenderError(message, bad_input=True)
+
+
 def merge_stimuli_rows(csv_path: str | Path, new_rows: list[dict]) -> list[dict]:
     """Rows of an existing ``stimuli.csv`` not re-rendered now, then ``new_rows``."""
-    import csv
+    from evakit.contracts.tables import read_data_table
 
     csv_path = Path(csv_path)
     if not csv_path.is_file():
         return list(new_rows)
-    try:
-        with open(csv_path, newline="", encoding="utf-8") as f:
-            old = list(csv.DictReader(f))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise RenderError(f"{csv_path}: cannot read the existing stimuli index ({exc})",
-                          bad_input=True) from exc
+    table = read_data_table(csv_path, columns=("stimulus",), key=("stimulus",),
+                            allow_no_rows=True, error=_bad_index,
+                            what="the existing stimuli index")
+    old = [dict(row.cells) for row in table.rows]
     fresh = {r["stimulus"] for r in new_rows}
     return [r for r in old if r.get("stimulus") not in fresh] + list(new_rows)

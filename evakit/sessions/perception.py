@@ -11,7 +11,6 @@ rule and code as the sessions').
 
 from __future__ import annotations
 
-import csv
 import hashlib
 import sqlite3
 from pathlib import Path
@@ -32,22 +31,30 @@ CONTROL_FIELDS = ("gait", "client")
 """Form fields a rating page sends besides the ratings: the clip and the tab's id."""
 
 
+def _bad_index(message: str) -> ServeError:
+    return ServeError(message, bad_input=True)
+
+
 def gait_clips(experiment_dir: str | Path) -> dict[str, Path]:
     """Gait id -> rendered clip, from ``gait_clips/gait_clips.csv``.
 
     Raises
     ------
     ServeError
-        No clips rendered (run ``evakit render gaits``).
+        No clips rendered (run ``evakit render gaits``), or their index cannot be read exactly
+        (a stray quote, a ragged row, a missing column, a gait listed twice).
     """
     exp = ExperimentDir(experiment_dir)
     index = exp.gait_clips / "gait_clips.csv"
     if not index.is_file():
         raise ServeError(f"{index}: no gait clips; render them with `evakit render gaits` "
                          "for the perception study", bad_input=True)
-    with open(index, newline="", encoding="utf-8") as f:
-        rows = list(csv.DictReader(f))
-    return {r["gait_id"]: exp.gait_clips / Path(r["file"]).name for r in rows
+    from evakit.contracts.tables import read_data_table
+
+    table = read_data_table(index, columns=("gait_id", "file"), key=("gait_id",),
+                            allow_no_rows=True, error=_bad_index,
+                            what="the gait clips' index (written by `evakit render gaits`)")
+    return {r["gait_id"]: exp.gait_clips / Path(r["file"]).name for r in table.rows
             if (exp.gait_clips / Path(r["file"]).name).is_file()}
 
 

@@ -9,8 +9,6 @@ would take for a formula gets a leading apostrophe, read back as part of the tex
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import os
 from collections.abc import Iterable
@@ -36,52 +34,50 @@ def _cell(name: str, value) -> str:
     return "" if not math.isfinite(v) else f"{v:.6f}"
 
 
+def _bad_file(message: str) -> SimulationError:
+    return SimulationError(message, bad_input=True)
+
+
 def read_manipulation_csv(path: str | Path) -> list[ManipulationRow]:
     """Read ``manipulation.csv``.
 
     Raises
     ------
     SimulationError
-        (bad input) Not readable, a header other than :data:`COLUMNS`, or a cell that is not a
-        number where one is expected (the message names the row and column).
+        (bad input) Not readable exactly (:func:`evakit.contracts.tables.read_table`: not
+        UTF-8, a stray quote, a ragged row), a header other than :data:`COLUMNS`, or a cell
+        that is not a number where one is expected (the message names the line and column).
     """
+    from evakit.contracts.tables import check_table, parse_integer, parse_number, read_table
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SimulationError(f"{path}: cannot be read ({exc})", bad_input=True) from exc
-    reader = csv.reader(io.StringIO(text))
-    header = next(reader, None)
+    table = read_table(path, xlsx=False, delimiter=",", error=_bad_file)
+    header = table.rows[0][1] if table.rows else None
     if header is None or tuple(header) != COLUMNS:
         raise SimulationError(
             f"{path}: row 1: expected the columns {', '.join(COLUMNS)}; got "
             f"{', '.join(header) if header else 'an empty file'}",
             bad_input=True,
         )
+    check_table(table, error=_bad_file)  # quoted line breaks, ragged rows
     rows = []
-    for n, cells in enumerate(reader, start=2):
-        if not cells:
-            continue
-        if len(cells) != len(COLUMNS):
-            raise SimulationError(
-                f"{path}: row {n}: expected {len(COLUMNS)} cells, got {len(cells)}",
-                bad_input=True,
-            )
+    for line, cells in table.rows[1:]:
         values = {}
-        for name, cell in zip(COLUMNS, cells, strict=True):
+        for column, (name, cell) in enumerate(zip(COLUMNS, cells, strict=True), start=1):
             if name in _TEXT:
                 values[name] = cell
                 continue
-            try:
-                values[name] = (
-                    int(cell) if name in _INTS else (float(cell) if cell else float("nan"))
-                )
-            except ValueError:
-                kind = "an integer" if name in _INTS else "a number (or empty)"
+            if name in _INTS:
+                value = parse_integer(cell)
+            else:
+                value = parse_number(cell, exponent=True) if cell else float("nan")
+            if value is None:
+                kind = "an integer" if name in _INTS else "a finite number (or empty)"
                 raise SimulationError(
-                    f"{path}: row {n}, column {name}: expected {kind}, got '{cell}'",
+                    f"{path}:{line}:{column}: column {name}: expected {kind}, got '{cell}'",
                     bad_input=True,
-                ) from None
+                )
+            values[name] = value
         rows.append(ManipulationRow(**values))
     return rows
 

@@ -50,11 +50,16 @@ def test_update_replaces_the_rows_of_the_same_trial(tmp_path):
     [
         ("a,b\n", "row 1: expected the columns scenario"),
         ("", "row 1: expected the columns .* an empty file"),
-        (",".join(COLUMNS) + "\ngarden,eva-g,,happy,1,100\n", "row 2: expected 12 cells, got 6"),
+        (",".join(COLUMNS) + "\ngarden,eva-g,,happy,1,100\n",
+         r"m.csv:2: 6 cells, but the header \(line 1\) has 12"),
         (",".join(COLUMNS) + "\ngarden,eva-g,,happy,x,100,50,45,0.5,0.9,5,2\n",
-         "row 2, column agents: expected an integer, got 'x'"),
+         "m.csv:2:5: column agents: expected an integer, got 'x'"),
         (",".join(COLUMNS) + "\ngarden,eva-g,,happy,1,100,50,45,half,0.9,5,2\n",
-         "row 2, column opportunity_share: expected a number"),
+         "m.csv:2:9: column opportunity_share: expected a finite number"),
+        (",".join(COLUMNS) + "\ngarden,eva-g,,happy,1,100,50,45,inf,0.9,5,2\n",
+         "m.csv:2:9: column opportunity_share: expected a finite number"),
+        (",".join(COLUMNS) + '\ngarden,eva-g,"P1,happy,1,100,50,45,0.5,0.9,5,2\n',
+         r"m.csv:2:14: a quote \(\"\) opens a cell that never closes"),
     ],
 )
 def test_bad_files_name_row_and_column(tmp_path, text, message):

@@ -240,30 +240,36 @@ def write_export_meta(gaits: Iterable[Gait], folder: str | Path) -> Path:
     ), header=EXPORT_META_COLUMNS, lineterminator="\r\n")
 
 
+def _bad_meta(message: str) -> GaitError:
+    return GaitError(message, bad_input=True)
+
+
 def read_export_meta(folder: str | Path) -> dict[str, dict[str, str]]:
     """gait_id -> {subject, gender, intended_emotion} from :data:`EXPORT_META` in ``folder``
     ({} when there is none). Empty cells are left out, except ``intended_emotion`` (empty =
-    not expressive)."""
-    import csv
+    not expressive).
+
+    Raises
+    ------
+    GaitError
+        (bad input) The file cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged row, no or a
+        repeated ``gait_id`` column or gait), or a gender or emotion that is not known.
+    """
+    from evakit.contracts.tables import read_data_table
 
     path = Path(folder) / EXPORT_META
     if not path.is_file():
         return {}
-    try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            rows = list(csv.DictReader(fh))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise GaitError(f"{path}: cannot read it ({exc})", bad_input=True) from exc
-    if rows and "gait_id" not in rows[0]:
-        raise GaitError(
-            f"{path}:1: no gait_id column; expected {', '.join(EXPORT_META_COLUMNS)}",
-            bad_input=True,
-        )
+    table = read_data_table(path, columns=("gait_id",), key=("gait_id",), allow_no_rows=True,
+                            error=_bad_meta, what=f"the export's {EXPORT_META} "
+                            f"({', '.join(EXPORT_META_COLUMNS)})")
     allowed = {"gender": ("female", "male", "unknown"),
                "intended_emotion": ("", *sorted(set(EMOTION_WORDS.values())))}
     out: dict[str, dict[str, str]] = {}
-    for line, row in enumerate(rows, start=2):
-        known = {c: (row.get(c) or "").strip() for c in EXPORT_META_COLUMNS[1:] if c in row}
+    for row in table.rows:
+        line = row.line
+        known = {c: row.cells[c] for c in EXPORT_META_COLUMNS[1:] if c in row.cells}
         for c, values in allowed.items():
             if c in known and (known[c] or c == "intended_emotion") and known[c] not in values:
                 raise GaitError(
