@@ -42,7 +42,10 @@ _INTEGER = re.compile(r"[+-]?[0-9]+(?:\.0*)?")
 _DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)")
 _EXPONENT = re.compile(r"[eE][+-]?[0-9]{1,3}")
 FLOAT_DIGITS = 15
-"""Significant digits a float holds exactly: a number written with more is refused."""
+"""Significant digits a float holds exactly: an answer written with more is refused."""
+REPR_DIGITS = 17
+"""Significant digits of the shortest text that reads back as the same float (what Python and
+pandas write): the most a data table's number may have (:func:`parse_data_number`)."""
 
 
 def parse_integer(text: str) -> int | None:
@@ -57,7 +60,9 @@ def parse_integer(text: str) -> int | None:
     return int(t.split(".", 1)[0])
 
 
-def parse_number(text: str, *, exponent: bool = False) -> float | None:
+def parse_number(
+    text: str, *, exponent: bool = False, digits: int = FLOAT_DIGITS
+) -> float | None:
     """A finite decimal number written plainly (``'4'``, ``'-1.5'``, ``'.5'``); else None.
 
     No digit separators, ``inf`` or ``nan``, and no more than :data:`FLOAT_DIGITS`
@@ -69,6 +74,8 @@ def parse_number(text: str, *, exponent: bool = False) -> float | None:
     exponent : bool, default False
         Also accept a decimal exponent (``'1.5e-05'``, as ``%g`` writes small numbers).
         Answers never have one; data tables may.
+    digits : int, default FLOAT_DIGITS
+        The most significant digits accepted.
     """
     t = text.strip()
     mantissa, power = t, ""
@@ -80,11 +87,17 @@ def parse_number(text: str, *, exponent: bool = False) -> float | None:
                 return None
     if not _DECIMAL.fullmatch(mantissa):
         return None
-    digits = mantissa.lstrip("+-").replace(".", "").lstrip("0").rstrip("0")
-    if len(digits) > FLOAT_DIGITS:
+    significant = mantissa.lstrip("+-").replace(".", "").lstrip("0").rstrip("0")
+    if len(significant) > digits:
         return None
     value = float(mantissa + power)
     return value if math.isfinite(value) else None
+
+
+def parse_data_number(text: str) -> float | None:
+    """A number of a data table: :func:`parse_number` with an exponent allowed and up to
+    :data:`REPR_DIGITS` significant digits (a float written in full reads back exactly)."""
+    return parse_number(text, exponent=True, digits=REPR_DIGITS)
 
 
 _CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
@@ -114,8 +127,8 @@ class Table:
     """CSV only: row number -> (first line, last line) of a row whose quoted cell holds a line
     break. Only a Qualtrics header row may (question texts); anywhere else it is refused."""
     quote_columns: dict[int, int] = field(default_factory=dict)
-    """CSV only: row number -> the character column (1-based) of the quote that opens the cell
-    running over lines, on the row's first line."""
+    """CSV only: row number -> the column (1-based cell number) of the quoted cell that runs
+    over lines."""
     xlsx: bool = False
 
 
@@ -155,8 +168,10 @@ def read_table(
     return _read_csv(path, delimiter, error)
 
 
-def _read_csv(path: Path, delimiter: str | None, error: ErrorFactory) -> Table:
-    raw = path.read_bytes()
+def _read_csv(path: Path, delimiter: str | None, error: ErrorFactory,
+              raw: bytes | None = None) -> Table:
+    if raw is None:
+        raw = path.read_bytes()
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -218,26 +233,29 @@ def _read_csv(path: Path, delimiter: str | None, error: ErrorFactory) -> Table:
 
 
 def _open_quote_column(line: str, delimiter: str) -> int | None:
-    """The 1-based character column of the quote that opens a cell left open at the end of
-    ``line`` (None when every quoted cell of the line closes)."""
+    """The column (1-based cell number) of the cell whose opening quote is still open at the
+    end of ``line`` (None when every quoted cell of the line closes)."""
     opened: int | None = None
+    cell = 1
     cell_start = True
+    inside = False
     i = 0
     while i < len(line):
         c = line[i]
-        if opened is not None:
+        if inside:
             if c == '"':
                 if line[i + 1 : i + 2] == '"':
                     i += 2
                     continue
-                opened = None
+                inside = False
                 cell_start = False
         elif c == '"' and cell_start:
-            opened = i
+            inside, opened = True, cell
         else:
             cell_start = c == delimiter
+            cell += c == delimiter
         i += 1
-    return None if opened is None else opened + 1
+    return opened if inside else None
 
 
 def _read_xlsx(path: Path, sheet: str | None, error: ErrorFactory) -> Table:
@@ -393,7 +411,26 @@ class DataTable:
         """The number in a checked number cell, or None for an allowed token or a blank."""
         if column not in self.numbers:
             raise KeyError(f"{column} is not a number column of {self.path}")
-        return parse_number(row.cells[column], exponent=True)
+        return parse_data_number(row.cells[column])
+
+    def frame(self, text: Collection[str] = ()) -> pd.DataFrame:
+        """The table as a typed DataFrame, the dtypes pandas' CSV reader infers.
+
+        Columns in ``text`` are strings; every other column is, by its cells: ``int64``
+        when all are integers (``[+-]digits``), ``float64`` when all are numbers
+        (:func:`parse_data_number`) or empty (NaN), ``bool`` when all are ``True``/``False``,
+        else strings. An empty cell of a string column is NaN. Unlike pandas, ``NA``,
+        ``nan`` or ``null`` stay text (only an empty cell is missing), and a number column
+        holds exactly the numbers that were checked.
+        """
+        import numpy as np
+        import pandas as pd
+
+        data = {}
+        for c in self.columns:
+            cells = [row.cells[c] for row in self.rows]
+            data[c] = _typed_column(cells, as_text=c in text, np=np, pd=pd)
+        return pd.DataFrame(data, columns=list(self.columns))
 
     def text_frame(self) -> pd.DataFrame:
         """The table as a DataFrame of stripped strings (the columns in file order)."""
@@ -405,9 +442,33 @@ class DataTable:
         )
 
 
+_PLAIN_INTEGER = re.compile(r"[+-]?[0-9]+")
+_BOOLS = {"True": True, "TRUE": True, "true": True, "False": False, "FALSE": False,
+          "false": False}
+
+
+def _typed_column(cells: list[str], *, as_text: bool, np, pd):
+    """One column of :meth:`DataTable.frame` (see there for the rules)."""
+    present = [c for c in cells if c != ""]
+    if as_text or not cells:
+        return pd.Series([c if c != "" else np.nan for c in cells], dtype=object)
+    if not present:
+        return pd.Series([np.nan] * len(cells), dtype=np.float64)
+    if len(present) == len(cells) and all(_PLAIN_INTEGER.fullmatch(c) for c in cells):
+        values = [int(c) for c in cells]
+        if all(-(2**63) <= v < 2**63 for v in values):
+            return pd.Series(values, dtype=np.int64)
+    numbers = [parse_data_number(c) if c != "" else np.nan for c in cells]
+    if all(v is not None for v in numbers):
+        return pd.Series(numbers, dtype=np.float64)
+    if len(present) == len(cells) and all(c in _BOOLS for c in cells):
+        return pd.Series([_BOOLS[c] for c in cells], dtype=bool)
+    return pd.Series([c if c != "" else np.nan for c in cells], dtype=object)
+
+
 NUMBER_EXPECTED = (
     "a plain finite decimal number (such as 0.05, 12.3 or 1.5e-05; no thousands separator, "
-    f"inf or nan, at most {FLOAT_DIGITS} significant digits)"
+    f"inf or nan, at most {REPR_DIGITS} significant digits)"
 )
 
 
@@ -423,6 +484,7 @@ def read_data_table(
     allow_no_rows: bool = False,
     error: ErrorFactory = IngestError,
     what: str = "table",
+    text: str | None = None,
 ) -> DataTable:
     """Read a comma-separated data table strictly: every cell, or an error naming where.
 
@@ -433,7 +495,7 @@ def read_data_table(
     columns : sequence of str
         Columns the table must have (others are kept).
     numbers : collection of str
-        Columns whose every cell must be a number (:func:`parse_number`, exponents allowed).
+        Columns whose every cell must be a number (:func:`parse_data_number`).
     other_columns_are_numbers : bool, default False
         Every column not in ``columns`` is a number column too (a matrix's cells).
     tokens : mapping of str to collection of str, optional
@@ -450,6 +512,8 @@ def read_data_table(
         Raised with the message for every problem.
     what : str, default "table"
         What the table is, for the messages (``"the paper's Table 3"``).
+    text : str, optional
+        Read this CSV text instead of the file (``path`` then only names it in messages).
 
     Returns
     -------
@@ -472,7 +536,10 @@ def read_data_table(
     9.75
     """
     path = Path(path)
-    table = read_table(path, xlsx=False, delimiter=",", error=error)
+    if text is None:
+        table = read_table(path, xlsx=False, delimiter=",", error=error)
+    else:
+        table = _read_csv(path, ",", error, text.encode("utf-8"))
     if not table.rows:
         raise error(f"{path}: the file is empty; expected {what} with the columns "
                     f"{', '.join(columns)}")
@@ -511,7 +578,7 @@ def read_data_table(
             text = cells[positions[name]]
             if text in allowed.get(name, ()) or (blank_numbers and text == ""):
                 continue
-            if parse_number(text, exponent=True) is None:
+            if parse_data_number(text) is None:
                 also = sorted(allowed.get(name, ()))
                 extra = (" or " + ", ".join(f"'{t}'" for t in also)) if also else ""
                 extra += " or an empty cell" if blank_numbers else ""

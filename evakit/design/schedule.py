@@ -228,15 +228,44 @@ def read_schedule(path: str | Path) -> pd.DataFrame:
     Raises
     ------
     ScheduleError
-        The file is missing or lacks columns.
+        (bad input) The file is missing or cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged row, a
+        missing or repeated column, a position listed twice for a participant, a position,
+        block or trial that is not a number); the message names the file, line and column.
     """
     path = Path(path)
     if not path.is_file():
         raise ScheduleError(f"{path}: no schedule; write one with 'evakit schedule CONFIG'",
                             bad_input=True)
-    frame = pd.read_csv(path, dtype={"participant": str, "scenario": str, "condition": str})
-    missing = [c for c in TRIAL_COLUMNS if c not in frame.columns]
-    if missing:
-        raise ScheduleError(f"{path}: missing column(s) {', '.join(missing)}; expected "
-                            f"{', '.join(TRIAL_COLUMNS)}", bad_input=True)
-    return frame
+    from evakit.contracts.tables import read_data_table
+
+    table = read_data_table(
+        path, columns=TRIAL_COLUMNS, numbers=("position", "block", "trial"), error=_bad_schedule,
+        key=("participant", "position"), what="a schedule (written by 'evakit schedule')",
+    )
+    return table.frame(text=("participant", "scenario", "condition"))
+
+
+def read_identification(path: str | Path) -> pd.DataFrame:
+    """Read an ``identification.csv`` (the identification plan), strictly.
+
+    Raises
+    ------
+    ScheduleError
+        (bad input) The file cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged row, a
+        missing or repeated column, an agent listed twice for a participant, a position that
+        is not a number); the message names the file, line and column.
+    """
+    from evakit.contracts.tables import read_data_table
+
+    table = read_data_table(
+        path, columns=IDENTIFICATION_COLUMNS, numbers=("position",), error=_bad_schedule,
+        key=("participant", "agent"), allow_no_rows=True,
+        what="an identification plan (written by 'evakit schedule')",
+    )
+    return table.frame(text=("participant", "agent"))
+
+
+def _bad_schedule(message: str) -> ScheduleError:
+    return ScheduleError(message, bad_input=True)

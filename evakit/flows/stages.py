@@ -176,21 +176,21 @@ def read_features(path: str | Path) -> pd.DataFrame:
     Raises
     ------
     GeaError
-        (bad input) Not a readable CSV, or no ``gait_id`` column.
+        (bad input) The file cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged row, a
+        column missing, unnamed or named twice, a gait listed twice, a feature that is not a
+        number); the message names the file, line and column.
     """
-    import pandas as pd
+    from evakit.contracts.tables import read_data_table
 
-    try:
-        frame = pd.read_csv(path, dtype={"gait_id": str})
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
-    if "gait_id" not in frame.columns:
-        raise GeaError(
-            f"{path}: no 'gait_id' column; expected a features table written by "
-            "'evakit gait features'",
-            bad_input=True,
-        )
-    return frame.set_index("gait_id")
+    def bad(message: str) -> GeaError:
+        return GeaError(message, bad_input=True)
+
+    table = read_data_table(
+        path, columns=("gait_id",), other_columns_are_numbers=True, blank_numbers=True,
+        key=("gait_id",), error=bad, what="a features table written by 'evakit gait features'",
+    )
+    return table.frame(text=("gait_id",)).set_index("gait_id")
 
 
 # --------------------------------------------------------------------------- perception, GEA, PEP
@@ -482,16 +482,14 @@ def experiment_schedule(study: Study, exp: ExperimentDir, participants: int | No
     source : str
         Where they came from (for the provenance sidecar).
     """
-    import pandas as pd
 
     sched = exp.schedule
     if sched.is_file():
-        from evakit.design.schedule import read_schedule
+        from evakit.design.schedule import read_identification, read_schedule
 
         trials = read_schedule(sched)
         ident_path = exp.identification
-        plan = (pd.read_csv(ident_path, dtype={"participant": str, "agent": str})
-                if ident_path.is_file() else None)
+        plan = read_identification(ident_path) if ident_path.is_file() else None
         source = str(sched)
         if participants is not None:
             ids = list(dict.fromkeys(trials["participant"]))

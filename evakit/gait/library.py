@@ -158,18 +158,24 @@ def _index_csv(gaits: list[Gait]) -> str:
     return write_frame(frame, index=False, float_format="%.6g")
 
 
-def _read_index_csv(source, where: str):
-    import pandas as pd
+INDEX_NUMBERS: tuple[str, ...] = ("fps", "frames", "speed_mps", "cycle_s", "stride_m")
+"""Columns of ``index.csv`` that must hold numbers (checked when the index is read)."""
 
-    frame = pd.read_csv(source, dtype={"gait_id": str, "subject": str})
-    missing = [c for c in INDEX_COLUMNS if c not in frame.columns]
-    if missing:
-        raise GaitError(
-            f"{where}: missing column(s) {', '.join(missing)}; expected "
-            f"{', '.join(INDEX_COLUMNS)}",
-            bad_input=True,
-        )
-    return frame
+
+def _bad_index(message: str) -> GaitError:
+    return GaitError(message, bad_input=True)
+
+
+def _read_index_csv(path: Path, text: str | None = None):
+    """``index.csv`` (or its ``text``) read strictly; the dtypes pandas would infer."""
+    from evakit.contracts.tables import read_data_table
+
+    table = read_data_table(
+        path, columns=INDEX_COLUMNS, numbers=INDEX_NUMBERS, blank_numbers=True,
+        key=("gait_id",), allow_no_rows=True, error=_bad_index, text=text,
+        what="a gait library's index (written by 'evakit gait synth' or 'evakit gait import')",
+    )
+    return table.frame(text=("gait_id", "subject"))
 
 
 def read_index(directory: str | Path):
@@ -178,7 +184,10 @@ def read_index(directory: str | Path):
     Raises
     ------
     GaitError
-        The folder or its index is missing, or the index lacks required columns.
+        (bad input) The folder or its index is missing, or the index cannot be read exactly
+        (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged row, a
+        missing or repeated column, a gait listed twice, a number column such as ``fps``
+        holding text); the message names the file, line and column.
     """
     directory = Path(directory)
     index_path = gait_index(directory)
@@ -188,7 +197,7 @@ def read_index(directory: str | Path):
             "'evakit gait synth' or 'evakit gait import'",
             bad_input=True,
         )
-    return _read_index_csv(index_path, str(index_path))
+    return _read_index_csv(index_path)
 
 
 def iter_library(directory: str | Path) -> Iterator[Gait]:
@@ -226,11 +235,9 @@ class GaitLibrary:
     @classmethod
     def from_gaits(cls, gaits: Iterable[Gait]) -> GaitLibrary:
         """A library of ``gaits`` (in this order; ids must be unique), in memory."""
-        import io
-
         gaits = list(gaits)
         _check_unique(gaits, "the gaits given")
-        index = _read_index_csv(io.StringIO(_index_csv(gaits)), "index of the gaits given")
+        index = _read_index_csv(Path("index of the gaits given"), _index_csv(gaits))
         return cls(index, {g.gait_id: g for g in gaits})
 
     @classmethod

@@ -73,6 +73,10 @@ def label_gaits(
     return out[list(GEA_COLUMNS) + extra]
 
 
+def _bad_gea(message: str) -> GeaError:
+    return GeaError(message, bad_input=True)
+
+
 def read_gea(path: str | Path) -> pd.DataFrame:
     """Read ``gea.csv``.
 
@@ -85,31 +89,30 @@ def read_gea(path: str | Path) -> pd.DataFrame:
     ------
     GeaError
         (bad input) The file is missing, lacks a column, or holds an unknown label or a
-        repeated gait (the message names the file, line and column).
+        repeated gait (the message names the file, line and column), or cannot be read
+        exactly (:func:`evakit.contracts.tables.read_data_table`: a stray quote, a ragged
+        row, a column named twice, a mean rating that is not a number).
     """
-    import pandas as pd
+    from evakit.contracts.tables import read_data_table
 
     path = Path(path)
     if not path.is_file():
         raise GeaError(
             f"{path}: no such gea file; make one with 'evakit gea label RATINGS'", bad_input=True
         )
-    try:
-        frame = pd.read_csv(path, dtype={"gait_id": str, "label": str})
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise GeaError(f"{path}: not a readable CSV file ({exc})", bad_input=True) from exc
-    missing = [c for c in GEA_COLUMNS if c not in frame.columns]
-    if missing:
-        raise GeaError(
-            f"{path}: missing column(s) {', '.join(missing)}; expected {', '.join(GEA_COLUMNS)}",
-            bad_input=True,
-        )
+    table = read_data_table(
+        path, columns=GEA_COLUMNS, numbers=[c for c in GEA_COLUMNS if c.startswith("mean_")],
+        blank_numbers=True, allow_no_rows=True, error=_bad_gea,
+        what="a gea table (written by 'evakit gea label')",
+    )
+    frame = table.frame(text=("gait_id", "label"))
+    lines = [row.line for row in table.rows]
     labels = frame["label"]
     bad = labels.notna() & ~labels.isin(EMOTIONS)
     if bad.any():
         i = int(bad.to_numpy().argmax())
         raise GeaError(
-            f"{path}, line {i + 2}, column 'label': expected one of {', '.join(EMOTIONS)} or "
+            f"{path}, line {lines[i]}, column 'label': expected one of {', '.join(EMOTIONS)} or "
             f"empty (not expressive), got {labels.iloc[i]!r}",
             bad_input=True,
         )
@@ -117,7 +120,7 @@ def read_gea(path: str | Path) -> pd.DataFrame:
     if dup.any():
         i = int(dup.to_numpy().argmax())
         raise GeaError(
-            f"{path}, line {i + 2}, column 'gait_id': gait '{frame['gait_id'].iloc[i]}' is "
+            f"{path}, line {lines[i]}, column 'gait_id': gait '{frame['gait_id'].iloc[i]}' is "
             "listed twice",
             bad_input=True,
         )

@@ -48,7 +48,7 @@ def read_manipulation_csv(path: str | Path) -> list[ManipulationRow]:
         UTF-8, a stray quote, a ragged row), a header other than :data:`COLUMNS`, or a cell
         that is not a number where one is expected (the message names the line and column).
     """
-    from evakit.contracts.tables import check_table, parse_integer, parse_number, read_table
+    from evakit.contracts.tables import check_table, parse_data_number, parse_integer, read_table
 
     path = Path(path)
     table = read_table(path, xlsx=False, delimiter=",", error=_bad_file)
@@ -70,7 +70,7 @@ def read_manipulation_csv(path: str | Path) -> list[ManipulationRow]:
             if name in _INTS:
                 value = parse_integer(cell)
             else:
-                value = parse_number(cell, exponent=True) if cell else float("nan")
+                value = parse_data_number(cell) if cell else float("nan")
             if value is None:
                 kind = "an integer" if name in _INTS else "a finite number (or empty)"
                 raise SimulationError(

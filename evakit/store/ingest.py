@@ -255,26 +255,24 @@ def _gait_ids(exp: ExperimentDir) -> set[str] | None:
     Only the ``gait_id`` column of ``gaits/index.csv`` is read (the store does not depend on
     the gait package); a library whose index cannot be read that way is refused.
     """
+    from evakit.contracts.tables import read_data_table
+
     index = exp.gaits_index
     if not index.is_file():
         return None
-    import pandas as pd
-
-    try:
-        ids = pd.read_csv(index, dtype={"gait_id": str}, usecols=["gait_id"])["gait_id"]
-    except (ValueError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise IngestError(
-            f"{index}: cannot read the gait library's gait_id column ({exc}); expected an "
-            "index.csv written by 'evakit gait synth' or 'evakit gait import'"
-        ) from exc
-    return set(ids.astype(str))
+    table = read_data_table(
+        index, columns=("gait_id",), allow_no_rows=True, error=IngestError,
+        what="a gait library's index.csv (written by 'evakit gait synth' or 'evakit gait "
+             "import')",
+    )
+    return set(table.column("gait_id"))
 
 
 def _schedule_files(exp: ExperimentDir, kind: str):
     """Trials and identification plan from ``schedule.csv`` / ``identification.csv``."""
     if kind == "ratings":
         return None, None
-    import pandas as pd
+    from evakit.contracts.tables import read_data_table
 
     sched = exp.schedule
     if not sched.is_file():
@@ -282,9 +280,17 @@ def _schedule_files(exp: ExperimentDir, kind: str):
             f"{exp}: no schedule recorded in the database and no schedule.csv; answers are "
             "checked against the schedule, so run 'evakit schedule CONFIG' first"
         )
-    trials = pd.read_csv(sched, dtype={"participant": str})
+    trials = read_data_table(
+        sched, columns=("participant", "scenario", "condition"), error=IngestError,
+        what="a schedule (written by 'evakit schedule')",
+    ).text_frame()
     ident = exp.identification
-    plan = pd.read_csv(ident, dtype={"participant": str, "agent": str}) if ident.is_file() else None
+    plan = None
+    if ident.is_file():
+        plan = read_data_table(
+            ident, columns=("participant", "agent", "emotion"), allow_no_rows=True,
+            error=IngestError, what="an identification plan (written by 'evakit schedule')",
+        ).text_frame()
     return trials, plan
 
 

@@ -43,7 +43,7 @@ def test_cells_keep_their_text_and_line(tmp_path):
     ("name,x\na,1\nb,1,2\n", r"t.csv:3: 3 cells, but the header \(line 1\) has 2"),
     ("name,x\na,1\nb\n", r"t.csv:3: 1 cells, but the header \(line 1\) has 2"),
     ('name,x\na,1\n"b,2\nc,3\n', r"t.csv:3:1: a quote .* never closes"),
-    ('name,x\na,"1\nb",2\n', r"t.csv:2:3: a quoted cell runs over 2 lines \(2-3\)"),
+    ('name,x\na,"1\nb",2\n', r"t.csv:2:2: a quoted cell runs over 2 lines \(2-3\)"),
     ("name,x\na,1.2.3\n", r"t.csv:2:2: column 'x': '1.2.3' is not a number; expected a plain"),
     ("name,x\na,inf\n", r"t.csv:2:2: column 'x': 'inf' is not a number"),
     ("name,x\na,\n", r"t.csv:2:2: column 'x': '' is not a number"),

@@ -29,7 +29,7 @@ def test_ratings_keep_their_lines_past_a_blank_line(tmp_path):
 
 @pytest.mark.parametrize(("damage", "message"), [
     (lambda t: t.replace("g1,r1,sad,2", 'g1,"r1,sad,2'),
-     r"ratings.csv:3:4: a quote \(\"\) opens a cell that never closes"),
+     r"ratings.csv:3:2: a quote \(\"\) opens a cell that never closes"),
     (lambda t: t.replace("g1,r1,sad,2", "g1,r1,sad,2,3"),
      r"ratings.csv:3: 5 cells, but the header \(line 1\) has 4"),
     (lambda t: t.replace("emotion,rating", "rating,rating"),
@@ -69,7 +69,7 @@ def test_stimuli_rows_are_read_strictly(tmp_path):
     assert merged == [{"stimulus": "id_happy", "file": "id_happy.mp4"},
                       {"stimulus": "garden__eva-g", "file": "new.mp4"}]
     path.write_text('stimulus,file\nid_happy,"id_happy.mp4\ngarden__eva-g,garden.mp4\n')
-    with pytest.raises(RenderError, match=r"stimuli.csv:2:10: a quote"):
+    with pytest.raises(RenderError, match=r"stimuli.csv:2:2: a quote"):
         merge_stimuli_rows(path, [])
 
 

@@ -130,7 +130,7 @@ def test_bad_inputs_exit_2(flow, study_dir, tmp_path):
     nofeat = tmp_path / "f.csv"
     nofeat.write_text("id,x\n1,2\n")
     r = run("gea", "train", nofeat, study_dir / "gea.csv")
-    assert r.exit_code == 2 and "no 'gait_id' column" in r.output
+    assert r.exit_code == 2 and "f.csv:1: missing column(s) gait_id" in r.output
 
     r = run("gait", "features", tmp_path)
     assert r.exit_code == 2 and "not a gait library" in r.output

@@ -59,7 +59,7 @@ def test_update_replaces_the_rows_of_the_same_trial(tmp_path):
         (",".join(COLUMNS) + "\ngarden,eva-g,,happy,1,100,50,45,inf,0.9,5,2\n",
          "m.csv:2:9: column opportunity_share: expected a finite number"),
         (",".join(COLUMNS) + '\ngarden,eva-g,"P1,happy,1,100,50,45,0.5,0.9,5,2\n',
-         r"m.csv:2:14: a quote \(\"\) opens a cell that never closes"),
+         r"m.csv:2:3: a quote \(\"\) opens a cell that never closes"),
     ],
 )
 def test_bad_files_name_row_and_column(tmp_path, text, message):

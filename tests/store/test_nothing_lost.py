@@ -40,7 +40,7 @@ def test_stray_quote_in_free_text_refused_long(tmp_path, eva_study, exp, answers
     text = path.read_text().splitlines(keepends=True)
     text[100] = text[100].replace(",ok\n", ',"he said hi\n')  # a quote that never closes
     path.write_text("".join(text))
-    column = text[100].index('"') + 1  # the stray quote's character column
+    column = text[100][: text[100].index('"')].count(",") + 1  # the stray quote's cell
     with pytest.raises(IngestError, match=rf"a.csv:101:{column}: a quote .* never closes"):
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
     _nothing_stored(exp)
@@ -53,7 +53,7 @@ def test_stray_quote_closed_later_refused(tmp_path, eva_study, exp, answers):
     text[10] = text[10].replace(",ok\n", ',"oops\n')
     text[30] = text[30].replace(",ok\n", ',ok"\n')
     path.write_text("".join(text))
-    column = text[10].index('"') + 1
+    column = text[10][: text[10].index('"')].count(",") + 1
     with pytest.raises(IngestError,
                        match=rf"a.csv:11:{column}: a quoted cell runs over 21 lines \(11-31\)"):
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
@@ -72,7 +72,7 @@ def test_stray_quote_in_wide_comments_refused(tmp_path, eva_study, exp, answers)
         if i == 0:
             header = ",".join(wide.columns)
     path.write_text(header + "\n" + "\n".join(lines) + "\n")
-    column = lines[1].index('"') + 1
+    column = lines[1][: lines[1].index('"')].count(",") + 1
     with pytest.raises(IngestError, match=rf"w.csv:3:{column}: a quote"):
         ingest_file(path, eva_study, kind="responses", experiment_dir=exp)
     _nothing_stored(exp)
