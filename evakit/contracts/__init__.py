@@ -16,6 +16,8 @@ checks it), so any layer may use it:
   duplicate keys, UTF-8 with a line number).
 - :mod:`evakit.contracts.tables`: the one strict table reader (CSV and XLSX cells with their
   lines; data tables with checked number columns), that answers and data tables go through.
+- :mod:`evakit.contracts.text`: UTF-8 decoding of every text file read strictly (the line of
+  a bad byte).
 - :mod:`evakit.contracts.shared_data`: where the shared data folder (the paper's tables, the
   acted mocap walks) is: ``$EVAKIT_SHARED_DATA``, else a checkout's ``../shared/data``.
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from evakit.contracts.text import decode_utf8
 from evakit.errors import ConfigError
 
 MAX_EXPANDED_NODES = 100_000
@@ -53,15 +54,8 @@ def load_yaml(path: str | Path, *, error: type[Exception] = ConfigError) -> tupl
         a recursive alias, or more than :data:`MAX_EXPANDED_NODES` nodes once aliases expand.
     """
     path = Path(path)
-    raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise error(
-            f"{path}:{line}: not UTF-8 text (byte {exc.start} is 0x{raw[exc.start]:02x}); "
-            "expected a UTF-8 file (re-save it as UTF-8)"
-        ) from exc
+    text = decode_utf8(path.read_bytes(), path, error=error,
+                       expected="a UTF-8 file (re-save it as UTF-8)")
     try:
         return parse_yaml(text)
     except YamlReadError as exc:

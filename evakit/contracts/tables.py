@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from evakit.contracts.text import decode_utf8
 from evakit.errors import IngestError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -172,14 +173,8 @@ def _read_csv(path: Path, delimiter: str | None, error: ErrorFactory,
               raw: bytes | None = None) -> Table:
     if raw is None:
         raw = path.read_bytes()
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise error(
-            f"{path}:{line}: not UTF-8 text (byte {exc.start}); expected a UTF-8 CSV file "
-            "(save it from the spreadsheet as 'CSV UTF-8')"
-        ) from exc
+    text = decode_utf8(raw, path, error=error, expected="a UTF-8 CSV file (save it from the "
+                       "spreadsheet as 'CSV UTF-8')")
     if "\x00" in text:
         line = text[: text.index("\x00")].count("\n") + 1
         raise error(

@@ -89,3 +89,4 @@ def test_gait_clips_index_is_read_strictly(tmp_path):
     index.write_text("gait_id\ng1\n")
     with pytest.raises(ServeError, match=r"gait_clips.csv:1: missing column\(s\) file"):
         gait_clips(tmp_path)
+

@@ -23,7 +23,6 @@ recorded schedule.
 from __future__ import annotations
 
 import asyncio
-import csv
 import hmac
 import html
 from pathlib import Path
@@ -33,7 +32,7 @@ from starlette.responses import FileResponse, HTMLResponse, RedirectResponse, Re
 from starlette.routing import Route
 
 from evakit.contracts.layout import ExperimentDir, identification_stem, trial_stem
-from evakit.errors import EvakitError
+from evakit.errors import EvakitError, ServeError
 from evakit.sessions.keys import key_matches, participant_key, session_secret
 from evakit.sessions.pages import Page, scheduled_participants, session_pages
 from evakit.sessions.progress import current_page, progress, reopen_page
@@ -126,7 +125,16 @@ class SessionServer:
         return f"/session/{participant}?{urlencode(q)}"
 
     def stimulus(self, page: Page, participant: str) -> Path | None:
-        """The rendered clip of a trial or identification page (from ``stimuli.csv``)."""
+        """The rendered clip of a trial or identification page (from ``stimuli.csv``).
+
+        Raises
+        ------
+        ServeError
+            ``stimuli.csv`` cannot be read exactly (a stray quote, a ragged row, a missing
+            column, a stimulus listed twice): no clip is guessed from part of it.
+        """
+        from evakit.contracts.tables import read_data_table
+
         index = self.exp.stimuli_csv
         if not index.is_file():
             return None
@@ -135,12 +143,25 @@ class SessionServer:
         else:
             wanted = {trial_stem(page.scenario, page.condition),
                       trial_stem(page.scenario, page.condition, participant)}
-        with open(index, newline="", encoding="utf-8") as f:
-            for row in csv.DictReader(f):
-                if row.get("stimulus") in wanted:
-                    path = self.exp.stimuli / Path(row.get("file", "")).name
-                    return path if path.is_file() else None
+        table = read_data_table(
+            index, columns=("stimulus", "file"), key=("stimulus",), allow_no_rows=True,
+            error=_bad_stimuli, what="the stimuli index (written by 'evakit render')",
+        )
+        for row in table.rows:
+            if row["stimulus"] in wanted:
+                path = self.exp.stimuli / Path(row["file"]).name
+                return path if path.is_file() else None
         return None
+
+
+STIMULI_DAMAGED = ("The index of the rendered clips (stimuli.csv) cannot be read: the "
+                   "researcher must render the stimuli again.")
+"""What a participant is told when ``stimuli.csv`` is damaged (the file and line are the
+researcher's: :meth:`SessionServer.stimulus` raises them)."""
+
+
+def _bad_stimuli(message: str) -> ServeError:
+    return ServeError(message, bad_input=True)
 
 
 def routes(settings: ServerSettings) -> list:
@@ -246,7 +267,10 @@ def routes(settings: ServerSettings) -> list:
         if page is None or page.kind not in ("trial", "identification"):
             return Response(f"'{page_id[:60]}' is not a stimulus page of {p}'s session", 404,
                             media_type="text/plain")
-        path = srv.stimulus(page, p)
+        try:
+            path = srv.stimulus(page, p)
+        except ServeError:  # stimuli.csv damaged: say so, serve nothing (no paths shown)
+            return Response(STIMULI_DAMAGED, 500, media_type="text/plain")
         if path is None:
             return Response("no rendered clip for this page in stimuli.csv", 404,
                             media_type="text/plain")
@@ -358,7 +382,11 @@ def _stage(srv: SessionServer, p: str, page: Page) -> tuple[str, bool]:
         src = f"/trial/{page.scenario}/{page.condition}?participant={p}"
         return (f"<iframe class='stage' id='stage' title='The scene (live)' src='{esc(src)}' "
                 "allow='xr-spatial-tracking'></iframe>", True)
-    if srv.stimulus(page, p) is None:
+    try:
+        clip = srv.stimulus(page, p)
+    except ServeError:
+        return (f"<p class='error'>{esc(STIMULI_DAMAGED)}</p>", False)
+    if clip is None:
         what = ("evakit render identification" if page.kind == "identification"
                 else "evakit render trials")
         return (f"<p class='error'>No rendered clip for this page: the researcher must run "
