@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import pytest
@@ -84,3 +85,71 @@ def hand_tuned_study(eva_study):
     sim = eva_study.simulation.model_copy(
         update={"responses": ResponseModel(**HAND_TUNED_RESPONSES)})
     return eva_study.model_copy(update={"simulation": sim})
+
+
+# --------------------------------------------------------------------------- a real browser
+
+CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
+"""Debian's chromium and chromium-driver (``.ci/run`` installs them; never a download)."""
+CHROMIUM_ARGS = ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
+                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                 "--ignore-gpu-blocklist", "--window-size=900,1000",
+                 "--autoplay-policy=no-user-gesture-required",
+                 "--disable-background-timer-throttling", "--mute-audio")
+"""Headless, software WebGL (SwiftShader), videos play without a click, timers not slowed."""
+
+
+def _start_chromium():
+    import os
+
+    os.environ["SE_OFFLINE"] = "true"  # selenium-manager: never download anything
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = str(CHROMIUM)
+    for arg in CHROMIUM_ARGS:
+        opts.add_argument(arg)
+    return webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=opts)
+
+
+@pytest.fixture(scope="session")
+def _chromium():
+    """One headless Chromium for all the browser tests of a run (started at first use: a
+    start and a quit cost seconds each); skips where Debian's chromium is not installed."""
+    if not (CHROMIUM.exists() and CHROMEDRIVER.exists()):
+        pytest.skip("Debian's chromium and chromium-driver are not installed "
+                    "(apt-get install chromium chromium-driver)")
+    holder = {"driver": _start_chromium()}
+    yield holder
+    holder["driver"].quit()
+
+
+@pytest.fixture
+def browser(_chromium):
+    """The shared Chromium for one test: ``browser(width, height)`` gives the driver with its
+    viewport exactly ``width x height`` CSS pixels (device scale 1).
+
+    Each test starts from a blank page without cookies (CDP ``Network.clearBrowserCookies``:
+    the test servers all run on 127.0.0.1, and cookies do not tell ports apart); a browser
+    that died in an earlier test is started again.
+    """
+    from selenium.common.exceptions import WebDriverException
+
+    try:
+        _chromium["driver"].get("about:blank")
+    except WebDriverException:
+        with contextlib.suppress(WebDriverException):
+            _chromium["driver"].quit()
+        _chromium["driver"] = _start_chromium()
+    driver = _chromium["driver"]
+    driver.execute_cdp_cmd("Network.clearBrowserCookies", {})
+
+    def at(width: int, height: int):
+        driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+            "width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
+        return driver
+    yield at
+    with contextlib.suppress(WebDriverException):
+        driver.get("about:blank")  # stop the page's scripts, sockets and media
+        driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})

@@ -25,44 +25,24 @@ from evakit.sessions.keys import participant_key, session_secret
 from evakit.web.app import ServerSettings
 from evakit.web.serve import serving
 
-CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
 THREE = Path(__file__).resolve().parents[2] / "node_modules" / "three" / "build"
 
-pytestmark = [
-    pytest.mark.skipif(not (CHROMIUM.exists() and CHROMEDRIVER.exists()),
-                       reason="Debian's chromium and chromium-driver are not installed "
-                              "(apt-get install chromium chromium-driver)"),
-    pytest.mark.skipif(not (THREE / "three.module.js").exists(),
-                       reason="three.js is not installed (scripts/setup.sh runs npm ci)"),
-]
-
-
-def chromium(width: int = 900, height: int = 1000):
-    os.environ["SE_OFFLINE"] = "true"  # selenium-manager: never download anything
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = str(CHROMIUM)
-    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
-                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                "--ignore-gpu-blocklist", f"--window-size={width},{height}",
-                "--autoplay-policy=no-user-gesture-required", "--mute-audio"):
-        opts.add_argument(arg)
-    return webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=opts)
+pytestmark = pytest.mark.skipif(not (THREE / "three.module.js").exists(),
+                                reason="three.js is not installed (scripts/setup.sh runs npm ci)")
 
 
 def wait(driver, script: str, timeout_s: float = 60.0):
+    """Poll ``script`` every 50 ms until it returns something true (or fail with the page)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         value = driver.execute_script(script)
         if value:
             return value
-        time.sleep(0.1)
+        time.sleep(0.05)
     raise AssertionError(f"timed out waiting for {script}: page {driver.page_source[:800]}")
 
 
-def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path):
+def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path, browser):
     from selenium.webdriver.common.keys import Keys
 
     gait_experiment(sexp)
@@ -79,7 +59,7 @@ def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path):
                               researcher_token="R")
     given, seen, statuses = {}, [], []
     with serving(settings) as url:
-        driver = chromium()
+        driver = browser(900, 1000)  # the shared headless Chromium (tests/conftest.py)
         try:
             def shot(name):
                 if shots:
@@ -131,7 +111,7 @@ def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path):
             shot("researcher")
             researcher = driver.page_source
         finally:
-            driver.quit()
+            driver.get("about:blank")  # leave the server before it stops
     ident_pages = [f"identification:{a}" for a in agents]
     assert statuses == ["The scene has ended: please answer below."] * 2 + [
         "The clip has ended: please answer below."] * 2

@@ -3,6 +3,8 @@
 Needs the Debian packages ``chromium`` and ``chromium-driver`` (``.ci/run`` installs them) and
 three.js from ``npm ci`` (``scripts/setup.sh``); skipped with the reason when one is missing.
 Selenium gets the driver's path, so its selenium-manager never looks for (or downloads) one.
+The browser is the run's shared one (the ``browser`` fixture of tests/conftest.py), and every
+wait is for a condition (a state of the viewer, rendered animation frames), never a fixed sleep.
 """
 
 from __future__ import annotations
@@ -20,47 +22,36 @@ from evakit.sim.trial import load_trial
 from evakit.web.app import ServerSettings
 from evakit.web.serve import serving
 
-CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
 THREE = Path(__file__).resolve().parents[2] / "node_modules" / "three" / "build"
 W, H = 640, 360
 
-pytestmark = [
-    pytest.mark.skipif(not (CHROMIUM.exists() and CHROMEDRIVER.exists()),
-                       reason="Debian's chromium and chromium-driver are not installed "
-                              "(apt-get install chromium chromium-driver)"),
-    pytest.mark.skipif(not (THREE / "three.module.js").exists(),
-                       reason="three.js is not installed (scripts/setup.sh runs npm ci)"),
-]
+pytestmark = pytest.mark.skipif(not (THREE / "three.module.js").exists(),
+                                reason="three.js is not installed (scripts/setup.sh runs npm ci)")
+
+MOVED = ("const s = evaViewer.summary(), a = arguments[0];"
+         "return Math.hypot(s.pos[0] - a.pos[0], s.pos[2] - a.pos[2]) > arguments[1];")
+TURNED = "return Math.abs(evaViewer.summary().yaw - arguments[0].yaw) > arguments[1];"
 
 
-def chromium(width: int = W, height: int = H):
-    """Headless Chromium with SwiftShader WebGL, its viewport exactly ``width x height``."""
-    os.environ["SE_OFFLINE"] = "true"  # selenium-manager: never download anything
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = str(CHROMIUM)
-    for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
-                "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-                "--ignore-gpu-blocklist", f"--window-size={width},{height}",
-                "--disable-background-timer-throttling", "--mute-audio"):
-        opts.add_argument(arg)
-    driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=opts)
-    driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
-        "width": width, "height": height, "deviceScaleFactor": 1, "mobile": False})
-    return driver
-
-
-def wait_for(driver, script: str, timeout_s: float = 60.0):
+def wait_for(driver, script: str, *args, timeout_s: float = 60.0):
+    """Poll ``script`` (with ``args``) every 50 ms until it returns something true."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        value = driver.execute_script(script)
+        value = driver.execute_script(script, *args)
         if value:
             return value
-        time.sleep(0.2)
+        time.sleep(0.05)
     state = driver.execute_script("return window.evaViewer && evaViewer.summary()")
     raise AssertionError(f"timed out waiting for: {script}; viewer state {state}")
+
+
+def rendered_frames(driver, n: int = 3) -> None:
+    """Return once the page has run ``n`` more animation frames (the viewer renders in each),
+    so a screenshot shows what the page was told before the call."""
+    driver.execute_async_script(
+        "const done = arguments[1]; let k = arguments[0];"
+        "const step = () => (--k > 0 ? requestAnimationFrame(step) : done(true));"
+        "requestAnimationFrame(step);", n)
 
 
 def screenshot(driver) -> np.ndarray:
@@ -69,38 +60,43 @@ def screenshot(driver) -> np.ndarray:
     return iio.imread(io.BytesIO(driver.get_screenshot_as_png()))[..., :3].astype(int)
 
 
-def test_a_live_trial_in_headless_chromium(study, exp, tmp_path):
+def test_a_live_trial_in_headless_chromium(study, exp, tmp_path, browser):
     from selenium.webdriver.common.action_chains import ActionChains
 
     settings = ServerSettings(study=study, experiment_dir=exp, duration_s=30.0)
     with serving(settings) as url:
-        driver = chromium()
+        driver = browser(W, H)
         try:
             driver.get(f"{url}/trial/crossing/eva-g?participant=P21")
             wait_for(driver, "return evaViewer.state.status === 'live' && "
                              "evaViewer.state.framesReceived > 10")
             start = driver.execute_script("return evaViewer.summary()")
             canvas = driver.find_element("tag name", "canvas")
-            # drive the camera: walk forward (W) for about 2 s, then look left by dragging
-            ActionChains(driver).key_down("w").pause(2.0).key_up("w").perform()
+            # drive the camera: walk forward (W) until 0.6 m from the start, then look left by
+            # dragging until the view has turned by more than 0.2 rad
+            ActionChains(driver).key_down("w").perform()
+            try:
+                wait_for(driver, MOVED, start, 0.6, timeout_s=30)
+            finally:
+                ActionChains(driver).key_up("w").perform()
             ActionChains(driver).move_to_element(canvas).click_and_hold() \
                 .move_by_offset(-60, 0).move_by_offset(-60, 0).release().perform()
-            time.sleep(1.0)
+            wait_for(driver, TURNED, start, 0.2, timeout_s=10)
             moved = driver.execute_script("return evaViewer.summary()")
             # agents drawn: pixels at their projected bodies differ from the same view without
             driver.execute_script("evaViewer.freeze(true)")
-            time.sleep(0.5)
+            rendered_frames(driver)
             points = driver.execute_script("return evaViewer.project()")
             with_agents = screenshot(driver)
             driver.execute_script("evaViewer.setAgentsVisible(false)")
-            time.sleep(0.5)
+            rendered_frames(driver)
             without = screenshot(driver)
             driver.execute_script("evaViewer.setAgentsVisible(true); evaViewer.freeze(false)")
             (tmp_path / "shot.png").write_bytes(driver.get_screenshot_as_png())
             driver.execute_script("evaViewer.end()")
             end = wait_for(driver, "return evaViewer.state.end")
         finally:
-            driver.quit()
+            driver.get("about:blank")  # leave the server before it stops
     # the desktop controls moved and turned the participant, inside the tracking area
     assert np.hypot(moved["pos"][0] - start["pos"][0], moved["pos"][2] - start["pos"][2]) > 0.5
     assert abs(moved["yaw"] - start["yaw"]) > 0.2
