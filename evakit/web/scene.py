@@ -5,6 +5,11 @@ gives pyrender (the same :func:`~evakit.render.environment.environment_items`, m
 the same way) through trimesh, so the browser viewer and the offline stimuli draw one geometry.
 Colours are written as glTF ``baseColorFactor`` (linear, as pyrender gets them); emissive parts
 keep their glow in ``emissiveFactor``.
+
+One difference, invisible from the participant's eye: the stacked flat ground slabs lose the
+parts of their top faces that a higher slab covers (:mod:`evakit.web.ground_layers`), so a
+software rasteriser shades each ground pixel once instead of three or four times. Their meshes
+are named ``ground<k>`` (the others ``part<k>``); the viewer draws them last.
 """
 
 from __future__ import annotations
@@ -18,15 +23,18 @@ from evakit.config.load import load_layout
 from evakit.config.schema import Layout, Study
 from evakit.render.environment import environment_items
 from evakit.render.geometry import srgb_to_linear
+from evakit.web.ground_layers import flatten_ground_layers
 
 
 def environment_scene(layout: Layout) -> trimesh.Scene:
-    """The static scenery of ``layout`` as a trimesh scene (one mesh per colour)."""
+    """The static scenery of ``layout`` as a trimesh scene (one mesh per colour and kind)."""
+    items, is_ground = flatten_ground_layers(environment_items(layout))
     groups: dict[tuple, list[trimesh.Trimesh]] = {}
-    for mesh, color, smooth, emissive in environment_items(layout):
-        groups.setdefault((tuple(round(c, 4) for c in color), smooth, emissive), []).append(mesh)
+    for (mesh, color, smooth, emissive), ground in zip(items, is_ground, strict=True):
+        key = (tuple(round(c, 4) for c in color), smooth, emissive, ground)
+        groups.setdefault(key, []).append(mesh)
     scene = trimesh.Scene()
-    for k, ((color, _smooth, emissive), meshes) in enumerate(groups.items()):
+    for k, ((color, _smooth, emissive, ground), meshes) in enumerate(groups.items()):
         lin = [float(c) for c in srgb_to_linear(color)]
         mesh = trimesh.util.concatenate(meshes)
         material = trimesh.visual.material.PBRMaterial(
@@ -34,7 +42,8 @@ def environment_scene(layout: Layout) -> trimesh.Scene:
             emissiveFactor=[0.8 * c for c in lin] if emissive else None,
         )
         mesh.visual = trimesh.visual.TextureVisuals(material=material)
-        scene.add_geometry(mesh, node_name=f"part{k}", geom_name=f"part{k}")
+        name = f"{'ground' if ground else 'part'}{k}"
+        scene.add_geometry(mesh, node_name=name, geom_name=name)
     return scene
 
 

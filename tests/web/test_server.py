@@ -65,6 +65,11 @@ def test_trial_page_loads_three_from_the_server(study, exp):
         ("/trial/garden/eva-g", 400, "participant=ID"),
         ("/trial/garden/eva-g?participant=../x", 400, "participant id"),
         ("/trial/garden/eva-g?participant=P01&quality=ultra", 400, "quality"),
+        ("/trial/garden/eva-g?participant=P01&pixel_ratio=3", 400, "pixel_ratio '3' must be"),
+        ("/trial/garden/eva-g?participant=P01&pixel_ratio=nan", 400, "from 0.25 to 2.0"),
+        ("/trial/garden/eva-g?participant=P01&pixel_ratio=x", 400, "pixel_ratio 'x'"),
+        ("/trial/garden/eva-g?participant=P01&bake=yes", 400, "bake 'yes' must be 0 or 1"),
+        ("/bench/bare/garden?quality=ultra", 400, "quality 'ultra'"),
         ("/scene/moon.glb", 404, "unknown scenario 'moon'"),
         ("/bench/bare/moon", 404, "unknown scenario 'moon'"),
     ],
@@ -199,3 +204,9 @@ class TestToken:
 def test_loopback_addresses():
     assert all(map(is_loopback, ["127.0.0.1", "127.8.0.1", "::1", "localhost"]))
     assert not any(map(is_loopback, ["0.0.0.0", "192.168.1.4", "::", "example.org"]))
+
+
+def test_quality_overrides_in_range_are_accepted(study, exp):
+    r = client(study, exp).get("/trial/garden/eva-g?participant=P01&quality=low"
+                               "&pixel_ratio=0.75&bake=0")
+    assert r.status_code == 200 and "viewer.js" in r.text

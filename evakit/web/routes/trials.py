@@ -34,6 +34,30 @@ from evakit.web.live import LiveTrial, run_session
 PARTICIPANT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,39}$")
 """What a participant id in a URL may look like (it becomes part of a file name)."""
 QUALITIES = ("low", "default", "high")
+PIXEL_RATIO_RANGE = (0.25, 2.0)
+
+
+def check_quality(params) -> str | None:
+    """Why the viewer's quality parameters are refused, or None.
+
+    ``quality`` is a preset; ``pixel_ratio`` (drawing-buffer pixels per CSS pixel) and
+    ``bake`` (0/1: static scenery lit once at load) override two of its settings.
+    """
+    quality = params.get("quality", "default")
+    if quality not in QUALITIES:
+        return f"quality '{quality}' must be one of {', '.join(QUALITIES)}"
+    if "pixel_ratio" in params:
+        raw = params["pixel_ratio"]
+        lo, hi = PIXEL_RATIO_RANGE
+        try:
+            ratio = float(raw)
+        except ValueError:
+            ratio = float("nan")
+        if not lo <= ratio <= hi:
+            return f"pixel_ratio '{raw}' must be a number from {lo} to {hi}"
+    if "bake" in params and params["bake"] not in ("0", "1"):
+        return f"bake '{params['bake']}' must be 0 or 1"
+    return None
 
 IMPORT_MAP = (
     '<script type="importmap">{"imports": {"three": "/vendor/three/build/three.module.js", '
@@ -113,9 +137,9 @@ def routes(settings: ServerSettings) -> list:
         refused = check_participant(settings, s, c, request.query_params.get("participant"))
         if refused:
             return _error(*refused)
-        quality = request.query_params.get("quality", "default")
-        if quality not in QUALITIES:
-            return _error(400, f"quality '{quality}' must be one of {', '.join(QUALITIES)}")
+        refused = check_quality(request.query_params)
+        if refused:
+            return _error(400, refused)
         return HTMLResponse(
             "<!doctype html><html><head><meta charset='utf-8'>"
             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
@@ -130,6 +154,9 @@ def routes(settings: ServerSettings) -> list:
         s = request.path_params["scenario"]
         if s not in study.scenario_ids:
             return _error(404, check_trial(settings, s, study.condition_ids[0]))
+        refused = check_quality(request.query_params)
+        if refused:
+            return _error(400, refused)
         return HTMLResponse(
             "<!doctype html><html><head><meta charset='utf-8'>"
             "<title>evakit bare three.js baseline</title>"

@@ -25,6 +25,7 @@ const KNOBS = [
   [J.lf, 0.07, 'shoes'], [J.rf, 0.07, 'shoes'], [J.lhip, 0.1, 'trousers'], [J.rhip, 0.1, 'trousers'],
 ];
 const HEAD_R = 0.115;
+const HAIR_TILT = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(1, 0, 0), -Math.PI * 0.35);
 
 function srgb(c) { return new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace); }
 
@@ -33,14 +34,17 @@ export class Crowd {
     this.n = agents.length;
     const Mat = quality.pbr ? THREE.MeshStandardMaterial : THREE.MeshLambertMaterial;
     const mat = new Mat({ color: 0xffffff });
-    const cyl = new THREE.CylinderGeometry(1, 1, 1, 10, 1, true);
+    // Few segments where a software rasteriser pays per vertex for 96 instances (limbs and
+    // joints, a few pixels wide at most distances); the 8 skulls keep more (the face reads).
+    const cyl = new THREE.CylinderGeometry(1, 1, 1, 8, 1, true);
+    const knob = new THREE.SphereGeometry(1, 8, 6);
     const ball = new THREE.SphereGeometry(1, 12, 8);
     const back = new THREE.SphereGeometry(1, 14, 10, 0, Math.PI * 2, 0, Math.PI * 0.62);
     const nose = new THREE.ConeGeometry(0.028, 0.07, 6);
     nose.rotateX(Math.PI / 2);
     nose.translate(0, -0.01, HEAD_R + 0.02);
     this.limbs = new THREE.InstancedMesh(cyl, mat, this.n * LIMBS.length);
-    this.knobs = new THREE.InstancedMesh(ball, mat, this.n * KNOBS.length);
+    this.knobs = new THREE.InstancedMesh(knob, mat, this.n * KNOBS.length);
     this.heads = new THREE.InstancedMesh(ball, mat, this.n);
     this.hair = new THREE.InstancedMesh(back, mat, this.n);
     this.noses = new THREE.InstancedMesh(nose, mat, this.n);
@@ -63,6 +67,7 @@ export class Crowd {
     }
     this._m = new THREE.Matrix4();
     this._q = new THREE.Quaternion();
+    this._qb = new THREE.Quaternion();
     this._a = new THREE.Vector3();
     this._b = new THREE.Vector3();
     this._d = new THREE.Vector3();
@@ -111,9 +116,7 @@ export class Crowd {
       this.heads.setMatrixAt(i, m);
       s.setScalar(HEAD_R * 1.06);
       // hair: the cap's pole points backwards and up from the face
-      const qb = this._q.clone().multiply(new THREE.Quaternion().setFromAxisAngle(
-        new THREE.Vector3(1, 0, 0), -Math.PI * 0.35));
-      m.compose(b, qb, s);
+      m.compose(b, this._qb.copy(q).multiply(HAIR_TILT), s);
       this.hair.setMatrixAt(i, m);
       s.setScalar(1);
       m.compose(b, q, s);

@@ -14,8 +14,8 @@ const clock = frameClock();
 const agents = [];
 
 async function main() {
-  addLights(scene, quality);
-  await loadScenery(scene, `/scene/${scenario}.glb`, quality);
+  const lights = addLights(scene, quality);
+  await loadScenery(scene, `/scene/${scenario}.glb`, quality, lights);
   const x = Number(params.get('x') || 7), z = Number(params.get('z') || 7);
   const lx = Number(params.get('lx') || -4), lz = Number(params.get('lz') || -4);
   camera.position.set(x, 1.65, z);

@@ -4,15 +4,22 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 
 // Quality presets. "default" is what a desktop gets; "low" is for headsets that must hold
 // 90 fps (lower resolution); "high" adds antialiasing, physically based shading and shadows.
+// "bake": the static scenery's light is computed once per face at load (see bakeLambert)
+// instead of per pixel every frame.
 export const QUALITY = {
-  low: { pixelRatio: 0.6, antialias: false, shadows: false, pbr: false, xrScale: 0.7 },
-  default: { pixelRatio: 1.0, antialias: false, shadows: false, pbr: false, xrScale: 1.0 },
-  high: { pixelRatio: 0, antialias: true, shadows: true, pbr: true, xrScale: 1.0 },
+  low: { pixelRatio: 0.6, antialias: false, shadows: false, pbr: false, bake: true, xrScale: 0.7 },
+  default: { pixelRatio: 1.0, antialias: false, shadows: false, pbr: false, bake: true, xrScale: 1.0 },
+  high: { pixelRatio: 0, antialias: true, shadows: true, pbr: true, bake: false, xrScale: 1.0 },
 };
 
+// A preset, with two of its settings overridable from the URL (the server checks them):
+// pixel_ratio (0.25-2, e.g. 0.75 on a slow desktop) and bake (0 or 1).
 export function qualityFrom(params) {
   const name = params.get('quality') || 'default';
-  return { name, ...(QUALITY[name] || QUALITY.default) };
+  const q = { name, ...(QUALITY[name] || QUALITY.default) };
+  if (params.has('pixel_ratio')) q.pixelRatio = Number(params.get('pixel_ratio'));
+  if (params.has('bake')) q.bake = params.get('bake') === '1';
+  return q;
 }
 
 export function makeRenderer(quality) {
@@ -25,7 +32,8 @@ export function makeRenderer(quality) {
 }
 
 export function addLights(scene, quality, sunFrom) {
-  scene.add(new THREE.HemisphereLight(0xdde6f0, 0x4a4a44, 1.6));
+  const sky = new THREE.HemisphereLight(0xdde6f0, 0x4a4a44, 1.6);
+  scene.add(sky);
   const sun = new THREE.DirectionalLight(0xfff7e6, 2.2);
   const d = sunFrom || [4, 10, 6];
   sun.position.set(d[0] * 40, d[1] * 40, d[2] * 40);
@@ -35,17 +43,87 @@ export function addLights(scene, quality, sunFrom) {
     Object.assign(sun.shadow.camera, { left: -30, right: 30, top: 30, bottom: -30, far: 200 });
   }
   scene.add(sun);
-  return sun;
+  return { sky, sun };
 }
 
+// Lambert shading of flat faces lit by one hemisphere and one directional light and no
+// shadows is one colour per face: three.js's Lambert model (BRDF albedo / pi, hemisphere
+// irradiance mixed by the normal's height, the sun's by max(0, n.l), plus emission) evaluated
+// here once per triangle and drawn unlit. The picture is the per-pixel Lambert one; a software
+// rasteriser no longer runs the lighting for every pixel of every frame.
+const _n = new THREE.Vector3();
+const _ab = new THREE.Vector3();
+const _ac = new THREE.Vector3();
+const _srgb = { r: 0, g: 0, b: 0 };
+export function bakeLambert(mesh, material, lights) {
+  const { sky, sun } = lights;
+  const up = sky.getWorldPosition(new THREE.Vector3()).normalize();
+  const toSun = sun.getWorldPosition(new THREE.Vector3())
+    .sub(sun.target.getWorldPosition(new THREE.Vector3())).normalize();
+  const skyC = sky.color.clone().multiplyScalar(sky.intensity);
+  const groundC = sky.groundColor.clone().multiplyScalar(sky.intensity);
+  const sunC = sun.color.clone().multiplyScalar(sun.intensity);
+  const emit = material.emissive ? material.emissive.clone().multiplyScalar(material.emissiveIntensity ?? 1)
+    : new THREE.Color(0, 0, 0);
+  mesh.updateMatrixWorld(true);
+  const toWorld = new THREE.Matrix3().getNormalMatrix(mesh.matrixWorld);
+  const geo = mesh.geometry.index ? mesh.geometry.toNonIndexed() : mesh.geometry.clone();
+  const pos = geo.attributes.position;
+  const colors = new Float32Array(pos.count * 3);
+  const a = new THREE.Vector3(), b = new THREE.Vector3(), c = new THREE.Vector3();
+  const irr = new THREE.Color(), out = new THREE.Color();
+  for (let i = 0; i < pos.count; i += 3) {
+    a.fromBufferAttribute(pos, i); b.fromBufferAttribute(pos, i + 1); c.fromBufferAttribute(pos, i + 2);
+    _n.crossVectors(_ab.subVectors(b, a), _ac.subVectors(c, a)).applyMatrix3(toWorld).normalize();
+    const lit = Math.max(0, _n.dot(toSun));
+    irr.copy(groundC).lerp(skyC, 0.5 * _n.dot(up) + 0.5);
+    irr.r += lit * sunC.r; irr.g += lit * sunC.g; irr.b += lit * sunC.b;
+    out.copy(material.color).multiply(irr).multiplyScalar(1 / Math.PI).add(emit);
+    out.r = Math.min(out.r, 1); out.g = Math.min(out.g, 1); out.b = Math.min(out.b, 1);
+    out.getRGB(_srgb, THREE.SRGBColorSpace);
+    for (let k = 0; k < 3; k++) {
+      colors[(i + k) * 3] = _srgb.r; colors[(i + k) * 3 + 1] = _srgb.g; colors[(i + k) * 3 + 2] = _srgb.b;
+    }
+  }
+  geo.setAttribute('color', new THREE.BufferAttribute(colors, 3));
+  geo.deleteAttribute('normal');
+  geo.deleteAttribute('uv');
+  mesh.geometry = geo;
+  mesh.material = BAKED;
+}
+
+// Colours stored already encoded for the display (sRGB), one per face: the fragment shader
+// only writes a flat (uninterpolated) colour. Exact because every vertex of a face carries
+// the face's colour.
+const BAKED = new THREE.ShaderMaterial({
+  glslVersion: THREE.GLSL3,
+  vertexShader: `in vec3 color;
+flat out vec3 vColor;
+void main() {
+  vColor = color;
+  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+}`,
+  fragmentShader: `flat in vec3 vColor;
+out vec4 fragColor;
+void main() { fragColor = vec4(vColor, 1.0); }`,
+});
+
 // The scenery exported by evakit.web.scene (the meshes pyrender draws). Without "pbr" the
-// materials become Lambert (much cheaper in software WebGL), keeping their colours.
-export async function loadScenery(scene, url, quality) {
+// materials become flat Lambert (much cheaper in software WebGL), keeping their colours, and
+// with "bake" that Lambert light is computed once at load. The flat ground layers
+// ("ground<k>", hidden parts already cut away on the server) are drawn after everything
+// else, so what stands on them hides the ground behind it before it is shaded.
+export async function loadScenery(scene, url, quality, lights) {
   const gltf = await new GLTFLoader().loadAsync(url);
-  gltf.scene.traverse((o) => {
-    if (!o.isMesh) return;
+  gltf.scene.updateMatrixWorld(true);
+  const meshes = [];
+  gltf.scene.traverse((o) => { if (o.isMesh) meshes.push(o); });
+  for (const o of meshes) {
     const m = o.material;
-    if (!quality.pbr) {
+    if (/^ground\d/.test(o.name) || /^ground\d/.test(o.parent?.name || '')) o.renderOrder = 1;
+    if (!quality.pbr && quality.bake && lights) {
+      bakeLambert(o, m, lights);
+    } else if (!quality.pbr) {
       o.material = new THREE.MeshLambertMaterial({
         color: m.color, emissive: m.emissive, flatShading: true,
       });
@@ -55,9 +133,8 @@ export async function loadScenery(scene, url, quality) {
     }
     o.receiveShadow = quality.shadows;
     o.castShadow = quality.shadows;
-    o.matrixAutoUpdate = false;
-    o.updateMatrix();
-  });
+    if (o.matrixAutoUpdate) { o.matrixAutoUpdate = false; o.updateMatrix(); }
+  }
   scene.add(gltf.scene);
   return gltf.scene;
 }

@@ -190,9 +190,9 @@ function frame(t) {
 
 async function main() {
   if (!participant) { show('add ?participant=ID to the URL'); return; }
-  addLights(scene, quality);
+  const lights = addLights(scene, quality);
   show('loading the scenery...');
-  await loadScenery(scene, `/scene/${scenario}.glb`, quality);
+  await loadScenery(scene, `/scene/${scenario}.glb`, quality, lights);
   renderer.xr.enabled = true;
   renderer.xr.setReferenceSpaceType('local-floor');
   renderer.xr.setFramebufferScaleFactor(quality.xrScale);

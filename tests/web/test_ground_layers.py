@@ -1,0 +1,156 @@
+"""The browser's scenery draws each ground point once: evakit.web.ground_layers.
+
+For every scenario of the built-in study: whatever slab a viewer above the ground saw at a
+point before (the highest one there) is the one and only surface drawn there now; the cut
+top faces are watertight (no T-junction, where a rasteriser leaves pinholes); every slab
+keeps its side faces, facing out; nothing but the ground slabs changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from evakit.config import load_layout, load_study
+from evakit.render.environment import environment_items
+from evakit.web.ground_layers import _ground_layer, flatten_ground_layers
+from evakit.web.scene import environment_glb
+
+STUDY = load_study("eva2019")
+
+
+def _items(scenario):
+    return environment_items(load_layout(STUDY.layout_path(scenario)))
+
+
+def _inside(points, tris):
+    """(points, triangles) boolean: is point p strictly inside triangle t (x, z)."""
+    a, b, c = (tris[None, :, k, :] for k in range(3))
+    p = points[:, None, :]
+
+    def cross(u, v, w):
+        return (v[..., 0] - u[..., 0]) * (w[..., 1] - u[..., 1]) - \
+               (v[..., 1] - u[..., 1]) * (w[..., 0] - u[..., 0])
+
+    d1, d2, d3 = cross(a, b, p), cross(b, c, p), cross(c, a, p)
+    return ((d1 > 1e-12) & (d2 > 1e-12) & (d3 > 1e-12)) | \
+           ((d1 < -1e-12) & (d2 < -1e-12) & (d3 < -1e-12))
+
+
+def _up_faces(mesh, top=None):
+    """(x, z) triangles of ``mesh``'s upward faces (at height ``top`` if given) and heights."""
+    v = np.asarray(mesh.vertices)
+    f = np.asarray(mesh.faces)
+    area = mesh.area_faces
+    n = mesh.face_normals
+    keep = (n[:, 1] > 0.99) & (area > 1e-12)
+    if top is not None:
+        keep &= np.all(np.abs(v[f][:, :, 1] - top) < 1e-7, axis=1)
+    return v[f[keep]][:, :, [0, 2]], v[f[keep]][:, 0, 1]
+
+
+@pytest.mark.parametrize("scenario", STUDY.scenario_ids)
+def test_each_ground_point_is_drawn_once_by_the_slab_seen_there(scenario):
+    items = _items(scenario)
+    flat_before = [(i, g) for i, (m, *_r) in enumerate(items) if (g := _ground_layer(i, m))]
+    assert len(flat_before) >= 4  # apron, ground and markings at least
+    out, is_ground = flatten_ground_layers(items)
+    assert sum(is_ground) == len(flat_before)
+
+    # before: the highest slab over each point (colour and height)
+    rng = np.random.default_rng(7)
+    lo = np.min([g.triangles.reshape(-1, 2).min(axis=0) for _, g in flat_before], axis=0)
+    hi = np.max([g.triangles.reshape(-1, 2).max(axis=0) for _, g in flat_before], axis=0)
+    pts = rng.uniform(lo, hi, size=(3000, 2))
+    # add points on and near the markings, where the cuts are
+    marks = np.vstack([g.triangles.reshape(-1, 2) for _, g in flat_before[2:]])
+    pts = np.vstack([pts, marks[rng.integers(len(marks), size=2000)]
+                     + rng.normal(0, 0.05, size=(2000, 2))])
+    best_top = np.full(len(pts), -np.inf)
+    best_color = np.full((len(pts), 3), np.nan)
+    for i, g in flat_before:
+        hit = _inside(pts, g.triangles).any(axis=1) & (g.top >= best_top - 1e-9)  # later wins a tie
+        best_top[hit] = g.top
+        best_color[hit] = items[i][1]
+
+    # after: count the upward ground faces covering each point
+    count = np.zeros(len(pts), dtype=int)
+    top_after = np.full(len(pts), np.nan)
+    color_after = np.full((len(pts), 3), np.nan)
+    for (mesh, color, *_r), ground in zip(out, is_ground, strict=True):
+        if not ground:
+            continue
+        tris, ys = _up_faces(mesh)
+        if not len(tris):
+            continue  # wholly covered by higher slabs: only its side faces are left
+        inside = _inside(pts, tris)
+        count += inside.sum(axis=1)
+        hit = inside.any(axis=1)
+        top_after[hit] = ys[inside.argmax(axis=1)[hit]]
+        color_after[hit] = color
+    covered = np.isfinite(best_top)
+    assert covered.mean() > 0.9
+    np.testing.assert_array_equal(count[covered], 1)  # no overlap, no hole
+    np.testing.assert_array_equal(count[~covered], 0)
+    np.testing.assert_allclose(top_after[covered], best_top[covered], atol=1e-9)
+    np.testing.assert_allclose(color_after[covered], best_color[covered])
+
+
+@pytest.mark.parametrize("scenario", STUDY.scenario_ids)
+def test_cut_tops_and_walls_are_watertight(scenario):
+    """No vertex lies inside an edge at the same height: no T-junction, so no pinholes."""
+    out, is_ground = flatten_ground_layers(_items(scenario))
+    ground = [m for (m, *_r), g in zip(out, is_ground, strict=True) if g]
+    levels = sorted({round(float(y), 9) for m in ground for y in _up_faces(m)[1]})
+    checked = 0
+    for y in levels:
+        edges = []  # every edge lying in the plane at height y: tops and walls' top edges
+        for m in ground:
+            v = np.asarray(m.vertices)
+            for a, b in np.asarray(m.edges_unique):
+                if abs(v[a, 1] - y) < 1e-9 and abs(v[b, 1] - y) < 1e-9:
+                    edges.append((v[a, [0, 2]], v[b, [0, 2]]))
+        pts = np.unique(np.round(np.array(edges).reshape(-1, 2), 9), axis=0)
+        for a, b in edges:
+            d = b - a
+            L2 = float(d @ d)
+            t = (pts - a) @ d / L2
+            off = np.abs(d[0] * (pts[:, 1] - a[1]) - d[1] * (pts[:, 0] - a[0])) / np.sqrt(L2)
+            inner = (t > 1e-6) & (t < 1 - 1e-6) & (off < 1e-7)
+            assert not inner.any(), f"{scenario}: T-junction at y={y}: {pts[inner][:3]}"
+            checked += 1
+    assert checked > 50
+
+
+@pytest.mark.parametrize("scenario", STUDY.scenario_ids)
+def test_slabs_keep_their_side_faces_facing_out(scenario):
+    items = _items(scenario)
+    out, is_ground = flatten_ground_layers(items)
+    for i, ((before, *_b), (after, *_a), ground) in enumerate(zip(items, out, is_ground,
+                                                                   strict=True)):
+        if not ground:
+            assert after is before  # everything but the ground slabs passes through
+            continue
+        layer = _ground_layer(i, before)
+        side = np.abs(before.face_normals[:, 1]) < 1e-6
+        walls = np.abs(after.face_normals[:, 1]) < 1e-6
+        assert after.area_faces[walls].sum() == pytest.approx(before.area_faces[side].sum())
+        # a point just outside each wall is outside the slab's footprint
+        centres = after.triangles_center[walls] + 1e-3 * after.face_normals[walls]
+        assert not _inside(centres[:, [0, 2]], layer.triangles).any()
+        # no face points down: bottoms are gone
+        assert (after.face_normals[:, 1] > -1e-6).all()
+
+
+def test_the_export_is_deterministic_and_names_the_ground():
+    import trimesh
+
+    layout = load_layout(STUDY.layout_path("crossing"))
+    data = environment_glb(layout)
+    assert data == environment_glb(layout)
+    import io
+
+    scene = trimesh.load(io.BytesIO(data), file_type="glb")
+    names = sorted(scene.geometry)
+    assert any(n.startswith("ground") for n in names)
+    assert any(n.startswith("part") for n in names)
