@@ -37,7 +37,7 @@ _MIN_AREA = 1e-10
 
 @dataclass(frozen=True)
 class GroundLayer:
-    """One flat slab: the prism ``footprint`` (convex (x, z) triangles) from ``bottom`` to ``top``."""
+    """One flat slab: a prism over its top-face triangles, from ``bottom`` to ``top``."""
 
     index: int
     top: float
