@@ -1,7 +1,8 @@
-// Agents drawn from streamed joint positions: limbs as instanced cylinders, a head whose face
+// Agents drawn from streamed joint positions: limbs as cylinders, a head whose face
 // (skin) and hair (back) show where it looks, and a nose along the gaze. Nothing here computes
 // gaze: head yaw and pitch come from the server's engine with the joints.
 import * as THREE from 'three';
+import { vertexLitMaterial } from './common.js';
 
 // Joint order of evakit.gait.skeleton.JOINTS.
 const J = { root: 0, spine: 1, neck: 2, head: 3, ls: 4, le: 5, lh: 6, rs: 7, re: 8, rh: 9,
@@ -29,43 +30,83 @@ const HAIR_TILT = new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(1, 0
 
 function srgb(c) { return new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace); }
 
+// One template per body part, in the part's own frame (unit radius / length).
+function templates() {
+  // Few segments where a software rasteriser pays per vertex (limbs and joints, a few pixels
+  // wide at most distances); the skulls keep more (the face reads).
+  const nose = new THREE.ConeGeometry(0.028, 0.07, 6);
+  nose.rotateX(Math.PI / 2);
+  nose.translate(0, -0.01, HEAD_R + 0.02);
+  const parts = {
+    limb: new THREE.CylinderGeometry(1, 1, 1, 8, 1, true),
+    knob: new THREE.SphereGeometry(1, 8, 6),
+    head: new THREE.SphereGeometry(1, 12, 8),
+    hair: new THREE.SphereGeometry(1, 14, 10, 0, Math.PI * 2, 0, Math.PI * 0.62),
+    nose,
+  };
+  for (const g of Object.values(parts)) g.deleteAttribute('uv');
+  return parts;
+}
+
+// All agents are one mesh, drawn in one call: every frame each body part's template is
+// placed (translation, rotation, scale from the streamed joints) on the CPU into one vertex
+// buffer. A software rasteriser (SwiftShader) spends milliseconds per draw call, instanced or
+// not; 10,000 vertices moved in JavaScript cost well under one.
 export class Crowd {
-  constructor(scene, agents, quality) {
+  constructor(scene, agents, quality, lights) {
     this.n = agents.length;
-    const Mat = quality.pbr ? THREE.MeshStandardMaterial : THREE.MeshLambertMaterial;
-    const mat = new Mat({ color: 0xffffff });
-    // Few segments where a software rasteriser pays per vertex for 96 instances (limbs and
-    // joints, a few pixels wide at most distances); the 8 skulls keep more (the face reads).
-    const cyl = new THREE.CylinderGeometry(1, 1, 1, 8, 1, true);
-    const knob = new THREE.SphereGeometry(1, 8, 6);
-    const ball = new THREE.SphereGeometry(1, 12, 8);
-    const back = new THREE.SphereGeometry(1, 14, 10, 0, Math.PI * 2, 0, Math.PI * 0.62);
-    const nose = new THREE.ConeGeometry(0.028, 0.07, 6);
-    nose.rotateX(Math.PI / 2);
-    nose.translate(0, -0.01, HEAD_R + 0.02);
-    this.limbs = new THREE.InstancedMesh(cyl, mat, this.n * LIMBS.length);
-    this.knobs = new THREE.InstancedMesh(knob, mat, this.n * KNOBS.length);
-    this.heads = new THREE.InstancedMesh(ball, mat, this.n);
-    this.hair = new THREE.InstancedMesh(back, mat, this.n);
-    this.noses = new THREE.InstancedMesh(nose, mat, this.n);
-    this.meshes = [this.limbs, this.knobs, this.heads, this.hair, this.noses];
-    agents.forEach((a, i) => {
-      const slot = { shirt: srgb(a.shirt), trousers: srgb(a.trousers), skin: srgb(a.skin),
-        hair: srgb(a.hair), shoes: new THREE.Color(0x1e1a17) };
-      LIMBS.forEach((l, k) => this.limbs.setColorAt(i * LIMBS.length + k, slot[l[3]]));
-      KNOBS.forEach((l, k) => this.knobs.setColorAt(i * KNOBS.length + k, slot[l[2]]));
-      this.heads.setColorAt(i, slot.skin);
-      this.hair.setColorAt(i, slot.hair);
-      this.noses.setColorAt(i, slot.skin.clone().multiplyScalar(0.8));
-    });
-    this.scale = agents.map((a) => a.limb_scale || 1);
-    for (const m of this.meshes) {
-      m.frustumCulled = false;
-      m.castShadow = quality.shadows;
-      m.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
-      scene.add(m);
+    let mat;
+    if (quality.pbr) mat = new THREE.MeshStandardMaterial({ vertexColors: true });
+    else if (quality.bake && lights) mat = vertexLitMaterial(lights);
+    else mat = new THREE.MeshLambertMaterial({ vertexColors: true });
+    const t = templates();
+    // the parts of one agent, in the order update() places them
+    const layout = [
+      ...LIMBS.map((l) => ['limb', l[3]]), ...KNOBS.map((k) => ['knob', k[2]]),
+      ['head', 'skin'], ['hair', 'hair'], ['nose', 'nose'],
+    ];
+    this.parts = [];
+    let nv = 0, ni = 0;
+    for (let i = 0; i < this.n; i++) {
+      for (const [kind, slot] of layout) {
+        const g = t[kind];
+        this.parts.push({ g, slot, agent: i, v0: nv });
+        nv += g.attributes.position.count;
+        ni += g.index.count;
+      }
     }
+    const position = new Float32Array(nv * 3), normal = new Float32Array(nv * 3);
+    const color = new Float32Array(nv * 3);
+    const index = new Uint32Array(ni);
+    let at = 0;
+    const colours = agents.map((a) => {
+      const skin = srgb(a.skin);
+      return { shirt: srgb(a.shirt), trousers: srgb(a.trousers), skin, hair: srgb(a.hair),
+        shoes: new THREE.Color(0x1e1a17), nose: skin.clone().multiplyScalar(0.8) };
+    });
+    for (const p of this.parts) {
+      const c = colours[p.agent][p.slot];
+      const count = p.g.attributes.position.count;
+      for (let k = 0; k < count; k++) c.toArray(color, (p.v0 + k) * 3);
+      const idx = p.g.index.array;
+      for (let k = 0; k < idx.length; k++) index[at + k] = idx[k] + p.v0;
+      at += idx.length;
+    }
+    const geo = new THREE.BufferGeometry();
+    this.position = new THREE.BufferAttribute(position, 3).setUsage(THREE.DynamicDrawUsage);
+    this.normal = new THREE.BufferAttribute(normal, 3).setUsage(THREE.DynamicDrawUsage);
+    geo.setAttribute('position', this.position);
+    geo.setAttribute('normal', this.normal);
+    geo.setAttribute('color', new THREE.BufferAttribute(color, 3));
+    geo.setIndex(new THREE.BufferAttribute(index, 1));
+    this.mesh = new THREE.Mesh(geo, mat);
+    this.mesh.frustumCulled = false;
+    this.mesh.castShadow = quality.shadows;
+    this.mesh.matrixAutoUpdate = false;
+    scene.add(this.mesh);
+    this.scale = agents.map((a) => a.limb_scale || 1);
     this._m = new THREE.Matrix4();
+    this._nm = new THREE.Matrix3();
     this._q = new THREE.Quaternion();
     this._qb = new THREE.Quaternion();
     this._a = new THREE.Vector3();
@@ -74,35 +115,54 @@ export class Crowd {
     this._s = new THREE.Vector3();
     this._up = new THREE.Vector3(0, 1, 0);
     this._e = new THREE.Euler(0, 0, 0, 'YXZ');
+    this._next = 0;
     this.joints = null;
   }
 
-  setVisible(v) { for (const m of this.meshes) m.visible = v; }
+  setVisible(v) { this.mesh.visible = v; }
+
+  // the next part's template, placed by matrix m (positions) and its normal matrix
+  _place(m) {
+    const p = this.parts[this._next++];
+    const src = p.g.attributes.position.array, nsrc = p.g.attributes.normal.array;
+    const dst = this.position.array, ndst = this.normal.array;
+    const e = m.elements, n = this._nm.getNormalMatrix(m).elements;
+    for (let k = 0, o = p.v0 * 3; k < src.length; k += 3, o += 3) {
+      const x = src[k], y = src[k + 1], z = src[k + 2];
+      dst[o] = e[0] * x + e[4] * y + e[8] * z + e[12];
+      dst[o + 1] = e[1] * x + e[5] * y + e[9] * z + e[13];
+      dst[o + 2] = e[2] * x + e[6] * y + e[10] * z + e[14];
+      const nx = nsrc[k], ny = nsrc[k + 1], nz = nsrc[k + 2];
+      const wx = n[0] * nx + n[3] * ny + n[6] * nz, wy = n[1] * nx + n[4] * ny + n[7] * nz;
+      const wz = n[2] * nx + n[5] * ny + n[8] * nz;
+      const len = Math.sqrt(wx * wx + wy * wy + wz * wz) || 1;
+      ndst[o] = wx / len; ndst[o + 1] = wy / len; ndst[o + 2] = wz / len;
+    }
+  }
 
   // joints: Float32Array(n*48) world positions; yaw/pitch: Float32Array(n), radians.
   update(joints, yaw, pitch) {
     this.joints = joints;
+    this._next = 0;
     const { _m: m, _q: q, _a: a, _b: b, _d: d, _s: s } = this;
     for (let i = 0; i < this.n; i++) {
       const o = i * 48;
       const sc = this.scale[i];
-      LIMBS.forEach(([f, t, r], k) => {
+      for (const [f, t, r] of LIMBS) {
         a.set(joints[o + f * 3], joints[o + f * 3 + 1], joints[o + f * 3 + 2]);
         b.set(joints[o + t * 3], joints[o + t * 3 + 1], joints[o + t * 3 + 2]);
         d.subVectors(b, a);
         const len = Math.max(d.length(), 1e-4);
         q.setFromUnitVectors(this._up, d.divideScalar(len));
         s.set(r * sc, len, r * sc);
-        m.compose(a.add(b).multiplyScalar(0.5), q, s);
-        this.limbs.setMatrixAt(i * LIMBS.length + k, m);
-      });
-      KNOBS.forEach(([jn, r], k) => {
+        this._place(m.compose(a.add(b).multiplyScalar(0.5), q, s));
+      }
+      for (const [jn, r] of KNOBS) {
         a.set(joints[o + jn * 3], joints[o + jn * 3 + 1], joints[o + jn * 3 + 2]);
         q.identity();
         s.setScalar(r * sc);
-        m.compose(a, q, s);
-        this.knobs.setMatrixAt(i * KNOBS.length + k, m);
-      });
+        this._place(m.compose(a, q, s));
+      }
       // the skull sits above the head joint along the neck->head line
       a.set(joints[o + J.neck * 3], joints[o + J.neck * 3 + 1], joints[o + J.neck * 3 + 2]);
       b.set(joints[o + J.head * 3], joints[o + J.head * 3 + 1], joints[o + J.head * 3 + 2]);
@@ -112,17 +172,15 @@ export class Crowd {
       this._e.set(pitch[i], yaw[i], 0);
       q.setFromEuler(this._e);
       s.setScalar(HEAD_R);
-      m.compose(b, q, s);
-      this.heads.setMatrixAt(i, m);
-      s.setScalar(HEAD_R * 1.06);
+      this._place(m.compose(b, q, s));
       // hair: the cap's pole points backwards and up from the face
-      m.compose(b, this._qb.copy(q).multiply(HAIR_TILT), s);
-      this.hair.setMatrixAt(i, m);
+      s.setScalar(HEAD_R * 1.06);
+      this._place(m.compose(b, this._qb.copy(q).multiply(HAIR_TILT), s));
       s.setScalar(1);
-      m.compose(b, q, s);
-      this.noses.setMatrixAt(i, m);
+      this._place(m.compose(b, q, s));
     }
-    for (const mesh of this.meshes) mesh.instanceMatrix.needsUpdate = true;
+    this.position.needsUpdate = true;
+    this.normal.needsUpdate = true;
   }
 
   // Screen points (CSS pixels) of every agent's torso middle and skull, for tests.

@@ -55,14 +55,22 @@ const _n = new THREE.Vector3();
 const _ab = new THREE.Vector3();
 const _ac = new THREE.Vector3();
 const _srgb = { r: 0, g: 0, b: 0 };
+
+// The two lights as three.js's Lambert shader sees them: world directions, and colours times
+// intensities.
+function lightTerms({ sky, sun }) {
+  return {
+    up: sky.getWorldPosition(new THREE.Vector3()).normalize(),
+    toSun: sun.getWorldPosition(new THREE.Vector3())
+      .sub(sun.target.getWorldPosition(new THREE.Vector3())).normalize(),
+    skyC: sky.color.clone().multiplyScalar(sky.intensity),
+    groundC: sky.groundColor.clone().multiplyScalar(sky.intensity),
+    sunC: sun.color.clone().multiplyScalar(sun.intensity),
+  };
+}
+
 export function bakeLambert(mesh, material, lights) {
-  const { sky, sun } = lights;
-  const up = sky.getWorldPosition(new THREE.Vector3()).normalize();
-  const toSun = sun.getWorldPosition(new THREE.Vector3())
-    .sub(sun.target.getWorldPosition(new THREE.Vector3())).normalize();
-  const skyC = sky.color.clone().multiplyScalar(sky.intensity);
-  const groundC = sky.groundColor.clone().multiplyScalar(sky.intensity);
-  const sunC = sun.color.clone().multiplyScalar(sun.intensity);
+  const { up, toSun, skyC, groundC, sunC } = lightTerms(lights);
   const emit = material.emissive ? material.emissive.clone().multiplyScalar(material.emissiveIntensity ?? 1)
     : new THREE.Color(0, 0, 0);
   mesh.updateMatrixWorld(true);
@@ -107,6 +115,37 @@ void main() {
 out vec4 fragColor;
 void main() { fragColor = vec4(vColor, 1.0); }`,
 });
+
+// The agents' default shading: the same Lambert light, evaluated per vertex (Gouraud) and
+// encoded for the display there, so a pixel only interpolates a colour. Per-pixel Lambert
+// and its sRGB encoding cost a software rasteriser ten times more per pixel; on bodies this
+// smooth the two look alike. Positions and normals in world coordinates, a colour per vertex.
+export function vertexLitMaterial(lights) {
+  const t = lightTerms(lights);
+  const v3 = (c) => new THREE.Vector3(c.r, c.g, c.b);
+  return new THREE.ShaderMaterial({
+    glslVersion: THREE.GLSL3,
+    uniforms: {
+      up: { value: t.up }, toSun: { value: t.toSun }, skyC: { value: v3(t.skyC) },
+      groundC: { value: v3(t.groundC) }, sunC: { value: v3(t.sunC) },
+    },
+    vertexShader: `uniform vec3 up, toSun, skyC, groundC, sunC;
+in vec3 color;
+out vec3 vColor;
+vec3 encode(vec3 c) {
+  return mix(pow(c, vec3(0.41666)) * 1.055 - vec3(0.055), c * 12.92, vec3(lessThanEqual(c, vec3(0.0031308))));
+}
+void main() {
+  vec3 n = normalize(normal);
+  vec3 irr = mix(groundC, skyC, 0.5 * dot(n, up) + 0.5) + max(dot(n, toSun), 0.0) * sunC;
+  vColor = encode(clamp(color * irr / 3.141592653589793, 0.0, 1.0));
+  gl_Position = projectionMatrix * viewMatrix * vec4(position, 1.0);
+}`,
+    fragmentShader: `in vec3 vColor;
+out vec4 fragColor;
+void main() { fragColor = vec4(vColor, 1.0); }`,
+  });
+}
 
 // The scenery exported by evakit.web.scene (the meshes pyrender draws). Without "pbr" the
 // materials become flat Lambert (much cheaper in software WebGL), keeping their colours, and

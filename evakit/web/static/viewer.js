@@ -19,6 +19,7 @@ const rig = new THREE.Group(); // the tracked floor's origin in the world (heads
 rig.add(camera);
 scene.add(rig);
 const clock = frameClock();
+let lights = null;
 
 const state = {
   status: 'loading', hello: null, crowd: null, frame: null, framesReceived: 0, posesSent: 0,
@@ -145,7 +146,7 @@ function connect() {
     if (msg.type === 'hello') {
       state.hello = msg;
       startPose(msg);
-      state.crowd = new Crowd(scene, msg.agents, quality);
+      state.crowd = new Crowd(scene, msg.agents, quality, lights);
       state.status = 'live';
     } else if (msg.type === 'end') {
       state.end = msg;
@@ -190,7 +191,7 @@ function frame(t) {
 
 async function main() {
   if (!participant) { show('add ?participant=ID to the URL'); return; }
-  const lights = addLights(scene, quality);
+  lights = addLights(scene, quality);
   show('loading the scenery...');
   await loadScenery(scene, `/scene/${scenario}.glb`, quality, lights);
   renderer.xr.enabled = true;
