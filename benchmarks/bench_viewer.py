@@ -6,6 +6,10 @@ own process) against a bare three.js page drawing the same scenery file and 8 ag
 capsules with nothing else (``/bench/bare/crossing``), loaded alternately in the same browser
 (ABBA: the machine is shared and noisy). Debian's ``chromium`` + ``chromium-driver`` only.
 
+Besides frames per second, each page's **browser CPU time per frame** (every Chromium
+process: the page's JavaScript, SwiftShader's rasterising threads, the compositor) over the
+same window: on a machine shared with other work it moves far less than the frame rate does.
+
 Targets: the viewer within 20 % of the bare page, and >= 25 fps at 1280x720 in its default
 quality. Usage: ``python benchmarks/bench_viewer.py [--quick]``
 """
@@ -42,8 +46,30 @@ def browser(width: int, height: int):
     return driver
 
 
-def page_fps(driver, url: str, seconds: float, warmup_frames: int = 20) -> float:
-    """Frames per second of the page at ``url`` over ``seconds`` after ``warmup_frames``."""
+def process_tree_cpu_s(root_pid: int) -> float:
+    """CPU seconds (user + system) of every descendant of ``root_pid`` (Linux ``/proc``)."""
+    children: dict[int, list[tuple[int, int]]] = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append((int(entry),
+                                                        int(fields[11]) + int(fields[12])))
+    total, stack = 0, [root_pid]
+    while stack:
+        for pid, ticks in children.get(stack.pop(), []):
+            total += ticks
+            stack.append(pid)
+    return total / os.sysconf("SC_CLK_TCK")
+
+
+def page_fps(driver, url: str, seconds: float, warmup_frames: int = 20) -> tuple[float, float]:
+    """(frames per second, browser CPU ms per frame) of the page at ``url`` over ``seconds``
+    after ``warmup_frames``."""
     driver.get(url)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
@@ -53,22 +79,36 @@ def page_fps(driver, url: str, seconds: float, warmup_frames: int = 20) -> float
         time.sleep(0.2)
     else:
         raise RuntimeError(f"{url}: fewer than {warmup_frames} frames in 120 s")
+    browser_pid = driver.service.process.pid
+    cpu0 = process_tree_cpu_s(browser_pid)
     start = driver.execute_script("return performance.now()")
     time.sleep(seconds)
     times = driver.execute_script(
         "return evaViewer.clock.times.filter(t => t >= arguments[0])", start)
+    cpu = process_tree_cpu_s(browser_pid) - cpu0
     if len(times) < 2:
-        return 0.0
-    return (len(times) - 1) * 1000.0 / (times[-1] - times[0])
+        return 0.0, float("nan")
+    frames = len(times) - 1
+    return frames * 1000.0 / (times[-1] - times[0]), cpu * 1000.0 / frames
+
+
+def viewer_eye(scenario: str) -> str:
+    """The bare page's camera query: the viewer's start pose and field of view."""
+    from evakit.config import load_layout, load_study
+
+    study = load_study("eva2019")
+    p = load_layout(study.layout_path(scenario)).participant
+    (x, z), (lx, lz) = p.position, p.look_at
+    return f"fov={study.render.fov_deg}&x={x}&z={z}&lx={lx}&lz={lz}"
 
 
 def measure(url: str, width: int, height: int, quality: str, rounds: int, seconds: float):
-    """(viewer fps list, bare fps list), ABBA order."""
+    """(viewer [(fps, CPU ms/frame)], bare [(fps, CPU ms/frame)]), ABBA order."""
     driver = browser(width, height)
     viewer, bare = [], []
     k = 0
     try:
-        bare_url = (f"{url}/bench/bare/crossing?quality={quality}&fov=100&x=7&z=7&lx=-4&lz=-4")
+        bare_url = f"{url}/bench/bare/crossing?quality={quality}&{viewer_eye('crossing')}"
         for r in range(rounds):
             order = ("viewer", "bare") if r % 2 == 0 else ("bare", "viewer")
             for which in order:
@@ -93,11 +133,13 @@ def run(quick: bool = False) -> list[dict]:
         for width, height, quality in ((1280, 720, "default"), (640, 360, "default"),
                                        (1280, 720, "high")):
             viewer, bare = measure(url, width, height, quality, rounds, seconds)
-            v, b = statistics.median(viewer), statistics.median(bare)
+            v, b = (statistics.median(x[0] for x in xs) for xs in (viewer, bare))
+            vc, bc = (statistics.median(x[1] for x in xs) for xs in (viewer, bare))
             rows.append({
                 "benchmark": f"viewer fps {width}x{height} {quality}: {v:.1f} fps vs bare "
-                             f"{b:.1f} fps (ABBA x{rounds // 2}; viewer "
-                             f"{', '.join(f'{x:.1f}' for x in viewer)})",
+                             f"{b:.1f} fps; browser CPU {vc:.1f} vs {bc:.1f} ms/frame "
+                             f"(ABBA x{rounds // 2}; viewer "
+                             f"{', '.join(f'{x[0]:.1f}' for x in viewer)})",
                 "subject": "live viewer (scenery + 8 streamed agents), frame time",
                 "baseline": "bare three.js page, same meshes, frame time",
                 "subject_median_s": 1.0 / v if v else None,
