@@ -132,7 +132,7 @@ def study_area(study):
     return load_layout(study.layout_path("crossing")).participant.tracking_region()
 
 
-def test_baked_scenery_looks_as_lit_per_pixel(study, exp):
+def test_baked_scenery_looks_as_lit_per_pixel(study, exp, browser):
     """Default quality lights the static scenery once per face at load (common.js
     bakeLambert) and draws it unlit; ``bake=0`` runs three.js's per-pixel flat Lambert. From
     the start pose, agents hidden, the two pictures are the same to the last bit almost
@@ -140,20 +140,17 @@ def test_baked_scenery_looks_as_lit_per_pixel(study, exp):
     settings = ServerSettings(study=study, experiment_dir=exp, duration_s=30.0)
     shots = {}
     with serving(settings) as url:
-        driver = chromium()
-        try:
-            for k, bake in enumerate(("1", "0")):
-                driver.get(f"{url}/trial/garden/eva-g?participant=B{k}&bake={bake}")
-                wait_for(driver, "return evaViewer.state.status === 'live' && "
-                                 "evaViewer.state.framesReceived > 5")
-                driver.execute_script("evaViewer.freeze(true); evaViewer.setAgentsVisible(false);"
-                                      "document.getElementById('hud').style.display = 'none'")
-                time.sleep(0.5)
-                shots[bake] = screenshot(driver)
-                driver.execute_script("evaViewer.end()")
-                wait_for(driver, "return evaViewer.state.end")
-        finally:
-            driver.quit()
+        driver = browser(W, H)
+        for k, bake in enumerate(("1", "0")):
+            driver.get(f"{url}/trial/garden/eva-g?participant=B{k}&bake={bake}")
+            wait_for(driver, "return evaViewer.state.status === 'live' && "
+                             "evaViewer.state.framesReceived > 5")
+            driver.execute_script("evaViewer.freeze(true); evaViewer.setAgentsVisible(false);"
+                                  "document.getElementById('hud').style.display = 'none'")
+            rendered_frames(driver)
+            shots[bake] = screenshot(driver)
+            driver.execute_script("evaViewer.end()")
+            wait_for(driver, "return evaViewer.state.end")
     diff = np.abs(shots["1"] - shots["0"]).max(axis=-1)
     sky = np.array([158, 191, 230])  # not the whole picture sky: the scenery was drawn
     assert (np.abs(shots["1"] - sky).max(axis=-1) > 10).mean() > 0.3

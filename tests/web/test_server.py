@@ -210,3 +210,17 @@ def test_quality_overrides_in_range_are_accepted(study, exp):
     r = client(study, exp).get("/trial/garden/eva-g?participant=P01&quality=low"
                                "&pixel_ratio=0.75&bake=0")
     assert r.status_code == 200 and "viewer.js" in r.text
+
+
+def test_the_trial_page_carries_the_layouts_sun(study, exp):
+    """The viewer lights the scene from where the offline renderer's sun shines."""
+    import re
+
+    from evakit.config import load_layout
+    from evakit.render.environment import sun_position
+
+    r = client(study, exp).get("/trial/parking/eva-o?participant=P01")
+    sun = [float(x) for x in re.search(r"data-sun='([^']+)'", r.text).group(1).split(",")]
+    want = sun_position(load_layout(study.layout_path("parking")))
+    assert sun == pytest.approx(want, abs=1e-6)
+    assert abs(sum(c * c for c in sun) - 1) < 1e-5 and sun[1] > 0.5  # a unit vector, high

@@ -37,6 +37,13 @@ QUALITIES = ("low", "default", "high")
 PIXEL_RATIO_RANGE = (0.25, 2.0)
 
 
+def layout_sun(study, scenario: str) -> tuple[float, float, float]:
+    """The direction the scenario's sun shines from, as the offline renderer lights it."""
+    from evakit.render.environment import sun_position
+
+    return sun_position(load_layout(study.layout_path(scenario)))
+
+
 def check_quality(params) -> str | None:
     """Why the viewer's quality parameters are refused, or None.
 
@@ -140,12 +147,13 @@ def routes(settings: ServerSettings) -> list:
         refused = check_quality(request.query_params)
         if refused:
             return _error(400, refused)
+        sun = ",".join(f"{c:.6f}" for c in await asyncio.to_thread(layout_sun, study, s))
         return HTMLResponse(
             "<!doctype html><html><head><meta charset='utf-8'>"
             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
             f"<title>evakit live: {html.escape(s)} / {html.escape(c)}</title>"
             "<link rel='stylesheet' href='/static/viewer.css'>"
-            f"{IMPORT_MAP}</head><body>"
+            f"{IMPORT_MAP}</head><body data-sun='{sun}'>"
             "<div id='hud'>loading...</div>"
             "<script type='module' src='/static/viewer.js'></script></body></html>"
         )

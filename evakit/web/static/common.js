@@ -35,8 +35,8 @@ export function addLights(scene, quality, sunFrom) {
   const sky = new THREE.HemisphereLight(0xdde6f0, 0x4a4a44, 1.6);
   scene.add(sky);
   const sun = new THREE.DirectionalLight(0xfff7e6, 2.2);
-  const d = sunFrom || [4, 10, 6];
-  sun.position.set(d[0] * 40, d[1] * 40, d[2] * 40);
+  const d = new THREE.Vector3(...(sunFrom || [4, 10, 6])).normalize();
+  sun.position.copy(d).multiplyScalar(100);
   if (quality.shadows) {
     sun.castShadow = true;
     sun.shadow.mapSize.set(2048, 2048);

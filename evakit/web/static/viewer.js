@@ -187,11 +187,20 @@ function frame(t) {
   }
   renderer.render(scene, camera);
   if (t - hudAt > 250) { show(hudText()); hudAt = t; }
+  // A finished trial stops drawing on a desktop (nothing moves any more, and a software
+  // rasteriser would keep a core busy); a headset keeps rendering, as a frozen picture in
+  // front of the eyes is not an option.
+  if (state.end && !renderer.xr.isPresenting) {
+    show(hudText());
+    renderer.setAnimationLoop(null);
+  }
 }
 
 async function main() {
   if (!participant) { show('add ?participant=ID to the URL'); return; }
-  lights = addLights(scene, quality);
+  // the layout's sun (evakit.render.environment.sun_position, as pyrender lights it)
+  const sun = (document.body.dataset.sun || '').split(',').map(Number);
+  lights = addLights(scene, quality, sun.length === 3 && sun.every(Number.isFinite) ? sun : undefined);
   show('loading the scenery...');
   await loadScenery(scene, `/scene/${scenario}.glb`, quality, lights);
   renderer.xr.enabled = true;
