@@ -44,6 +44,44 @@ STARVED_FRACTION = 0.5
 fraction of the step's lateness while it waited (it was off the CPU, not busy)."""
 
 
+def warm_up_live(study: Study, experiment_dir: Path) -> bool:
+    """Build, step and summarise one short throwaway live trial; nothing is saved.
+
+    Every module a session imports on first use (RVO2, gait playback, the figure styles, the
+    manipulation check) is then imported before :func:`prepare_process_for_live` freezes the
+    heap: without it the first session added about 30,000 objects that later full collections
+    visited (36 ms, measured during a session). A trial that cannot be built here (a broken gait
+    library) is left for the sessions to report.
+
+    Parameters
+    ----------
+    study : Study
+    experiment_dir : path
+        The experiment with ``gaits/`` and ``gea.csv``.
+
+    Returns
+    -------
+    bool
+        Whether the warm-up trial ran.
+    """
+    from evakit.config.load import load_layout
+    from evakit.contracts.layout import ExperimentDir
+    from evakit.errors import EvakitError
+
+    exp = ExperimentDir(experiment_dir)
+    scenario, condition = study.scenario_ids[0], study.condition_ids[0]
+    try:
+        live = LiveTrial(study, load_layout(study.layout_path(scenario)), scenario, condition,
+                         "warm-up", library_dir=exp.gaits, gea_path=exp.gea, duration_s=0.1)
+        live.hello("")
+        while not live.done:
+            live.step()
+        live.trial()
+    except EvakitError:
+        return False
+    return True
+
+
 def prepare_process_for_live(switch_interval_s: float = LIVE_SWITCH_INTERVAL_S) -> int:
     """Tune this interpreter for real-time sessions; call once, after start-up, before serving.
 

@@ -71,11 +71,13 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             f"--host {host} is reachable from other machines: give --token (or let evakit "
             "serve make one; see --help)"
         )
-    from evakit.web.live import prepare_process_for_live
+    from evakit.web.live import prepare_process_for_live, warm_up_live
     from evakit.web.scene import warm_scenes
 
     app = create_app(settings)
     warm_scenes(settings.study)
+    if settings.stimuli == "live":
+        warm_up_live(settings.study, settings.experiment_dir)
     prepare_process_for_live()
     sock = bind(host, port)
     try:

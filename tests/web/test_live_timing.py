@@ -20,6 +20,7 @@ from evakit.web.live import (
     PoseLog,
     prepare_process_for_live,
     run_session,
+    warm_up_live,
 )
 from evakit.web.protocol import Pose
 
@@ -153,3 +154,15 @@ def test_the_server_sends_uncompressed_frames(study, exp):
         with websockets.connect(ws_url, compression="deflate") as ws:
             assert ws.response.headers.get("Sec-WebSocket-Extensions") is None
             assert ws.recv(timeout=20)  # the hello
+
+
+def test_the_warm_up_trial_runs_before_serving_and_saves_nothing(study, exp):
+    assert warm_up_live(study, exp) is True
+    assert not (exp / "trials").exists()
+
+
+def test_a_broken_gait_library_skips_the_warm_up_and_is_left_to_the_sessions(study, tmp_path):
+    (tmp_path / "gaits").mkdir()
+    (tmp_path / "gaits" / "index.csv").write_text("gait_id,file\n", encoding="utf-8")
+    (tmp_path / "gea.csv").write_text("gait_id\n", encoding="utf-8")
+    assert warm_up_live(study, tmp_path) is False
