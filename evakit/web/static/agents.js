@@ -32,16 +32,17 @@ function srgb(c) { return new THREE.Color().setRGB(c[0], c[1], c[2], THREE.SRGBC
 
 // One template per body part, in the part's own frame (unit radius / length).
 function templates() {
-  // Few segments where a software rasteriser pays per vertex (limbs and joints, a few pixels
-  // wide at most distances); the skulls keep more (the face reads).
+  // A software rasteriser pays about a microsecond per triangle, and 96 joint spheres of 80
+  // triangles were a third of a frame: the joints (a few pixels wide at most distances, and
+  // half hidden in the limbs) get 36, the hair cap fewer; the skulls keep more (the face reads).
   const nose = new THREE.ConeGeometry(0.028, 0.07, 6);
   nose.rotateX(Math.PI / 2);
   nose.translate(0, -0.01, HEAD_R + 0.02);
   const parts = {
     limb: new THREE.CylinderGeometry(1, 1, 1, 8, 1, true),
-    knob: new THREE.SphereGeometry(1, 8, 6),
+    knob: new THREE.SphereGeometry(1, 6, 4),
     head: new THREE.SphereGeometry(1, 12, 8),
-    hair: new THREE.SphereGeometry(1, 14, 10, 0, Math.PI * 2, 0, Math.PI * 0.62),
+    hair: new THREE.SphereGeometry(1, 12, 6, 0, Math.PI * 2, 0, Math.PI * 0.62),
     nose,
   };
   for (const g of Object.values(parts)) g.deleteAttribute('uv');
