@@ -49,11 +49,51 @@ def _up_faces(mesh, top=None):
     return v[f[keep]][:, :, [0, 2]], v[f[keep]][:, 0, 1]
 
 
+def _random_items(rng):
+    """A 40 m ground and 3-14 slabs at random heights: rotated rectangles, discs, L shapes
+    (not convex) and grid-aligned rectangles (shared edges)."""
+    import trimesh
+
+    from evakit.render.geometry import extrude_xz
+
+    ground = trimesh.creation.box(extents=[40, 0.02, 40])
+    ground.apply_translation([0, -0.01, 0])
+    items = [(ground, (0.5, 0.5, 0.5), False, False)]
+    for _ in range(rng.integers(3, 15)):
+        kind, c = rng.integers(4), rng.uniform(-15, 15, 2)
+        if kind == 0:
+            w, h = rng.uniform(0.3, 12, 2)
+            a = rng.uniform(0, np.pi)
+            rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+            poly = (np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2) @ rot.T + c
+        elif kind == 1:
+            t = np.linspace(0, 2 * np.pi, rng.integers(6, 24), endpoint=False)
+            poly = np.column_stack([np.cos(t), np.sin(t)]) * rng.uniform(0.5, 6) + c
+        elif kind == 2:
+            poly = np.array([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]) \
+                * rng.uniform(1, 8) + c
+        else:
+            (x0, z0), (w, h) = np.round(c), rng.integers(1, 8, 2)
+            poly = np.array([[x0, z0], [x0 + w, z0], [x0 + w, z0 + h], [x0, z0 + h]], float)
+        top = 0.004 + 0.006 * rng.integers(0, 4)
+        items.append((extrude_xz(poly, -0.01, top), tuple(rng.uniform(0, 1, 3)), False, False))
+    return items
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_random_slab_stacks_are_drawn_once_by_the_top_slab(seed):
+    """Any stack of slabs, not only the built-in layouts'."""
+    _check_drawn_once(_random_items(np.random.default_rng(seed)), min_layers=4, min_covered=0.5)
+
+
 @pytest.mark.parametrize("scenario", STUDY.scenario_ids)
 def test_each_ground_point_is_drawn_once_by_the_slab_seen_there(scenario):
-    items = _items(scenario)
+    _check_drawn_once(_items(scenario), min_layers=4, min_covered=0.9)  # apron, ground, markings
+
+
+def _check_drawn_once(items, min_layers, min_covered):
     flat_before = [(i, g) for i, (m, *_r) in enumerate(items) if (g := _ground_layer(i, m))]
-    assert len(flat_before) >= 4  # apron, ground and markings at least
+    assert len(flat_before) >= min_layers
     out, is_ground = flatten_ground_layers(items)
     assert sum(is_ground) == len(flat_before)
 
@@ -89,7 +129,7 @@ def test_each_ground_point_is_drawn_once_by_the_slab_seen_there(scenario):
         top_after[hit] = ys[inside.argmax(axis=1)[hit]]
         color_after[hit] = color
     covered = np.isfinite(best_top)
-    assert covered.mean() > 0.9
+    assert covered.mean() > min_covered
     np.testing.assert_array_equal(count[covered], 1)  # no overlap, no hole
     np.testing.assert_array_equal(count[~covered], 0)
     np.testing.assert_allclose(top_after[covered], best_top[covered], atol=1e-9)
