@@ -156,7 +156,22 @@ def _clip(poly: np.ndarray, a: np.ndarray, b: np.ndarray, keep_left: bool) -> np
         if (sp > _EPS and sq < -_EPS) or (sp < -_EPS and sq > _EPS):
             t = sp / (sp - sq)
             out.append(p + t * (q - p))
-    return np.array(out) if len(out) >= 3 else np.zeros((0, 2))
+    return _dedup(np.array(out)) if len(out) >= 3 else np.zeros((0, 2))
+
+
+_SAME_POINT_M = 1e-7
+"""Corners closer than this (0.1 um) are one corner: clipping leaves such near-duplicates."""
+
+
+def _dedup(poly: np.ndarray) -> np.ndarray:
+    """``poly`` without corners that repeat the one before (cyclically)."""
+    keep = [0]
+    for i in range(1, len(poly)):
+        if np.abs(poly[i] - poly[keep[-1]]).max() > _SAME_POINT_M:
+            keep.append(i)
+    if len(keep) > 1 and np.abs(poly[keep[-1]] - poly[0]).max() <= _SAME_POINT_M:
+        keep.pop()
+    return poly[keep] if len(keep) >= 3 else np.zeros((0, 2))
 
 
 def _subtract(piece: np.ndarray, hole: np.ndarray) -> list[np.ndarray]:
@@ -228,7 +243,9 @@ def _conforming(pieces: list[np.ndarray]) -> list[np.ndarray]:
                 continue
             t = (near - a) @ d / length2
             off = np.abs(d[0] * (near[:, 1] - a[1]) - d[1] * (near[:, 0] - a[0])) / np.sqrt(length2)
-            inner = (t > 1e-9) & (t < 1 - 1e-9) & (off < 1e-7)
+            length = np.sqrt(length2)
+            inner = (t * length > _SAME_POINT_M) & ((1 - t) * length > _SAME_POINT_M) \
+                & (off < 1e-7)
             for k in np.argsort(t[inner]):
                 verts.append(a + t[inner][k] * d)
         out.append(np.array(verts))
@@ -274,7 +291,9 @@ def _walls(layer: GroundLayer, pieces: list[np.ndarray]) -> trimesh.Trimesh | No
         if len(corners):
             t = (corners - a) @ d / length2
             off = np.abs(d[0] * (corners[:, 1] - a[1]) - d[1] * (corners[:, 0] - a[0]))
-            inner = (t > 1e-9) & (t < 1 - 1e-9) & (off / np.sqrt(length2) < 1e-7)
+            length = np.sqrt(length2)
+            inner = (t * length > _SAME_POINT_M) & ((1 - t) * length > _SAME_POINT_M) \
+                & (off / length < 1e-7)
             ts = np.unique(np.round(t[inner], 12))
             top.extend(a + tk * d for tk in ts)
         top.append(b)

@@ -139,27 +139,56 @@ def _check_drawn_once(items, min_layers, min_covered):
 @pytest.mark.parametrize("scenario", STUDY.scenario_ids)
 def test_cut_tops_and_walls_are_watertight(scenario):
     """No vertex lies inside an edge at the same height: no T-junction, so no pinholes."""
-    out, is_ground = flatten_ground_layers(_items(scenario))
+    assert _check_watertight(_items(scenario), scenario) > 50
+
+
+@pytest.mark.parametrize("seed", range(0, 20, 4))
+def test_random_slab_stacks_are_watertight(seed):
+    assert _check_watertight(_random_items(np.random.default_rng(seed)), f"seed {seed}") > 10
+
+
+def _check_watertight(items, scenario) -> int:
+    """Checks for T-junctions where a rasteriser could leave a pinhole; returns edges checked.
+
+    The top surface at each height (every slab's cut top there) and, per slab, its top with
+    the top edges of its walls (the kerb seen from outside). A wall edge under a neighbour's
+    top of the same height is hidden either way and is not checked against it."""
+    out, is_ground = flatten_ground_layers(items)
     ground = [m for (m, *_r), g in zip(out, is_ground, strict=True) if g]
-    levels = sorted({round(float(y), 9) for m in ground for y in _up_faces(m)[1]})
-    checked = 0
-    for y in levels:
-        edges = []  # every edge lying in the plane at height y: tops and walls' top edges
-        for m in ground:
-            v = np.asarray(m.vertices)
-            for a, b in np.asarray(m.edges_unique):
+
+    def level_edges(mesh, y, up_only):
+        v, f = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+        faces = f[mesh.face_normals[:, 1] > 0.99] if up_only else f
+        found = []
+        for tri in faces:
+            for k in range(3):
+                a, b = tri[k], tri[(k + 1) % 3]
                 if abs(v[a, 1] - y) < 1e-9 and abs(v[b, 1] - y) < 1e-9:
-                    edges.append((v[a, [0, 2]], v[b, [0, 2]]))
+                    found.append((v[a, [0, 2]], v[b, [0, 2]]))
+        return found
+
+    def no_t_junction(edges, where):
         pts = np.unique(np.round(np.array(edges).reshape(-1, 2), 9), axis=0)
         for a, b in edges:
             d = b - a
-            L2 = float(d @ d)
-            t = (pts - a) @ d / L2
-            off = np.abs(d[0] * (pts[:, 1] - a[1]) - d[1] * (pts[:, 0] - a[0])) / np.sqrt(L2)
-            inner = (t > 1e-6) & (t < 1 - 1e-6) & (off < 1e-7)
-            assert not inner.any(), f"{scenario}: T-junction at y={y}: {pts[inner][:3]}"
-            checked += 1
-    assert checked > 50
+            length = float(np.sqrt(d @ d))
+            t = (pts - a) @ d / length**2
+            off = np.abs(d[0] * (pts[:, 1] - a[1]) - d[1] * (pts[:, 0] - a[0])) / length
+            inner = (t * length > 1e-6) & ((1 - t) * length > 1e-6) & (off < 1e-9)
+            assert not inner.any(), f"{where}: T-junction: {pts[inner][:3]}"
+        return len(edges)
+
+    checked = 0
+    levels = sorted({round(float(y), 9) for m in ground for y in _up_faces(m)[1]})
+    for y in levels:
+        tops = [e for m in ground for e in level_edges(m, y, up_only=True)]
+        checked += no_t_junction(tops, f"{scenario}, tops at y={y}")
+    for k, m in enumerate(ground):
+        ys = _up_faces(m)[1]
+        if len(ys):
+            checked += no_t_junction(level_edges(m, float(ys[0]), up_only=False),
+                                     f"{scenario}, slab {k} with its walls")
+    return checked
 
 
 @pytest.mark.parametrize("scenario", STUDY.scenario_ids)
