@@ -23,8 +23,6 @@ from evakit.errors import PowerError
 
 POWER_STREAM = 0x90E3
 """Keeps the power simulation's random stream apart from the other stages' (same seed)."""
-CHUNK_ANSWERS = 4_000_000
-"""Replicates are simulated in chunks of about this many answers (bounds memory)."""
 TABLE_COLUMNS = ("participants", "scenario", "item", "test", "a", "b", "power", "se", "reps",
                  "balanced")
 PRIMARY_COLUMNS = ("scenario", "item", "a", "b", "target", "n_required", "power_at_n",
@@ -159,6 +157,7 @@ def power_analysis(
     import pandas as pd
 
     from evakit.participants.responses import OrdinalModel
+    from evakit.power.simulate import answer_chunks
     from evakit.stats.multiple import CORRECTIONS
     from evakit.stats.vectorized import VECTOR_METHODS, friedman_batch, wilcoxon_batch
 
@@ -193,15 +192,7 @@ def power_analysis(
         rng = np.random.default_rng(np.random.SeedSequence([seed, POWER_STREAM, n]))
         hits_f = np.zeros((S, I), dtype=np.int64)
         hits_w = np.zeros((S, I, m), dtype=np.int64)
-        per_rep = n * S * I * len(conds)
-        chunk = max(1, min(reps, CHUNK_ANSWERS // per_rep))
-        done = 0
-        while done < reps:
-            r = min(chunk, reps - done)
-            answers = model.sample(rng, n, r).astype(float)  # [r, n, S, I, C]
-            if model.missing_rate > 0:
-                answers[model.missing_mask(rng, answers.shape)] = np.nan
-            answers = np.ascontiguousarray(answers.transpose(2, 3, 0, 1, 4))  # [S, I, r, n, C]
+        for _done, answers in answer_chunks(model, rng, n, reps):
             for s in range(S):
                 for i in range(I):
                     cell = answers[s, i]
@@ -216,7 +207,6 @@ def power_analysis(
                     if gate:
                         sig_w &= sig_f[:, None]
                     hits_w[s, i] += sig_w.sum(axis=0)
-            done += r
         balanced = bool(cycle == 0 or n % cycle == 0)
         for s, scen in enumerate(model.scenarios):
             for i, item in enumerate(model.items):

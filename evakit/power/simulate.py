@@ -139,6 +139,25 @@ class StudyOutcomes:
     pairs: list
 
 
+def answer_chunks(model, rng: np.random.Generator, n: int, reps: int):
+    """Simulated studies in chunks of about :data:`CHUNK_ANSWERS` answers.
+
+    Yields ``(first replicate, answers)`` with ``answers`` of shape ``[S, I, r, n, C]``
+    (float; missing answers NaN when the model has a missing rate), drawing from ``rng`` in
+    the same order whatever the caller does with them, so one seed gives one set of studies.
+    """
+    S, I, C = model.shape
+    chunk = max(1, min(reps, CHUNK_ANSWERS // (n * S * I * C)))
+    done = 0
+    while done < reps:
+        r = min(chunk, reps - done)
+        answers = model.sample(rng, n, r).astype(float)  # [r, n, S, I, C]
+        if model.missing_rate > 0:
+            answers[model.missing_mask(rng, answers.shape)] = np.nan
+        yield done, np.ascontiguousarray(answers.transpose(2, 3, 0, 1, 4))
+        done += r
+
+
 def study_outcomes(
     model, n: int, reps: int, rng: np.random.Generator, settings: DecisionRules
 ) -> StudyOutcomes:
@@ -166,21 +185,13 @@ def study_outcomes(
     pf = np.empty((reps, S, I))
     pp = np.empty((reps, S, I, m))
     dr = np.empty((reps, S, I, m), dtype=np.int8)
-    chunk = max(1, min(reps, CHUNK_ANSWERS // (n * S * I * C)))
-    done = 0
-    while done < reps:
-        r = min(chunk, reps - done)
-        answers = model.sample(rng, n, r).astype(float)  # [r, n, S, I, C]
-        if model.missing_rate > 0:
-            answers[model.missing_mask(rng, answers.shape)] = np.nan
-        answers = np.ascontiguousarray(answers.transpose(2, 3, 0, 1, 4))  # [S, I, r, n, C]
+    for done, answers in answer_chunks(model, rng, n, reps):
+        sl = slice(done, done + answers.shape[2])
         for s in range(S):
             for i in range(I):
                 out = cell_outcomes(answers[s, i], settings.p_method)
-                sl = slice(done, done + r)
                 chi2[sl, s, i], pf[sl, s, i] = out.chi2, out.p_friedman
                 pp[sl, s, i], dr[sl, s, i] = out.p_pairs, out.direction
-        done += r
     fsig = np.nan_to_num(pf, nan=1.0) < settings.alpha
     psig = np.nan_to_num(adjust_pairs(pp, settings.correction), nan=1.0) < settings.alpha
     if settings.posthoc_requires_omnibus:

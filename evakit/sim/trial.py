@@ -290,35 +290,14 @@ def simulate_trial(
 ) -> Trial:
     """Simulate one trial: spawn, assign gaits, walk with RVO2, pose, gaze.
 
+    :func:`prepare_trial` and :meth:`TrialSetup.advance` to the end.
+
     Parameters
     ----------
-    study : Study
-    scenario_id, condition_id : str
-        Ids from the study config.
-    library : GaitLibrary
-        The gait library (:meth:`GaitLibrary.load` of ``<exp>/gaits/``, or
-        :meth:`GaitLibrary.from_gaits` of gaits in memory).
-    gea : DataFrame
-        The gait-emotion association (``gea.csv`` as :func:`evakit.gea.association.read_gea`
-        reads it, or :func:`evakit.gea.association.label_gaits` returns it).
-    seed : int, optional
-        Default :func:`default_seed` (same across conditions of a scenario).
-    duration_s : float, optional
-        Default: the layout's ``duration_s``.
-    fps : float, optional
-        Recorded frame rate; default ``study.render.fps``. Navigation runs at
-        ``study.navigation.time_step`` rounded so that a whole number of steps makes a frame.
-    participant : str, optional
-        Participant id for per-participant stimuli (changes the default seed; recorded).
-    n_agents : int, optional
-        Default: the scenario's ``agents`` (or the length of ``emotions``/``genders``).
-    emotions, genders : sequence of str, optional
-        Force each agent's desired emotion (conditions with emotional gaits only) and gender
-        instead of drawing them (see :func:`evakit.sim.gaits.assign_gaits`); the emotion
-        identification agents use this.
-    spawn_within_m : float, optional
-        Start agents within this horizontal distance (m) of the participant (default: anywhere
-        in the spawn regions); recorded in ``meta.spawn_within_m`` when given.
+    study, scenario_id, condition_id, library, gea
+        As for :func:`prepare_trial`.
+    seed, duration_s, fps, participant, n_agents, emotions, genders, spawn_within_m
+        As for :func:`prepare_trial` (all optional).
 
     Returns
     -------
