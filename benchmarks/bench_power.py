@@ -6,7 +6,6 @@ Usage: ``python benchmarks/bench_power.py [--quick]``
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 import warnings
@@ -76,12 +75,9 @@ def run(quick: bool = False) -> list[dict]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--quick", action="store_true")
-    args = parser.parse_args()
-    from run_all import print_table
+    from run_all import run_script
 
-    print_table(run(args.quick))
+    run_script(run, __doc__)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,13 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
+def run_script(run, description: str | None) -> None:
+    """One benchmark script's command line: ``[--quick]``, then its rows as a table."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--quick", action="store_true")
+    print_table(run(parser.parse_args().quick))
+
+
 def print_table(rows: list[dict]) -> None:
     """Print benchmark rows as an aligned text table."""
     header = ("benchmark", "subject", "baseline", "subject median", "baseline median", "ratio")
