@@ -2,7 +2,17 @@
 
 from __future__ import annotations
 
+import sqlite3
 from pathlib import Path
+
+
+def dump(db: Path) -> str:
+    """The whole database as SQL text (equal dumps: equal contents)."""
+    conn = sqlite3.connect(db)
+    try:
+        return "\n".join(conn.iterdump())
+    finally:
+        conn.close()
 
 
 def gait_experiment(directory: Path) -> Path:

@@ -8,7 +8,7 @@ import sqlite3
 
 import pytest
 from click.testing import CliRunner
-from session_fixtures import gait_clip_files, gait_experiment
+from session_fixtures import dump, gait_clip_files, gait_experiment
 from starlette.testclient import TestClient
 
 from evakit.cli import cli
@@ -66,14 +66,6 @@ class Rater:
         r = self.c.post(f"/perception/{self.rater}/open?key={self.key}")
         self.client_id = re.search(r"client=([A-Za-z0-9_-]+)", str(r.url)).group(1)
         return self.client_id
-
-
-def dump(db) -> str:
-    conn = sqlite3.connect(db)
-    try:
-        return "\n".join(conn.iterdump())
-    finally:
-        conn.close()
 
 
 def test_raters_rate_their_clips_into_the_ratings_table(perception, short, sexp):

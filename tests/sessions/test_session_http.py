@@ -10,20 +10,13 @@ import sqlite3
 import threading
 
 import pytest
+from session_fixtures import dump
 from starlette.testclient import TestClient
 
 from evakit.sessions.keys import participant_key, session_secret
 from evakit.web.app import ServerSettings, create_app
 
 FORM = {"content-type": "application/x-www-form-urlencoded"}
-
-
-def dump(db) -> str:
-    conn = sqlite3.connect(db)
-    try:
-        return "\n".join(conn.iterdump())
-    finally:
-        conn.close()
 
 
 def key_of(exp, participant: str) -> str:
