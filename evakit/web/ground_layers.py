@@ -218,6 +218,20 @@ def visible_top(layer: GroundLayer, above: list[GroundLayer]) -> list[np.ndarray
     return pieces
 
 
+def _points_inside(a: np.ndarray, b: np.ndarray, points: np.ndarray) -> list[np.ndarray]:
+    """The ``points`` on the segment ``a -> b`` (within 0.1 um), ends excluded, from ``a``
+    on, each once."""
+    d = b - a
+    length2 = float(d @ d)
+    if length2 <= _EPS or not len(points):
+        return []
+    length = np.sqrt(length2)
+    t = (points - a) @ d / length2
+    off = np.abs(d[0] * (points[:, 1] - a[1]) - d[1] * (points[:, 0] - a[0])) / length
+    inner = (t * length > _SAME_POINT_M) & ((1 - t) * length > _SAME_POINT_M) & (off < 1e-7)
+    return [a + tk * d for tk in np.unique(np.round(t[inner], 12))]
+
+
 def _conforming(pieces: list[np.ndarray]) -> list[np.ndarray]:
     """``pieces`` with every other piece's corners that lie on an edge inserted into it.
 
@@ -237,17 +251,7 @@ def _conforming(pieces: list[np.ndarray]) -> list[np.ndarray]:
         for i in range(n):
             a, b = p[i], p[(i + 1) % n]
             verts.append(a)
-            d = b - a
-            length2 = float(d @ d)
-            if length2 <= _EPS or not len(near):
-                continue
-            t = (near - a) @ d / length2
-            off = np.abs(d[0] * (near[:, 1] - a[1]) - d[1] * (near[:, 0] - a[0])) / np.sqrt(length2)
-            length = np.sqrt(length2)
-            inner = (t * length > _SAME_POINT_M) & ((1 - t) * length > _SAME_POINT_M) \
-                & (off < 1e-7)
-            for k in np.argsort(t[inner]):
-                verts.append(a + t[inner][k] * d)
+            verts.extend(_points_inside(a, b, near))
         out.append(np.array(verts))
     return out
 
@@ -283,20 +287,9 @@ def _walls(layer: GroundLayer, pieces: list[np.ndarray]) -> trimesh.Trimesh | No
     verts, faces = [], []
     base = 0
     for (a, b), o in zip(layer.edges, layer.outward, strict=True):
-        d = b - a
-        length2 = float(d @ d)
-        if length2 <= _EPS:
+        if float((b - a) @ (b - a)) <= _EPS:
             continue
-        top = [a]
-        if len(corners):
-            t = (corners - a) @ d / length2
-            off = np.abs(d[0] * (corners[:, 1] - a[1]) - d[1] * (corners[:, 0] - a[0]))
-            length = np.sqrt(length2)
-            inner = (t * length > _SAME_POINT_M) & ((1 - t) * length > _SAME_POINT_M) \
-                & (off / length < 1e-7)
-            ts = np.unique(np.round(t[inner], 12))
-            top.extend(a + tk * d for tk in ts)
-        top.append(b)
+        top = [a, *_points_inside(a, b, corners), b]
         ring = [(a[0], layer.bottom, a[1]), (b[0], layer.bottom, b[1])]
         ring += [(p[0], layer.top, p[1]) for p in reversed(top)]
         ring = np.array(ring)
