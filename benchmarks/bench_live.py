@@ -14,7 +14,9 @@
   CPU time than half the lateness while the step waited: the OS had given its core to another
   process) and its worst lateness, against one session alone in the same run. Target: no late
   step. A second row starts the four sessions 1 s apart, so that every trial is built and
-  every recording saved while the others step (what a lab does).
+  every recording saved while the others step (what a lab does). Each row also gives, measured
+  at the same time, four bare 90 Hz asyncio timers doing no work in a process of their own:
+  the late wake-ups that this machine gives any event loop under the same load.
 
 The clients run in this process, the server in another, on the same cores: with four clients
 at 90 Hz the measuring process takes a share of the CPU the server would have alone, and any
@@ -134,6 +136,45 @@ asyncio.run(main())
 """
 
 
+BARE_TIMERS = """
+import asyncio, json, sys, time
+RATE, SECONDS, N = 90.0, float(sys.argv[1]), 4
+async def timer(k, out):
+    period = 1 / RATE
+    start = time.perf_counter() + k * period / N
+    for step in range(int(SECONDS * RATE)):
+        due = start + step * period
+        delay = due - time.perf_counter()
+        if delay > 0:
+            await asyncio.sleep(delay)
+        out.append(time.perf_counter() - due)
+async def main():
+    out = []
+    await asyncio.gather(*(timer(k, out) for k in range(N)))
+    p = 1 / RATE
+    print(json.dumps({"steps": len(out), "late": sum(x > p for x in out),
+                      "very_late": sum(x > 2 * p for x in out), "worst_ms": max(out) * 1e3}))
+asyncio.run(main())
+"""
+"""Four 90 Hz timers on one asyncio loop doing no work, in their own process: how late this
+machine wakes a loop that has nothing else to do, while the live sessions run (the baseline of
+the late-step counts)."""
+
+
+def bare_timers(seconds: float) -> subprocess.Popen:
+    """Start :data:`BARE_TIMERS` for ``seconds``; its last stdout line is the JSON counts."""
+    return subprocess.Popen([sys.executable, "-c", BARE_TIMERS, str(seconds)],
+                            stdout=subprocess.PIPE, text=True)
+
+
+def timer_counts(proc: subprocess.Popen) -> dict:
+    out, _ = proc.communicate(timeout=120)
+    c = json.loads(out.strip().splitlines()[-1])
+    c["text"] = (f"{c['late']} of {c['steps']} > 1 period late, {c['very_late']} > 2 periods, "
+                 f"worst {c['worst_ms']:.0f} ms")
+    return c
+
+
 async def echo_latencies(port: int, seconds: float) -> list[float]:
     import websockets
 
@@ -199,7 +240,9 @@ def run(quick: bool = False) -> list[dict]:
             return await asyncio.gather(*(live_client(url, f"M{k}", session_s)
                                           for k in range(4)))
 
+        timers = bare_timers(session_s)
         many = asyncio.run(four())
+        four_timers = timer_counts(timers)
         four_live = [live_meta(exp, f"M{k}") for k in range(4)]
 
         async def staggered():
@@ -208,7 +251,9 @@ def run(quick: bool = False) -> list[dict]:
                 return await live_client(url, f"S{k}", session_s)
             return await asyncio.gather(*(one_after(k) for k in range(4)))
 
+        timers = bare_timers(session_s + 3 * STAGGER_S)
         asyncio.run(staggered())
+        stagger_timers = timer_counts(timers)
         stagger_live = [live_meta(exp, f"S{k}") for k in range(4)]
     lat = np.array(one["latency_ms"])
     rows.append({
@@ -222,15 +267,16 @@ def run(quick: bool = False) -> list[dict]:
     })
     lat4 = np.concatenate([r["latency_ms"] for r in many])
     one_s = lateness([alone])
-    for name, metas, extra in (
-        ("4 live sessions at once", four_live,
+    for name, metas, timer, extra in (
+        ("4 live sessions at once", four_live, four_timers,
          f"; {sum(m['unsent_frames'] for m in four_live)} frames not sent; pose->frame p95 "
          f"{np.percentile(lat4, 95):.1f} ms"),
-        (f"4 live sessions started {STAGGER_S:g} s apart", stagger_live, ""),
+        (f"4 live sessions started {STAGGER_S:g} s apart", stagger_live, stagger_timers, ""),
     ):
         four_s = lateness(metas)
         rows.append({
-            "benchmark": f"{name}: {four_s['text']} (1 alone: {one_s['text']}){extra}",
+            "benchmark": f"{name}: {four_s['text']} (1 alone: {one_s['text']}; 4 bare 90 Hz "
+                         f"timers in another process at the same time: {timer['text']}){extra}",
             "subject": "worst step lateness, 4 sessions",
             "baseline": "worst step lateness, 1 session (same run)",
             "subject_median_s": four_s["worst_ms"] / 1e3,

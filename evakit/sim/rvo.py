@@ -125,6 +125,62 @@ class RVOCrowd:
         self.step_times: list[float] | None = None
         """Set to a list to record the wall time (s) of every ``do_step`` call in it."""
 
+    # ------------------------------------------------------------------ copying
+    def __getstate__(self) -> dict:
+        """What :mod:`pickle` keeps of a crowd that has not stepped yet.
+
+        RVO2's simulator is a C++ object that cannot be pickled; a crowd is rebuilt from what
+        it was given (its settings, obstacles in order, and every agent's position, velocity,
+        preferred velocity and per-agent parameters as the simulator holds them). That is the
+        simulator's whole state before the first step, so the copy steps exactly as the
+        original (the live server builds trials in another process this way). After a step
+        RVO2 also keeps its global time, which pyrvo cannot set: copying is refused then.
+
+        Raises
+        ------
+        SimulationError
+            The crowd has stepped.
+        """
+        if self._steps:
+            raise SimulationError(
+                f"an RVO2 crowd can be copied only before its first step (this one made "
+                f"{self._steps}); copy the trial's setup before stepping it"
+            )
+        sim = self._sim
+        agents = [
+            (sim.get_agent_position(i).to_tuple(), sim.get_agent_velocity(i).to_tuple(),
+             sim.get_agent_pref_velocity(i).to_tuple(), sim.get_agent_neighbor_dist(i),
+             sim.get_agent_max_neighbors(i), sim.get_agent_time_horizon(i),
+             sim.get_agent_time_horizon_obst(i), sim.get_agent_radius(i),
+             sim.get_agent_max_speed(i))
+            for i in range(self._n)
+        ]
+        state = {k: v for k, v in self.__dict__.items() if k != "_sim"}
+        state["_agents"] = agents
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        import pyrvo
+
+        state = dict(state)
+        agents = state.pop("_agents")
+        self.__dict__.update(state)
+        sim = pyrvo.RVOSimulator()
+        sim.set_time_step(self.time_step)
+        sim.set_agent_defaults(self.neighbor_dist, self.max_neighbors, self.time_horizon,
+                               self.time_horizon_obst, self.radius, self.max_speed)
+        for poly in self._obstacles:
+            sim.add_obstacle(poly.tolist())
+        if self._processed:
+            sim.process_obstacles()
+        for k, (pos, vel, pref, dist, neighbors, horizon, horizon_obst, radius,
+                speed) in enumerate(agents):
+            if sim.add_agent(pos, dist, neighbors, horizon, horizon_obst, radius, speed,
+                             vel) != k:
+                raise SimulationError(f"RVO2 refused agent {k} while rebuilding a copied crowd")
+            sim.set_agent_pref_velocity(k, pref)
+        self._sim = sim
+
     # ------------------------------------------------------------------ properties
     @property
     def num_agents(self) -> int:

@@ -384,6 +384,18 @@ class TrialSetup:
         return world
 
 
+def recorded_arrays(n_agents: int, frames: int) -> dict[str, tuple[tuple[int, ...], str]]:
+    """Shape and dtype of each per-frame array that :class:`TrialRecorder` fills, by
+    :class:`Trial` field (``frames`` frames of ``n_agents`` agents)."""
+    return {
+        "root_xz": ((frames, n_agents, 2), "float32"),
+        "heading": ((frames, n_agents), "float32"),
+        "joints": ((frames, n_agents, N_JOINTS, 3), "float32"),
+        "neck_flexion_deg": ((frames, n_agents), "float32"),
+        "neck_rotation_deg": ((frames, n_agents), "float32"),
+    }
+
+
 class TrialRecorder:
     """Frames of a stepped :class:`TrialSetup`, kept for a :class:`Trial`.
 
@@ -392,17 +404,23 @@ class TrialRecorder:
     setup : TrialSetup
     capacity : int
         Most frames it holds (more raise ``IndexError``).
+    buffers : mapping of str to ndarray, optional
+        Arrays to record into, keyed and shaped as :func:`recorded_arrays` describes them
+        (the live server keeps them in shared memory); default: new arrays.
     """
 
-    def __init__(self, setup: TrialSetup, capacity: int) -> None:
-        n = setup.num_agents
+    def __init__(self, setup: TrialSetup, capacity: int,
+                 buffers: dict[str, np.ndarray] | None = None) -> None:
         self.setup = setup
         self.count = 0
-        self.root = np.empty((capacity, n, 2), dtype=np.float32)
-        self.heading = np.empty((capacity, n), dtype=np.float32)
-        self.joints = np.empty((capacity, n, N_JOINTS, 3), dtype=np.float32)
-        self.flex = np.empty((capacity, n), dtype=np.float32)
-        self.rot = np.empty((capacity, n), dtype=np.float32)
+        if buffers is None:
+            buffers = {k: np.empty(shape, dtype) for k, (shape, dtype) in
+                       recorded_arrays(setup.num_agents, capacity).items()}
+        self.root = buffers["root_xz"]
+        self.heading = buffers["heading"]
+        self.joints = buffers["joints"]
+        self.flex = buffers["neck_flexion_deg"]
+        self.rot = buffers["neck_rotation_deg"]
 
     def record(self, world: np.ndarray) -> int:
         """Keep the engine's state after :meth:`TrialSetup.advance`; returns the frame index."""
@@ -417,13 +435,14 @@ class TrialRecorder:
         self.count += 1
         return f
 
-    def trial(self, *, meta: dict[str, Any] | None = None, **live) -> Trial:
+    def trial(self, *, meta: dict[str, Any] | None = None, check: bool = True,
+              **live) -> Trial:
         """The frames recorded so far as a :class:`Trial`.
 
         ``meta`` entries are added to the setup's; ``live`` are the pose-track arrays of a
-        live trial (``participant_eye``, ``participant_quat``, ``pose_log``). ``meta`` gets the
-        manipulation check (``meta.manipulation``, :mod:`evakit.sim.manipulation`; for a live
-        trial with the participant's recorded position and view).
+        live trial (``participant_eye``, ``participant_quat``, ``pose_log``). With ``check``
+        ``meta`` gets the manipulation check (:func:`add_manipulation_check`); without it the
+        caller adds it (the live server does that in another process).
         """
         setup, f = self.setup, self.count
         full = {**setup.meta, "targets_reached": setup.engine.steering.reached.tolist()}
@@ -443,9 +462,18 @@ class TrialRecorder:
             meta=full,
             **live,
         )
-        if f:
-            full["manipulation"] = rows_for_meta(manipulation_check(trial, setup.check))
-        return trial
+        return add_manipulation_check(trial, setup.check) if check else trial
+
+
+def add_manipulation_check(trial: Trial, check: CheckSettings) -> Trial:
+    """Put the manipulation check of ``trial`` into its ``meta.manipulation``; returns it.
+
+    See :mod:`evakit.sim.manipulation` (for a live trial it uses the participant's recorded
+    position and view). A trial without frames is returned as it is.
+    """
+    if trial.num_frames:
+        trial.meta["manipulation"] = rows_for_meta(manipulation_check(trial, check))
+    return trial
 
 
 def prepare_trial(

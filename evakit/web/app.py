@@ -11,10 +11,14 @@ from __future__ import annotations
 import ipaddress
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from evakit.config.schema import Study
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import ServeError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from evakit.web.workers import TrialWorkers
 
 LOOPBACK_HOSTS = ("localhost",)
 
@@ -52,6 +56,9 @@ class ServerSettings:
     """Token of the researcher page (default: ``token``, or a random one made at start)."""
     perception_clips: int | None = None
     """Serve the gait perception study (``/perception``) with this many clips per rater."""
+    workers: TrialWorkers | None = None
+    """Where live trials are built and saved (:mod:`evakit.web.workers`); None: threads of
+    this process (the routes make an unstarted :class:`TrialWorkers`)."""
 
 
 def is_loopback(host: str) -> bool:

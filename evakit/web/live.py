@@ -25,7 +25,13 @@ import numpy as np
 from evakit.config.schema import Layout, Study
 from evakit.gait.library import GaitLibrary
 from evakit.sim.gaits import read_gea_table
-from evakit.sim.trial import Trial, TrialRecorder, TrialSetup, prepare_trial
+from evakit.sim.trial import (
+    Trial,
+    TrialRecorder,
+    TrialSetup,
+    prepare_trial,
+    recorded_arrays,
+)
 from evakit.web.protocol import Pose, PoseGate, encode_frame
 
 LIVE_RATE_HZ = 90.0
@@ -118,6 +124,43 @@ def start_quaternion(layout: Layout) -> np.ndarray:
     dx, dz = pv.look_at[0] - pv.position[0], pv.look_at[1] - pv.position[1]
     yaw = math.atan2(-dx, -dz)
     return np.array([0.0, math.sin(yaw / 2), 0.0, math.cos(yaw / 2)])
+
+
+def live_arrays(n_agents: int, frames: int) -> dict[str, tuple[tuple[int, ...], str]]:
+    """Shape and dtype of each per-frame array a live trial records, by
+    :class:`~evakit.sim.trial.Trial` field: the recorder's
+    (:func:`evakit.sim.trial.recorded_arrays`) and the participant's eye and head orientation."""
+    return {**recorded_arrays(n_agents, frames),
+            "participant_eye": ((frames, 3), "float32"),
+            "participant_quat": ((frames, 4), "float32")}
+
+
+def prepare_live_setup(
+    study: Study,
+    layout: Layout,
+    scenario_id: str,
+    condition_id: str,
+    participant: str,
+    *,
+    library_dir,
+    gea_path,
+    rate_hz: float = LIVE_RATE_HZ,
+    duration_s: float | None = None,
+    seed: int | None = None,
+    emotions=None,
+) -> TrialSetup:
+    """Build a live trial's engine: :func:`evakit.sim.trial.prepare_trial` at ``rate_hz`` with
+    the participant as a moving RVO2 obstacle of the layout's radius.
+
+    The result can be pickled until it steps (:class:`evakit.sim.rvo.RVOCrowd` rebuilds its
+    simulator), so it can be built in another process. Parameters as for :class:`LiveTrial`.
+    """
+    return prepare_trial(
+        study, scenario_id, condition_id, library=GaitLibrary.load(library_dir),
+        gea=read_gea_table(gea_path), fps=rate_hz, duration_s=duration_s, seed=seed,
+        participant=participant, live_participant_radius=layout.participant.radius,
+        emotions=emotions,
+    )
 
 
 class PoseLog:
@@ -230,6 +273,14 @@ class LiveTrial:
         Default: the offline trial's seed for this scenario and participant.
     emotions : sequence of str, optional
         Force the agents' desired emotions (see :func:`evakit.sim.trial.prepare_trial`).
+    setup : TrialSetup, optional
+        The trial already built by :func:`prepare_live_setup` with these arguments (the live
+        server builds it in another process, see :mod:`evakit.web.workers`); then
+        ``library_dir``, ``gea_path``, ``rate_hz``, ``duration_s``, ``seed`` and ``emotions``
+        are not used.
+    buffers : mapping of str to ndarray, optional
+        The arrays to record into, as :func:`live_arrays` describes them (the server keeps
+        them in shared memory, :mod:`evakit.web.shared_frames`); default: new arrays.
     """
 
     def __init__(
@@ -240,34 +291,45 @@ class LiveTrial:
         condition_id: str,
         participant: str,
         *,
-        library_dir,
-        gea_path,
+        library_dir=None,
+        gea_path=None,
         rate_hz: float = LIVE_RATE_HZ,
         duration_s: float | None = None,
         seed: int | None = None,
         emotions=None,
+        setup: TrialSetup | None = None,
+        buffers: dict[str, np.ndarray] | None = None,
     ) -> None:
         self.study, self.layout = study, layout
         self.scenario, self.condition, self.participant = scenario_id, condition_id, participant
         pv = layout.participant
-        self.setup: TrialSetup = prepare_trial(
-            study, scenario_id, condition_id, library=GaitLibrary.load(library_dir),
-            gea=read_gea_table(gea_path),
-            fps=rate_hz, duration_s=duration_s, seed=seed, participant=participant,
-            live_participant_radius=pv.radius, emotions=emotions,
-        )
+        if setup is None:
+            if library_dir is None or gea_path is None:
+                raise TypeError("LiveTrial needs library_dir and gea_path, or a built setup")
+            setup = prepare_live_setup(
+                study, layout, scenario_id, condition_id, participant,
+                library_dir=library_dir, gea_path=gea_path, rate_hz=rate_hz,
+                duration_s=duration_s, seed=seed, emotions=emotions,
+            )
+        self.setup: TrialSetup = setup
         self.rate_hz = float(self.setup.fps)
         self.frames = self.setup.frames
         area = pv.tracking_region()
         self.gate = PoseGate(area_x=tuple(area.x), area_z=tuple(area.z))
-        self.recorder = TrialRecorder(self.setup, self.frames)
+        if buffers is None:
+            buffers = {k: np.empty(shape, dtype) for k, (shape, dtype) in
+                       live_arrays(self.setup.num_agents, self.frames).items()}
+        self.recorder = TrialRecorder(self.setup, self.frames, buffers)
         self.eye = np.array([pv.position[0], pv.eye_height, pv.position[1]], dtype=np.float64)
         self.quat = start_quaternion(layout)
         self.velocity = np.zeros(2)
-        self.eyes = np.empty((self.frames, 3), dtype=np.float32)
-        self.quats = np.empty((self.frames, 4), dtype=np.float32)
+        self.eyes = buffers["participant_eye"]
+        self.quats = buffers["participant_quat"]
         self.pose_log = PoseLog(self.frames)
         self.stats = LiveStats()
+        self.shared_frames = None
+        """The :class:`~evakit.web.shared_frames.SharedFrames` holding ``buffers``, if any
+        (:meth:`release` removes it)."""
         self._last_pose: tuple[float, np.ndarray] | None = None
         self._fresh: list[float] = []
         self.echo_ms = float("nan")
@@ -327,8 +389,13 @@ class LiveTrial:
         self.stats.pose_to_frame_ms.extend((now - a) * 1e3 for a in self._fresh)
         self._fresh.clear()
 
-    def trial(self) -> Trial:
-        """What was recorded so far, as a trial manifest with the pose track."""
+    def trial(self, check: bool = True) -> Trial:
+        """What was recorded so far, as a trial manifest with the pose track.
+
+        With ``check`` its ``meta.manipulation`` holds the manipulation check; without it,
+        the caller adds it (:func:`evakit.sim.trial.add_manipulation_check` with
+        ``self.setup.check``).
+        """
         f = self.recorder.count
         log = self.pose_log.array()
         area = self.layout.participant.tracking_region()
@@ -344,9 +411,15 @@ class LiveTrial:
             },
         }
         return self.recorder.trial(
-            meta=meta, participant_eye=self.eyes[:f], participant_quat=self.quats[:f],
-            pose_log=log,
+            meta=meta, check=check, participant_eye=self.eyes[:f],
+            participant_quat=self.quats[:f], pose_log=log,
         )
+
+    def release(self) -> None:
+        """Give back the shared memory the recording was kept in (after it was saved)."""
+        if self.shared_frames is not None:
+            self.shared_frames.release()
+            self.shared_frames = None
 
     def hello(self, scene_url: str) -> dict:
         """The ``hello`` message: what the viewer needs to draw this trial."""
@@ -387,13 +460,21 @@ def save_recording(live: LiveTrial, path: Path) -> Path:
     return live.trial().save(path)
 
 
-async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
+def save_in_thread(live: LiveTrial, path: Path) -> concurrent.futures.Future:
+    """:func:`save_recording` in a thread of this process; the future's result is the path."""
+    return _SAVER.submit(save_recording, live, path)
+
+
+async def run_session(live: LiveTrial, ws, save_to: Path | None,
+                      submit_save=save_in_thread) -> Path | None:
     """Step ``live`` in real time over ``ws`` until it ends; save the recording.
 
     The trial ends when every frame is stepped, the client sends ``{"type": "end"}`` or the
     socket closes; what was recorded is saved to ``save_to`` in each case (when at least one
-    frame was stepped), in a worker thread so that the other sessions keep stepping. Returns
-    the saved path (None when nothing was saved).
+    frame was stepped) with ``submit_save(live, save_to)``, which returns a
+    :class:`concurrent.futures.Future` of the path: by default a thread of this process; the
+    server gives :meth:`evakit.web.workers.TrialWorkers.submit_save` (a worker process), so
+    that the other sessions keep stepping. Returns the saved path (None when nothing was saved).
     """
     stop = asyncio.Event()
 
@@ -471,9 +552,9 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None) -> Path | None:
             await reader
     saved = None
     if save_to is not None and live.recorder.count > 0:
-        # in a worker thread: the manipulation check and the compression took 5-30 ms on the
-        # event loop, a stall for every other session
-        job = _SAVER.submit(save_recording, live, save_to)
+        # off the event loop: the manipulation check and the compression took 5-30 ms on it,
+        # a stall for every other session
+        job = submit_save(live, save_to)
         try:
             saved = await asyncio.shield(asyncio.wrap_future(job))
         except asyncio.CancelledError:

@@ -63,7 +63,23 @@ def layout_glb(layout_path: str | Path) -> bytes:
     return _cached(str(path), path.stat().st_mtime_ns)
 
 
+@lru_cache(maxsize=32)
+def _cached_sun(layout_path: str, mtime_ns: int) -> tuple[float, float, float]:
+    from evakit.render.environment import sun_position
+
+    return tuple(float(c) for c in sun_position(load_layout(layout_path)))
+
+
+def layout_sun(layout_path: str | Path) -> tuple[float, float, float]:
+    """The direction a layout's sun shines from, as the offline renderer lights it
+    (:func:`evakit.render.environment.sun_position`), cached until the file changes."""
+    path = Path(layout_path)
+    return _cached_sun(str(path), path.stat().st_mtime_ns)
+
+
 def warm_scenes(study: Study) -> None:
-    """Export every scenario's scenery now (a server does it before it takes requests)."""
+    """Export every scenario's scenery and find its sun now (a server does it before it takes
+    requests: a layout's YAML alone is about 20 ms of Python)."""
     for s in study.scenario_ids:
         layout_glb(study.layout_path(s))
+        layout_sun(study.layout_path(s))

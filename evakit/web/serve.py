@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import signal
 import socket
 import threading
 import time
@@ -76,6 +77,9 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
 
     app = create_app(settings)
     warm_scenes(settings.study)
+    own_workers = settings.stimuli == "live" and settings.workers is None
+    if own_workers:
+        settings.workers = start_workers(settings)
     if settings.stimuli == "live":
         warm_up_live(settings.study, settings.experiment_dir)
     prepare_process_for_live()
@@ -83,9 +87,52 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
     try:
         server = uvicorn.Server(uvicorn_config(app, log_level))
         on_ready(server_url(sock, host, settings.token))
-        server.run(sockets=[sock])
+        with exit_on_sigterm():
+            server.run(sockets=[sock])
     finally:
         sock.close()
+        if own_workers:
+            settings.workers.close()  # after the recordings it was saving
+            settings.workers = None
+
+
+@contextlib.contextmanager
+def exit_on_sigterm() -> Iterator[None]:
+    """Let SIGTERM end the server through ``finally`` blocks (main thread only).
+
+    uvicorn shuts down gracefully on SIGTERM and then raises the signal again with the handler
+    that was there before it; with the default handler the process ended at once, before
+    :func:`run_server` stopped the trial worker (which kept running, orphaned). With this
+    handler the signal raises :class:`SystemExit` (status 143, as a killed process reports).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def leave(signum, frame):
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, leave)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def start_workers(settings: ServerSettings):
+    """The started worker process of ``settings`` (:class:`evakit.web.workers.TrialWorkers`).
+
+    A worker that cannot start leaves the builds and saves to threads of this process (as
+    :class:`~evakit.web.workers.TrialWorkers` does when its worker dies), logged.
+    """
+    from evakit.web.workers import TrialWorkers
+
+    workers = TrialWorkers(settings.study, settings.experiment_dir)
+    try:
+        workers.start()
+    except Exception as exc:  # noqa: BLE001 - threads still serve every trial
+        workers.mark_lost(exc)
+    return workers
 
 
 @contextlib.contextmanager

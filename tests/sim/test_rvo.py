@@ -129,3 +129,36 @@ def test_step_times_are_recorded_when_asked():
     c.step()
     c.step()
     assert len(c.step_times) == 2 and all(t > 0 for t in c.step_times)
+
+
+def test_a_copied_crowd_steps_exactly_as_the_original():
+    """Pickled before its first step (the live server builds trials in another process), a
+    crowd is rebuilt from its settings, obstacles and agents, and steps to the same bits."""
+    import pickle
+
+    c = crowd(radius=0.3, max_speed=2.0)
+    c.add_obstacle(SQUARE)
+    c.add_agents([[-3.0, 0.05], [-3.0, 4.0], [3.0, 4.0]], velocities=[[0.5, 0], [0, 0], [0, 0]])
+    c.add_agents([[0.0, -4.0]], radius=0.5)  # a per-agent radius (the live participant's)
+    c.set_pref_velocity(2, [-1.0, 0.2])
+    copy = pickle.loads(pickle.dumps(c))
+    assert copy.num_agents == 4 and len(copy.obstacles) == 1 and copy.steps == 0
+    assert copy._sim.get_agent_radius(3) == pytest.approx(0.5)
+    assert copy.velocities().tolist() == c.velocities().tolist()
+    for k in range(60):
+        for each in (c, copy):
+            if k:
+                each.set_pref_velocities([[1.5, 0.0], [1.5, 0.0], [-1.5, 0.0], [0.0, 1.0]])
+            each.step()
+        assert copy.positions().tolist() == c.positions().tolist()
+        assert copy.velocities().tolist() == c.velocities().tolist()
+
+
+def test_a_crowd_that_stepped_cannot_be_copied():
+    import pickle
+
+    c = crowd()
+    c.add_agents([[0, 0]])
+    c.step()
+    with pytest.raises(SimulationError, match="only before its first step"):
+        pickle.dumps(c)

@@ -25,23 +25,16 @@ from starlette.responses import HTMLResponse, Response
 from starlette.routing import Route, WebSocketRoute
 from starlette.websockets import WebSocket
 
-from evakit.config.load import load_layout
 from evakit.contracts.layout import ExperimentDir
 from evakit.errors import EvakitError
 from evakit.web.app import ServerSettings
-from evakit.web.live import LiveTrial, run_session
+from evakit.web.live import run_session
+from evakit.web.workers import TrialWorkers
 
 PARTICIPANT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,39}$")
 """What a participant id in a URL may look like (it becomes part of a file name)."""
 QUALITIES = ("low", "default", "high")
 PIXEL_RATIO_RANGE = (0.25, 2.0)
-
-
-def layout_sun(study, scenario: str) -> tuple[float, float, float]:
-    """The direction the scenario's sun shines from, as the offline renderer lights it."""
-    from evakit.render.environment import sun_position
-
-    return sun_position(load_layout(study.layout_path(scenario)))
 
 
 def check_quality(params) -> str | None:
@@ -118,6 +111,7 @@ def check_participant(settings: ServerSettings, scenario: str, condition: str,
 def routes(settings: ServerSettings) -> list:
     """The trial routes for ``settings``."""
     study = settings.study
+    in_threads = TrialWorkers(study)  # used while the server has no worker process
 
     async def index(request) -> HTMLResponse:
         rows = []
@@ -147,7 +141,10 @@ def routes(settings: ServerSettings) -> list:
         refused = check_quality(request.query_params)
         if refused:
             return _error(400, refused)
-        sun = ",".join(f"{c:.6f}" for c in await asyncio.to_thread(layout_sun, study, s))
+        from evakit.web.scene import layout_sun
+
+        sun_at = await asyncio.to_thread(layout_sun, study.layout_path(s))
+        sun = ",".join(f"{c:.6f}" for c in sun_at)
         return HTMLResponse(
             "<!doctype html><html><head><meta charset='utf-8'>"
             "<meta name='viewport' content='width=device-width, initial-scale=1'>"
@@ -197,25 +194,25 @@ def routes(settings: ServerSettings) -> list:
         settings.active.add(path)
         try:
             exp = ExperimentDir(settings.experiment_dir)
-            def build() -> LiveTrial:
-                # all of it in a worker thread, the layout's YAML too (30-100 ms of Python that
-                # stalled every running session when it ran on the event loop)
-                return LiveTrial(
-                    study, load_layout(study.layout_path(s)), s, c, participant,
-                    library_dir=exp.gaits, gea_path=exp.gea, rate_hz=settings.rate_hz,
-                    duration_s=settings.duration_s,
-                )
-
+            workers = settings.workers or in_threads
             try:
-                trial = await asyncio.to_thread(build)
+                # in the worker process, the layout's YAML too: about 90 ms of Python that
+                # stalled every running session on the event loop, and made them wait for the
+                # GIL in a thread (see evakit.web.workers)
+                trial = await workers.build(s, c, participant, library_dir=exp.gaits,
+                                            gea_path=exp.gea, rate_hz=settings.rate_hz,
+                                            duration_s=settings.duration_s)
             except EvakitError as exc:
                 await ws.accept()
                 await ws.send_json({"type": "error", "status": 500, "message": exc.message})
                 await ws.close(code=4500)
                 return
-            await ws.accept()
-            await ws.send_json(trial.hello(f"/scene/{s}.glb"))
-            await run_session(trial, ws, path)
+            try:
+                await ws.accept()
+                await ws.send_json(trial.hello(f"/scene/{s}.glb"))
+                await run_session(trial, ws, path, workers.submit_save)
+            finally:
+                trial.release()  # run_session returns once the recording is saved
         finally:
             settings.active.discard(path)
 

@@ -1,0 +1,133 @@
+"""The trial worker process: builds and saves exactly what the server's process would."""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import os
+import pickle
+import signal
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from evakit.config import load_layout
+from evakit.errors import SimulationError
+from evakit.sim.trial import load_trial
+from evakit.web.live import LiveTrial, save_recording
+from evakit.web.protocol import Pose
+from evakit.web.shared_frames import SharedFrames, attach
+from evakit.web.workers import TrialWorkers
+
+SHM = Path("/dev/shm")
+
+
+@pytest.fixture(scope="module")
+def workers(study, library_exp):
+    """A started worker (warmed up on the test library), stopped after the module."""
+    w = TrialWorkers(study, library_exp)
+    w.start()
+    yield w
+    w.close()
+
+
+def walk(live: LiveTrial, frames: int | None = None) -> None:
+    """Step ``live`` with a participant circling the start point (same poses every time)."""
+    x, z = live.layout.participant.position
+    for f in range(live.frames if frames is None else frames):
+        a = 2 * math.pi * f / live.frames
+        live.submit(Pose(f * 11.0, np.array([x + math.cos(a), 1.65, z + math.sin(a)]),
+                         np.array([0.0, 0.0, 0.0, 1.0])), now=f / live.rate_hz)
+        live.step()
+
+
+def build(workers, exp, participant, scenario="garden", condition="eva-g"):
+    return asyncio.run(workers.build(scenario, condition, participant, library_dir=exp / "gaits",
+                                     gea_path=exp / "gea.csv", rate_hz=30.0, duration_s=1.0))
+
+
+def test_a_pickled_live_setup_steps_as_the_original(study, exp):
+    """What the worker sends back (the setup, pickled before its first step) is the trial."""
+    layout = load_layout(study.layout_path("crossing"))
+    kw = dict(library_dir=exp / "gaits", gea_path=exp / "gea.csv", rate_hz=30.0,
+              duration_s=1.0)
+    here = LiveTrial(study, layout, "crossing", "eva-g", "W01", **kw)
+    copied = LiveTrial(study, layout, "crossing", "eva-g", "W01",
+                       setup=pickle.loads(pickle.dumps(here.setup)))
+    walk(here)
+    walk(copied)
+    for key in ("root", "heading", "joints", "flex", "rot"):
+        assert np.array_equal(getattr(here.recorder, key), getattr(copied.recorder, key)), key
+    assert here.setup.engine.participant_pushes == copied.setup.engine.participant_pushes
+
+
+def test_a_trial_built_in_the_worker_is_the_trial_built_here(study, exp, workers):
+    remote = build(workers, exp, "W02")
+    assert remote.shared_frames is not None  # recorded into shared memory
+    assert remote.recorder.joints.base is not None
+    here = LiveTrial(study, load_layout(study.layout_path("garden")), "garden", "eva-g", "W02",
+                     library_dir=exp / "gaits", gea_path=exp / "gea.csv", rate_hz=30.0,
+                     duration_s=1.0)
+    walk(remote)
+    walk(here)
+    for key in ("root", "heading", "joints", "flex", "rot"):
+        assert np.array_equal(getattr(here.recorder, key), getattr(remote.recorder, key)), key
+    assert remote.setup.meta == here.setup.meta
+    remote.release()
+
+
+def test_the_worker_saves_the_bytes_the_server_would(exp, workers):
+    """The same recording saved by the worker (from shared memory) and by a thread here."""
+    live = build(workers, exp, "W03")
+    walk(live, frames=live.frames - 5)  # ended early: only what was stepped is saved
+    mine = save_recording(live, exp / "trials" / "here.npz")
+    theirs = workers.submit_save(live, exp / "trials" / "garden__eva-g__W03.npz").result(60)
+    assert theirs.read_bytes() == mine.read_bytes()
+    trial = load_trial(theirs)
+    assert trial.num_frames == live.frames - 5 and trial.meta["manipulation"]
+    assert not list((exp / "trials").glob("*.tmp"))
+    name = live.shared_frames.layout.name
+    live.release()
+    assert live.shared_frames is None
+    if SHM.is_dir():
+        assert not (SHM / name.lstrip("/")).exists()
+
+
+def test_a_trial_that_cannot_be_built_says_why_through_the_worker(exp, workers):
+    with pytest.raises(SimulationError, match="unknown condition 'nope'") as err:
+        build(workers, exp, "W04", condition="nope")
+    assert err.value.bad_input
+
+
+def test_shared_frames_are_read_by_another_mapping_and_removed():
+    frames = SharedFrames({"a": ((3, 2), "float32"), "b": ((5,), "float64")})
+    frames.arrays["a"][:] = np.arange(6).reshape(3, 2)
+    frames.arrays["b"][:] = 0.5
+    seen, close = attach(frames.layout)
+    assert seen["a"].tolist() == [[0, 1], [2, 3], [4, 5]] and seen["b"].tolist() == [0.5] * 5
+    assert seen["b"].ctypes.data % 64 == 0  # every array aligned
+    seen.clear()
+    close()
+    frames.release()
+    with pytest.raises(FileNotFoundError):
+        attach(frames.layout)
+
+
+def test_a_dead_worker_loses_no_recording(study, library_exp, exp):
+    """Killed while the server runs: the save (and every later build) runs in a thread here."""
+    w = TrialWorkers(study)  # no warm-up: starts in about a second
+    w.start()
+    try:
+        live = build(w, exp, "W05")
+        walk(live)
+        os.kill(w.worker_pid, signal.SIGKILL)
+        path = exp / "trials" / "garden__eva-g__W05.npz"
+        saved = w.submit_save(live, path).result(60)
+        assert saved == path and load_trial(path).num_frames == live.frames
+        assert w.broken and not w.in_process
+        again = build(w, exp, "W06")  # now in this process, in private memory
+        assert again.shared_frames is None and again.frames == live.frames
+        live.release()
+    finally:
+        w.close()
