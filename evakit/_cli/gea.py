@@ -92,8 +92,11 @@ def _is_simulated(path: Path) -> bool:
     "the clip's own rate, the rig's joints) instead of the rig- and frame-rate-invariant "
     "variant; for replication.",
 )
+@force_option(help="Replace an existing output file that evakit did not write (without it "
+                   "the command refuses, exit 2; evakit's own earlier output is replaced "
+                   "anyway).")
 def features_command(library: Path | None, output: Path | None,
-                     experiment_dir: Path | None, paper_features: bool) -> None:
+                     experiment_dir: Path | None, paper_features: bool, force: bool) -> None:
     """Compute the paper's 29 gait features over each gait's walk cycle.
 
     \b
@@ -112,7 +115,7 @@ def features_command(library: Path | None, output: Path | None,
     exp = _experiment(experiment_dir)
     library = _input(library, exp and exp.gaits, "LIBRARY")
     made = write_gait_features(library, output or _beside(exp, library).features,
-                               paper=paper_features)
+                               paper=paper_features, force=force)
     features, elapsed, output = made.features, made.seconds, made.path
     click.echo(
         f"{len(features)} gaits x {features.shape[1]} features in {elapsed * 1e3:.1f} ms "
@@ -140,9 +143,12 @@ def features_command(library: Path | None, output: Path | None,
     default=None,
     help="Override the threshold theta (default: the config's, or 3.5).",
 )
+@force_option(help="Replace an existing output file that evakit did not write (without it "
+                   "the command refuses, exit 2; evakit's own earlier output is replaced "
+                   "anyway).")
 def label_command(
     ratings: Path | None, output: Path | None, experiment_dir: Path | None, config: Path | None,
-    threshold: float | None,
+    threshold: float | None, force: bool,
 ) -> None:
     """Label gaits from perception ratings (paper eq. 1 and Section 3.4).
 
@@ -160,7 +166,7 @@ def label_command(
     exp = _experiment(experiment_dir) if ratings is not None else _experiment(experiment_dir, study)
     ratings = _input(ratings, exp and exp.ratings, "RATINGS")
     made = label_gaits_file(ratings, output or _beside(exp, ratings).gea, study=study,
-                            threshold=threshold)
+                            threshold=threshold, force=force)
     gea, paths, theta = made.gea, made.paths, made.threshold
     n_expr = int(gea["label"].notna().sum())
     counts = gea["label"].value_counts()
@@ -188,8 +194,11 @@ def label_command(
                        "and gea.csv, the model to its pep/model.joblib.")
 @seed_option("SVC random_state.", default=0, show_default=True)
 @click.option("--grid", is_flag=True, help="Choose C and gamma by a cross-validated grid search.")
+@force_option(help="Replace an existing output file that evakit did not write (without it "
+                   "the command refuses, exit 2; evakit's own earlier output is replaced "
+                   "anyway).")
 def train_command(features: Path | None, gea: Path | None, output: Path | None,
-                  experiment_dir: Path | None, seed: int, grid: bool) -> None:
+                  experiment_dir: Path | None, seed: int, grid: bool, force: bool) -> None:
     """Train the PEP classifier (RBF SVM on features scaled to [-1, 1]).
 
     \b
@@ -203,7 +212,7 @@ def train_command(features: Path | None, gea: Path | None, output: Path | None,
     features = _input(features, exp and exp.features, "FEATURES")
     gea = _input(gea, exp and exp.gea, "GEA")
     output = output or _beside(exp, gea).pep_model
-    model = train_pep_files(features, gea, output, seed=seed, grid=grid)
+    model = train_pep_files(features, gea, output, seed=seed, grid=grid, force=force)
     counts = ", ".join(f"{k} {v}" for k, v in model.info["counts"].items())
     click.echo(f"trained on {model.info['n_train']} gaits ({counts}) -> {output}")
 
@@ -230,6 +239,9 @@ def train_command(features: Path | None, gea: Path | None, output: Path | None,
     help="The paper's published Table 2 (rows left out when absent) "
     "[default: paper_tables/table2_pep_accuracy.csv of $EVAKIT_SHARED_DATA or ../shared/data].",
 )
+@force_option(help="Replace an existing output file that evakit did not write (without it "
+                   "the command refuses, exit 2; evakit's own earlier output is replaced "
+                   "anyway).")
 def evaluate_command(
     features: Path | None,
     gea: Path | None,
@@ -239,6 +251,7 @@ def evaluate_command(
     folds: int,
     grid: bool,
     paper_table: Path | None,
+    force: bool,
 ) -> None:
     """10-fold stratified cross-validation of PEP beside baselines and Table 2.
 
@@ -261,7 +274,7 @@ def evaluate_command(
         paper_table = shared_data_path(*PAPER_TABLE_PARTS)
     evaluation, paths = evaluate_pep_files(
         features, gea, output_dir or _beside(exp, gea).pep, seed=seed, folds=folds, grid=grid,
-        paper_table=paper_table, progress=sys.stderr.isatty(),
+        paper_table=paper_table, progress=sys.stderr.isatty(), force=force,
     )
     acc = evaluation.accuracy.set_index("method")["accuracy"] * 100
     click.echo(

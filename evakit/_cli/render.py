@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.options import config_argument, experiment_dir_option
+from evakit._cli.overwrite import force_option
 from evakit.errors import RenderError
 
 
@@ -145,8 +146,11 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
 @click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=None,
               help="Seconds per clip [default: the whole gait].")
 @_look_options
+@force_option(help="Replace an existing output file that evakit did not write (without it "
+                   "the command refuses, exit 2; evakit's own earlier output is replaced "
+                   "anyway).")
 def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, duration,
-                  no_shadows, no_progress):
+                  no_shadows, no_progress, force):
     """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
 
     Writes <OUT>/<gait_id>.mp4 and .png, gait_clips.csv and contact_sheet.png (the
@@ -177,7 +181,7 @@ def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, d
     out = out_dir or (exp or ExperimentDir(library.parent)).gait_clips
     opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration,
                            shadows=not no_shadows)
-    rows = render_gaits(gaits, out, opts, progress=not no_progress)
+    rows = render_gaits(gaits, out, opts, progress=not no_progress, force=force)
     click.echo(f"rendered {len(rows)} gait clips to {out}; contact sheet "
                f"{out / 'contact_sheet.png'}")
 

@@ -5,6 +5,11 @@
 - :func:`refuse_to_replace_foreign`: a file evakit names after a user's file and writes beside
   it (``<stem>.rejects.csv``, ``<file>.provenance.json``) replaces an existing file of that
   name only when evakit wrote that file itself (the caller says how to tell), or with consent.
+- :func:`refuse_foreign_outputs`, :func:`replace_file`, :func:`staged_outputs`,
+  :func:`publish_outputs`: the derived outputs a command writes under fixed names (often beside
+  the user's input) replace only files evakit wrote itself (told by a CSV's header line or by
+  the folder's :data:`OUTPUTS_RECORD`), or with consent; each is written under a temporary name
+  and moved into place.
 
 A library function calls these before it writes anything, so the refusal holds from a notebook,
 from ``evakit demo`` and from each command alike; the commands pass their ``--force`` flag as
@@ -13,7 +18,14 @@ from ``evakit demo`` and from each command alike; the commands pass their ``--fo
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 from evakit.errors import OverwriteError
@@ -77,3 +89,228 @@ def refuse_to_replace_foreign(paths: Iterable[str | Path | None], *, ours: Calla
             f"would replace {len(foreign)} file(s) that evakit did not write with {what}:\n"
             f"  {listed}\nnothing was written; pass --force to replace them (or move them away)"
         )
+
+
+# --------------------------------------------------------------------------- derived outputs
+#
+# The files a command derives from a user's input (features.csv, gea.csv and its figures, the
+# pep/ folder, gait_clips/, ...) get fixed names and by default go beside that input, where a
+# user's own file of the same name may already lie. The rule (docs/ingestion.md, "Derived
+# outputs"): such a file is replaced without ``force`` only when evakit can tell exactly that
+# it wrote it, by :func:`is_evakit_output`; every output is written under a temporary name and
+# moved into place (:func:`replace_file`, :func:`staged_outputs`), so a failed write leaves no
+# half file.
+
+OUTPUTS_RECORD = ".evakit-outputs.json"
+"""The record evakit keeps in every folder it writes derived outputs into: each file's name
+and the SHA-256 of its contents as evakit wrote them."""
+
+_RECORD_KIND = "evakit derived outputs"
+
+
+@dataclass(frozen=True)
+class Output:
+    """A file a command is about to write.
+
+    Attributes
+    ----------
+    path : Path
+        Where it goes.
+    header : str or None
+        For a CSV, its first line exactly as evakit writes it, line ending included: an
+        existing file that starts with this line is evakit's own output.
+    """
+
+    path: Path
+    header: str | None = None
+
+
+def csv_header(text: str) -> str:
+    """The first line of a CSV's text, with its line ending (the ``header`` of an
+    :class:`Output`)."""
+    end = text.find("\n")
+    return text if end < 0 else text[: end + 1]
+
+
+def is_evakit_output(output: Output) -> bool:
+    """Whether the existing file at ``output.path`` is one evakit wrote itself.
+
+    It is when either (a) ``output.header`` is given and the file's first line is exactly
+    that header, or (b) the folder's :data:`OUTPUTS_RECORD` lists the file with the SHA-256
+    of its present contents (a file changed or replaced since evakit wrote it is not). A
+    folder, or a file that cannot be read, is not.
+    """
+    path = Path(output.path)
+    if not path.is_file():
+        return False
+    if output.header is not None:
+        want = output.header.encode("utf-8")
+        try:
+            with path.open("rb") as fh:
+                if fh.readline(len(want) + 1) == want:
+                    return True
+        except OSError:
+            return False
+    recorded = _read_record(path.parent)
+    return recorded is not None and recorded.get(path.name) == _sha256(path)
+
+
+def refuse_foreign_outputs(outputs: Iterable[Output | str | Path], *, force: bool,
+                           what: str) -> None:
+    """Raise :class:`OverwriteError` when any output exists and evakit did not write it.
+
+    Call it before writing anything (and, for slow work, before computing). The record of
+    each output's folder counts as an output too: a file of that name that is not evakit's
+    record is refused like any other.
+
+    Parameters
+    ----------
+    outputs : iterable of Output or path
+        The files about to be written (a plain path: recognised by the record only).
+    force : bool
+        Consent to replace any file (the commands' ``--force``).
+    what : str
+        What is written, for the message ("gait features").
+
+    Raises
+    ------
+    OverwriteError
+        Naming every such file; nothing has been written.
+    """
+    given = [o if isinstance(o, Output) else Output(Path(o)) for o in outputs]
+    by_path = {Path(o.path): o for o in given}
+    for folder in {p.parent for p in by_path}:
+        by_path.setdefault(folder / OUTPUTS_RECORD, Output(folder / OUTPUTS_RECORD))
+
+    def ours(path: Path) -> bool:
+        if path.name == OUTPUTS_RECORD:
+            return path.is_file() and _read_record(path.parent) is not None
+        return is_evakit_output(by_path[path])
+
+    refuse_to_replace_foreign(by_path, ours=ours, force=force, what=what)
+
+
+def replace_file(path: str | Path, write: Callable[[Path], object]) -> Path:
+    """Call ``write(tmp)`` on a new temporary file beside ``path``, then move it to ``path``.
+
+    The temporary name keeps ``path``'s suffix (writers that choose a format by it still
+    work) and gets the permissions a new file would. A failed write removes it and leaves
+    whatever was at ``path`` as it was.
+    """
+    path = Path(path)
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".partial{path.suffix}",
+                                dir=path.parent)
+    os.close(fd)  # a new name of its own (O_EXCL): no other file is written over
+    tmp = Path(name)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 would hide it from the user's group
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+@contextmanager
+def staged_outputs(folder: str | Path) -> Iterator[Path]:
+    """A new hidden folder inside ``folder`` to write a command's outputs into, removed
+    afterwards whatever happens; :func:`publish_outputs` moves the files into ``folder``."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=".evakit-partial-", dir=folder))
+    try:
+        yield stage
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def publish_outputs(stage: Path, folder: str | Path, names: Iterable[str]) -> list[Path]:
+    """Move each named file from ``stage`` into ``folder`` (one ``os.replace`` each) and list
+    them in the folder's :data:`OUTPUTS_RECORD` (:func:`record_outputs`); returns their paths."""
+    folder = Path(folder)
+    moved = []
+    for name in names:
+        os.replace(stage / name, folder / name)
+        moved.append(folder / name)
+    record_outputs(moved)
+    return moved
+
+
+def write_outputs(folder: str | Path, outputs: Iterable[Output | str | Path],
+                  write: Callable[[Path], object], *, force: bool, what: str) -> list[Path]:
+    """Write a command's outputs into ``folder`` all or none, replacing only evakit's own files.
+
+    :func:`refuse_foreign_outputs` first (nothing is computed by ``write`` or written when it
+    refuses); then ``write(stage)`` writes every output, under its own name, into a new hidden
+    folder (:func:`staged_outputs`), and :func:`publish_outputs` moves them into place and
+    records them. A failed ``write`` leaves ``folder`` as it was.
+
+    Parameters
+    ----------
+    folder : str or Path
+        Where every output goes (created if missing).
+    outputs : iterable of Output or path
+        The files, each inside ``folder``.
+    write : callable
+        ``write(stage)`` writes each output's file name inside ``stage``.
+    force, what
+        As for :func:`refuse_foreign_outputs`.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of ``outputs``.
+    """
+    folder = Path(folder)
+    given = [o if isinstance(o, Output) else Output(Path(o)) for o in outputs]
+    outside = [str(o.path) for o in given if Path(o.path).parent != folder]
+    if outside:
+        raise ValueError(f"outputs outside {folder}: {', '.join(outside)}")
+    refuse_foreign_outputs(given, force=force, what=what)
+    with staged_outputs(folder) as stage:
+        write(stage)
+        return publish_outputs(stage, folder, [Path(o.path).name for o in given])
+
+
+def record_outputs(paths: Iterable[str | Path]) -> None:
+    """Add each file to its folder's :data:`OUTPUTS_RECORD` with the SHA-256 of its contents
+    (written atomically; entries of files no longer there are dropped)."""
+    by_folder: dict[Path, list[Path]] = {}
+    for p in paths:
+        by_folder.setdefault(Path(p).parent, []).append(Path(p))
+    for folder, files in by_folder.items():
+        record = _read_record(folder) or {}
+        record = {n: h for n, h in record.items() if (folder / n).is_file()}
+        record.update({p.name: _sha256(p) for p in files})
+        text = json.dumps({"kind": _RECORD_KIND, "files": dict(sorted(record.items()))},
+                          indent=1) + "\n"
+        replace_file(folder / OUTPUTS_RECORD,
+                     lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
+
+
+def _read_record(folder: Path) -> dict[str, str] | None:
+    """The ``name -> sha256`` of ``folder``'s record, or None when it has none (or the file
+    of that name is not one)."""
+    try:
+        data = json.loads((Path(folder) / OUTPUTS_RECORD).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    files = data.get("files") if isinstance(data, dict) else None
+    if data.get("kind") != _RECORD_KIND or not isinstance(files, dict):
+        return None
+    return {str(k): str(v) for k, v in files.items()}
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current

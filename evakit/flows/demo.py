@@ -123,8 +123,8 @@ def run_demo(settings: DemoSettings, *,
 
     def pep() -> None:
         stages.evaluate_pep_files(exp.features, exp.gea, exp.pep,
-                                  paper_table=stages.default_pep_paper_table())
-        stages.train_pep_files(exp.features, exp.gea, exp.pep_model)
+                                  paper_table=stages.default_pep_paper_table(), force=True)
+        stages.train_pep_files(exp.features, exp.gea, exp.pep_model, force=True)
 
     def ingest() -> None:
         for path, kind in ((exp.responses, "responses"),
@@ -138,11 +138,12 @@ def run_demo(settings: DemoSettings, *,
             study, exp, participants=settings.participants, replace=True)),
         ("synthesise gait library", lambda: stages.synthesize_gait_library(
             exp.gaits, n=n_gaits, seed=study.seed, config=config_path)),
-        ("gait features", lambda: stages.write_gait_features(exp.gaits, exp.features)),
+        ("gait features", lambda: stages.write_gait_features(
+            exp.gaits, exp.features, force=True)),
         ("simulated perception study", lambda: stages.simulate_perception_study(
             exp.gaits, exp.ratings, seed=study.seed, study=study, force=True)),
         ("gait-emotion association", lambda: stages.label_gaits_file(
-            exp.ratings, exp.gea, study=study)),
+            exp.ratings, exp.gea, study=study, force=True)),
         ("PEP classifier (10-fold CV + train)", pep),
         ("simulate trials", lambda: stages.record_manipulation(study, exp, stages.simulate_trials(
             study, exp, stages.trial_jobs(study, all_trials=True), **trial_options))),

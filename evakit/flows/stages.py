@@ -17,7 +17,14 @@ from typing import TYPE_CHECKING, Any
 
 from evakit.contracts.csv_out import write_frame
 from evakit.contracts.layout import ExperimentDir, identification_answers_path
-from evakit.contracts.overwrite import refuse_to_replace, refuse_to_replace_foreign
+from evakit.contracts.overwrite import (
+    Output,
+    csv_header,
+    refuse_foreign_outputs,
+    refuse_to_replace,
+    refuse_to_replace_foreign,
+    write_outputs,
+)
 from evakit.contracts.provenance import is_evakit_sidecar, sidecar_path, write_provenance
 from evakit.errors import ConfigError, GaitError, GeaError, OverwriteError
 
@@ -145,14 +152,20 @@ class FeatureTable:
 
 
 def write_gait_features(library: str | Path, output: str | Path, *,
-                        paper: bool = False) -> FeatureTable:
+                        paper: bool = False, force: bool = False) -> FeatureTable:
     """Compute the 29 gait features of a library folder and write them as CSV (``paper``:
     the paper's definitions, see :func:`evakit.gait.features.compute_features`).
+
+    An existing ``output`` is replaced only when evakit wrote it (a features CSV's header
+    line, or the folder's record: :func:`evakit.contracts.overwrite.is_evakit_output`), or
+    with ``force``.
 
     Raises
     ------
     GeaError
         (bad input) The library holds no gaits.
+    OverwriteError
+        ``output`` exists, evakit did not write it and ``force`` is False (nothing written).
     """
     from evakit.gait.features import compute_features, find_cycles
     from evakit.gait.library import load_library
@@ -165,8 +178,8 @@ def write_gait_features(library: str | Path, output: str | Path, *,
     features = compute_features(gaits, cycles=cycles, paper=paper)
     seconds = time.perf_counter() - t0
     output = Path(output)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    write_frame(features, output, float_format="%.8g")
+    _write_csv_texts({output: write_frame(features, None, float_format="%.8g")}, force=force,
+                what="gait features")
     return FeatureTable(features, output, seconds)
 
 
@@ -257,9 +270,10 @@ class Association:
 
 
 def label_gaits_file(ratings: str | Path, output: str | Path, *, study: Study | None = None,
-                     threshold: float | None = None) -> Association:
+                     threshold: float | None = None, force: bool = False) -> Association:
     """Label gaits from a ratings file (CSV or study database); write ``gea.csv``, Fig. 4 and
-    Table 1 beside ``output``."""
+    Table 1 beside ``output`` (replacing only files evakit wrote, unless ``force``:
+    :func:`evakit.gea.association.write_association`)."""
     from evakit.gea.association import label_gaits, write_association
     from evakit.gea.ratings import read_ratings
 
@@ -267,7 +281,7 @@ def label_gaits_file(ratings: str | Path, output: str | Path, *, study: Study | 
     theta = perception.threshold if threshold is None else threshold
     gea = label_gaits(read_ratings(ratings, scale=scale), threshold=theta)
     output = Path(output)
-    paths = write_association(gea, output.parent, gea_name=output.name)
+    paths = write_association(gea, output.parent, gea_name=output.name, force=force)
     return Association(gea, paths, theta)
 
 
@@ -281,26 +295,33 @@ def default_pep_paper_table() -> Path | None:
 
 def evaluate_pep_files(features: str | Path, gea: str | Path, output_dir: str | Path, *,
                        seed: int = 0, folds: int = 10, grid: bool = False,
-                       paper_table: str | Path | None = None, progress: bool = False
-                       ) -> tuple[Evaluation, dict[str, Path]]:
-    """Cross-validate PEP on a features file and ``gea.csv``; write the tables and figures."""
+                       paper_table: str | Path | None = None, progress: bool = False,
+                       force: bool = False) -> tuple[Evaluation, dict[str, Path]]:
+    """Cross-validate PEP on a features file and ``gea.csv``; write the tables and figures
+    (replacing only files evakit wrote, unless ``force``:
+    :func:`evakit.gea.classifier.write_evaluation`; the CSVs are told by their header lines, so
+    this is checked after the cross-validation, before anything is written)."""
     from evakit.gea.association import read_gea
     from evakit.gea.classifier import evaluate_model, write_evaluation
 
     evaluation = evaluate_model(read_features(features), read_gea(gea), seed=seed,
                                 n_splits=folds, grid=grid, progress=progress)
-    paths = write_evaluation(evaluation, Path(output_dir), paper_table=paper_table)
+    paths = write_evaluation(evaluation, Path(output_dir), paper_table=paper_table,
+                             force=force)
     return evaluation, paths
 
 
 def train_pep_files(features: str | Path, gea: str | Path, output: str | Path, *, seed: int = 0,
-                    grid: bool = False) -> PepModel:
-    """Train the PEP classifier on a features file and ``gea.csv``; save it to ``output``."""
+                    grid: bool = False, force: bool = False) -> PepModel:
+    """Train the PEP classifier on a features file and ``gea.csv``; save it to ``output``
+    (replacing only a model evakit wrote, unless ``force``: checked before training)."""
     from evakit.gea.association import read_gea
     from evakit.gea.classifier import save_model, train_model
 
-    model = train_model(read_features(features), read_gea(gea), seed=seed, grid=grid)
-    save_model(model, Path(output))
+    X, gea_table = read_features(features), read_gea(gea)
+    refuse_foreign_outputs([Path(output)], force=force, what="a PEP model")
+    model = train_model(X, gea_table, seed=seed, grid=grid)
+    save_model(model, Path(output), force=force)
     return model
 
 
@@ -608,3 +629,18 @@ def _confusion_info(study: Study) -> dict:
             for i, d in enumerate(study.emotions)
         },
     }
+
+
+def _write_csv_texts(texts: dict[Path, str], *, force: bool, what: str) -> list[Path]:
+    """Write CSV texts (one folder), each told as evakit's by its header line
+    (:func:`evakit.contracts.overwrite.write_outputs`: refused before anything is written
+    when one would replace a file evakit did not write, unless ``force``)."""
+    paths = [Path(p) for p in texts]
+    folder = paths[0].parent
+
+    def write(stage: Path) -> None:
+        for path, text in texts.items():
+            (stage / Path(path).name).write_bytes(text.encode("utf-8"))
+
+    return write_outputs(folder, [Output(p, csv_header(texts[p])) for p in paths], write,
+                         force=force, what=what)

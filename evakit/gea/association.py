@@ -213,10 +213,16 @@ def response_correlation(
 
 
 def write_association(
-    gea: pd.DataFrame, directory: str | Path, *, gea_name: str | None = None
+    gea: pd.DataFrame, directory: str | Path, *, gea_name: str | None = None,
+    force: bool = False,
 ) -> dict[str, Path]:
     """Write ``gea.csv`` (or ``gea_name``), the Fig. 4 distribution and the Table 1
     correlation (CSV + PNG) into ``directory``.
+
+    The files go beside the user's ratings by default, so each replaces an existing file of
+    its name only when evakit wrote that file (a CSV's header line, or the folder's record of
+    what evakit wrote: :func:`evakit.contracts.overwrite.is_evakit_output`), or with
+    ``force``; all are written or none.
 
     Returns
     -------
@@ -224,11 +230,18 @@ def write_association(
         ``gea``, ``distribution_csv``, ``distribution_png``, ``correlation_csv``,
         ``correlation_png`` (the last two only where at least 3 gaits are rated on every
         emotion).
+
+    Raises
+    ------
+    OverwriteError
+        One of the files exists, evakit did not write it, and ``force`` is False (nothing is
+        written).
     """
+    from evakit.contracts.csv_out import write_frame
+    from evakit.contracts.overwrite import Output, csv_header, write_outputs
     from evakit.gea.figures import plot_correlation, plot_distribution
 
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
     paths = {
         "gea": directory / gea_name if gea_name else ExperimentDir(directory).gea,
         "distribution_csv": directory / "emotion_distribution.csv",
@@ -236,17 +249,28 @@ def write_association(
         "correlation_csv": directory / "emotion_correlation.csv",
         "correlation_png": directory / "emotion_correlation.png",
     }
-    from evakit.contracts.csv_out import write_frame
-
-    write_frame(gea, paths["gea"], index=False, float_format="%.6g")
     dist = emotion_distribution(gea)
-    write_frame(dist, paths["distribution_csv"], index=False, float_format="%.4f")
-    plot_distribution(dist, paths["distribution_png"])
+    texts = {"gea": write_frame(gea, None, index=False, float_format="%.6g"),
+             "distribution_csv": write_frame(dist, None, index=False, float_format="%.4f")}
     try:
         corr = response_correlation(gea)
     except GeaError:  # too few gaits: the labels still stand, Table 1 is left out
+        corr = None
         del paths["correlation_csv"], paths["correlation_png"]
-        return paths
+    else:
+        texts["correlation_csv"] = write_frame(corr, None, float_format="%.4f")
+
+    def write(stage: Path) -> None:
+        for key, text in texts.items():
+            (stage / paths[key].name).write_bytes(text.encode("utf-8"))
+        plot_distribution(dist, stage / paths["distribution_png"].name)
+        if corr is not None:
+            plot_correlation(corr, stage / paths["correlation_png"].name)
+
+    outputs = [Output(p, csv_header(texts[k]) if k in texts else None) for k, p in paths.items()]
+    write_outputs(directory, outputs, write, force=force,
+                  what="the gait-emotion association")
+    return paths
     write_frame(corr, paths["correlation_csv"], float_format="%.4f")
     plot_correlation(corr, paths["correlation_png"])
     return paths

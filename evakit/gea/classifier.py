@@ -299,29 +299,39 @@ def training_domain(X: pd.DataFrame) -> dict[str, tuple[float, float, float]]:
     }
 
 
-def save_model(model: PepModel, path: str | Path) -> Path:
+def save_model(model: PepModel, path: str | Path, *, force: bool = False) -> Path:
     """Write ``model.joblib`` (a dict: pipeline, proba_pipeline, feature_names, labels, info,
-    domain, joint_domain)."""
+    domain, joint_domain).
+
+    An existing file at ``path`` is replaced only when evakit wrote it (listed in its folder's
+    record: :func:`evakit.contracts.overwrite.is_evakit_output`), or with ``force``; the file
+    is written under a temporary name and moved into place.
+
+    Raises
+    ------
+    OverwriteError
+        ``path`` exists, evakit did not write it and ``force`` is False (nothing written).
+    """
     import dataclasses
 
     import joblib
 
+    from evakit.contracts.overwrite import write_outputs
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    joblib.dump(
-        {
-            "pipeline": model.pipeline,
-            "proba_pipeline": model.proba_pipeline,
-            "feature_names": list(model.feature_names),
-            "labels": list(model.labels),
-            "info": model.info,
-            "domain": model.domain,
-            "joint_domain": None
-            if model.joint_domain is None
-            else dataclasses.asdict(model.joint_domain),
-        },
-        path,
-    )
+    data = {
+        "pipeline": model.pipeline,
+        "proba_pipeline": model.proba_pipeline,
+        "feature_names": list(model.feature_names),
+        "labels": list(model.labels),
+        "info": model.info,
+        "domain": model.domain,
+        "joint_domain": None
+        if model.joint_domain is None
+        else dataclasses.asdict(model.joint_domain),
+    }
+    write_outputs(path.parent, [path], lambda stage: joblib.dump(data, stage / path.name),
+                  force=force, what="a PEP model")
     return path
 
 
@@ -630,22 +640,32 @@ def _grid_search(X, y, *, seed: int, n_splits: int) -> dict[str, Any]:
 
 
 def write_evaluation(
-    evaluation: Evaluation, directory: str | Path, *, paper_table: str | Path | None = None
+    evaluation: Evaluation, directory: str | Path, *, paper_table: str | Path | None = None,
+    force: bool = False,
 ) -> dict[str, Path]:
     """Write the evaluation tables and the confusion figure into ``directory``.
 
     Files: ``table2_pep_accuracy.csv`` (Table 2 layout, paper rows beside this library's),
     ``pep_accuracy.csv``, ``pep_folds.csv``, ``pep_per_class.csv``, ``confusion_counts.csv``,
     ``confusion.csv`` (row %), ``confusion.png``, ``cv_predictions.csv`` and ``evaluation.md``.
+    Each replaces an existing file of its name only when evakit wrote that file (a CSV's
+    header line, or the folder's record: :func:`evakit.contracts.overwrite.is_evakit_output`),
+    or with ``force``; all are written or none.
 
     Returns
     -------
     dict of str to Path
+
+    Raises
+    ------
+    OverwriteError
+        One of the files exists, evakit did not write it, and ``force`` is False (nothing is
+        written).
     """
+    from evakit.contracts.overwrite import Output, csv_header, write_outputs
     from evakit.gea.figures import plot_confusion
 
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
     table, notes = table2(evaluation, paper_table)
     notes = evaluation.notes + notes
     paths = {
@@ -661,14 +681,15 @@ def write_evaluation(
     }
     from evakit.contracts.csv_out import write_frame
 
-    write_frame(table, paths["table2"], index=False, float_format="%.2f")
-    write_frame(evaluation.accuracy, paths["accuracy"], index=False, float_format="%.4f")
-    write_frame(evaluation.folds, paths["folds"], index=False, float_format="%.4f")
-    write_frame(evaluation.per_class, paths["per_class"], index=False, float_format="%.4f")
-    write_frame(evaluation.confusion_counts, paths["confusion_counts"])
-    write_frame(evaluation.confusion_percent, paths["confusion"], float_format="%.2f")
-    plot_confusion(evaluation.confusion_percent, paths["confusion_png"])
-    write_frame(evaluation.predictions, paths["predictions"], index=False)
+    texts = {
+        "table2": write_frame(table, None, index=False, float_format="%.2f"),
+        "accuracy": write_frame(evaluation.accuracy, None, index=False, float_format="%.4f"),
+        "folds": write_frame(evaluation.folds, None, index=False, float_format="%.4f"),
+        "per_class": write_frame(evaluation.per_class, None, index=False, float_format="%.4f"),
+        "confusion_counts": write_frame(evaluation.confusion_counts, None),
+        "confusion": write_frame(evaluation.confusion_percent, None, float_format="%.2f"),
+        "predictions": write_frame(evaluation.predictions, None, index=False),
+    }
     lines = [
         "# Perceived-emotion prediction (PEP): cross-validated accuracy",
         "",
@@ -686,5 +707,14 @@ def write_evaluation(
     ]
     if notes:
         lines += ["", "Notes:", *[f"- {n}" for n in notes]]
-    paths["summary"].write_text("\n".join(lines) + "\n")
+    summary = "\n".join(lines) + "\n"
+
+    def write(stage: Path) -> None:
+        for key, text in texts.items():
+            (stage / paths[key].name).write_bytes(text.encode("utf-8"))
+        plot_confusion(evaluation.confusion_percent, stage / paths["confusion_png"].name)
+        (stage / paths["summary"].name).write_text(summary)
+
+    outputs = [Output(p, csv_header(texts[k]) if k in texts else None) for k, p in paths.items()]
+    write_outputs(directory, outputs, write, force=force, what="a PEP evaluation")
     return paths

@@ -141,22 +141,42 @@ def render_gaits(
     options: GaitClipOptions = GaitClipOptions(),
     *,
     progress: bool = True,
+    force: bool = False,
 ) -> list[dict]:
-    """Render every gait's clip, ``gait_clips.csv`` and ``contact_sheet.png`` in ``out_dir``."""
+    """Render every gait's clip, ``gait_clips.csv`` and ``contact_sheet.png`` in ``out_dir``.
+
+    Each file replaces an existing file of its name only when evakit wrote it
+    (``gait_clips.csv`` by its header line, every file by the folder's record of what evakit
+    wrote: :func:`evakit.contracts.overwrite.is_evakit_output`), or with ``force``; that is
+    checked before anything is rendered. Everything is rendered into a hidden folder first
+    and moved into place at the end, so a failed render leaves ``out_dir`` as it was.
+
+    Raises
+    ------
+    OverwriteError
+        A file it would write exists, evakit did not write it, and ``force`` is False.
+    """
     from tqdm import tqdm
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    rows = []
-    for g in tqdm(gaits, desc="render gaits", unit="gait", disable=not progress):
-        rows.append(render_gait_clip(g, out, options))
     from evakit.contracts.csv_out import write_dicts
+    from evakit.contracts.overwrite import Output, write_outputs
 
-    write_dicts(out / "gait_clips.csv", rows, CLIP_COLUMNS)
-    labels = [
-        f"{r['gait_id']}" + (f" ({r['intended_emotion']})" if r["intended_emotion"] else "")
-        for r in rows
-    ]
-    contact_sheet([out / f"{r['gait_id']}.png" for r in rows], labels,
-                  out / "contact_sheet.png")
+    out = Path(out_dir)
+    outputs = [Output(out / f"{g.gait_id}{ext}") for g in gaits for ext in (".mp4", ".png")]
+    outputs += [Output(out / "gait_clips.csv", ",".join(CLIP_COLUMNS) + "\n"),
+                Output(out / "contact_sheet.png")]
+    rows: list[dict] = []
+
+    def write(stage: Path) -> None:
+        for g in tqdm(gaits, desc="render gaits", unit="gait", disable=not progress):
+            rows.append(render_gait_clip(g, stage, options))
+        write_dicts(stage / "gait_clips.csv", rows, CLIP_COLUMNS)
+        labels = [
+            f"{r['gait_id']}" + (f" ({r['intended_emotion']})" if r["intended_emotion"] else "")
+            for r in rows
+        ]
+        contact_sheet([stage / f"{r['gait_id']}.png" for r in rows], labels,
+                      stage / "contact_sheet.png")
+
+    write_outputs(out, outputs, write, force=force, what="gait clips")
     return rows

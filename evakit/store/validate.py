@@ -7,8 +7,6 @@ expected); validation never stops at the first one, so a researcher fixes a file
 from __future__ import annotations
 
 import difflib
-import os
-import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -16,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from evakit.contracts.answers import SPECS, Records, parse_integer, printable
-from evakit.contracts.overwrite import refuse_to_replace_foreign
+from evakit.contracts.overwrite import refuse_to_replace_foreign, replace_file
 
 if TYPE_CHECKING:  # pragma: no cover
     from evakit.config.schema import Scale, Study
@@ -358,21 +356,10 @@ def write_rejects(rejects: list[Reject], path: Path, *, force: bool = False) -> 
 
     path = Path(path)
     refuse_to_replace_foreign([path], ours=is_rejects_file, force=force, what="a rejects file")
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)  # a new name of its own (O_EXCL): no other file is written over
-    tmp = Path(name)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide it from the user's group
-        write_rows(
-            tmp, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
-            header=REJECT_COLUMNS, lineterminator="\r\n",
-        )
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    replace_file(path, lambda tmp: write_rows(
+        tmp, ([r.file, r.row, r.column, r.value, r.expected] for r in rejects),
+        header=REJECT_COLUMNS, lineterminator="\r\n",
+    ))
     return path
 
 
