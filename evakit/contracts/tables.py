@@ -42,6 +42,7 @@ ErrorFactory = Callable[[str], Exception]
 _INTEGER = re.compile(r"[+-]?[0-9]+(?:\.0*)?")
 _DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)")
 _EXPONENT = re.compile(r"[eE][+-]?[0-9]{1,3}")
+_EXPONENT_MARK = re.compile(r"[eE]")
 FLOAT_DIGITS = 15
 """Significant digits a float holds exactly: an answer written with more is refused."""
 REPR_DIGITS = 17
@@ -79,9 +80,13 @@ def parse_number(
         The most significant digits accepted.
     """
     t = text.strip()
+    if len(t) <= digits and _DECIMAL.fullmatch(t):
+        # the common case, decided at once: no exponent, and no more significant digits than
+        # characters (a float of at most 17 characters is finite)
+        return float(t)
     mantissa, power = t, ""
     if exponent:
-        m = re.search(r"[eE]", t)
+        m = _EXPONENT_MARK.search(t)
         if m is not None:
             mantissa, power = t[: m.start()], t[m.start():]
             if not _EXPONENT.fullmatch(power):
@@ -557,6 +562,8 @@ def read_data_table(
     allowed = {c: frozenset(v) for c, v in (tokens or {}).items()}
     rows = []
     seen: dict[tuple[str, ...], int] = {}
+    number_cells = [(name, positions[name], allowed.get(name, frozenset()))
+                    for name in header if name in checked]
     for line, cells in table.rows[1:]:
         if key:
             ident = tuple(cells[positions[c]] for c in key)
@@ -567,18 +574,16 @@ def read_data_table(
                     f"expected one row for each {' x '.join(key)} in {what}"
                 )
             seen[ident] = line
-        for name in header:
-            if name not in checked:
-                continue
-            text = cells[positions[name]]
-            if text in allowed.get(name, ()) or (blank_numbers and text == ""):
+        for name, position, accepted in number_cells:
+            text = cells[position]
+            if text in accepted or (blank_numbers and text == ""):
                 continue
             if parse_data_number(text) is None:
-                also = sorted(allowed.get(name, ()))
+                also = sorted(accepted)
                 extra = (" or " + ", ".join(f"'{t}'" for t in also)) if also else ""
                 extra += " or an empty cell" if blank_numbers else ""
                 raise error(
-                    f"{path}:{line}:{positions[name] + 1}: column '{name}': "
+                    f"{path}:{line}:{position + 1}: column '{name}': "
                     f"'{printable(text)}' is not a number; expected {NUMBER_EXPECTED}{extra}"
                 )
         rows.append(DataRow(line, dict(zip(header, cells, strict=True))))

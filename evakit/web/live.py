@@ -542,6 +542,7 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None,
     except asyncio.CancelledError:
         # the server stops this session (shutting down, a test client closing): keep what was
         # recorded, saved at once on this thread
+        live.ended_by = live.ended_by or "stopped"
         if save_to is not None and live.recorder.count > 0:
             save_recording(live, save_to)
         raise

@@ -11,9 +11,11 @@ maps the same pages and the server sends only the block's name and layout.
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from multiprocessing import shared_memory
+from pathlib import Path
 
 import numpy as np
 
@@ -43,6 +45,30 @@ def _layout(fields: Mapping[str, tuple[tuple[int, ...], str]]):
         size = int(np.prod(shape, dtype=np.int64)) * np.dtype(dtype).itemsize
         offset += -(-size // ALIGN) * ALIGN
     return tuple(out), max(offset, 1)
+
+
+def block_size(fields: Mapping[str, tuple[tuple[int, ...], str]]) -> int:
+    """Bytes of the block that :class:`SharedFrames` makes for ``fields``."""
+    return _layout(fields)[1]
+
+
+SHM_DIR = Path("/dev/shm")
+"""Where Linux keeps shared-memory blocks (a tmpfs, 64 MB by default in a Docker container)."""
+
+
+def room_for(size: int, directory: Path = SHM_DIR) -> bool:
+    """Whether a block of ``size`` bytes fits, twice over, in the free space of ``directory``.
+
+    A block is made at its full size at once but its pages are only taken when written; a
+    tmpfs that fills up while the recording is written kills the process with SIGBUS instead of
+    raising an error, so a trial that might not fit is recorded in private memory instead.
+    Where the directory does not exist (not Linux) this says yes.
+    """
+    try:
+        st = os.statvfs(directory)
+    except (OSError, AttributeError):
+        return True
+    return 2 * size <= st.f_bavail * st.f_frsize
 
 
 def _views(buf, fields) -> dict[str, np.ndarray]:

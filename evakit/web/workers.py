@@ -36,7 +36,7 @@ from pathlib import Path
 from evakit.config.schema import Study
 from evakit.sim.manipulation import CheckSettings
 from evakit.sim.trial import Trial, TrialSetup, add_manipulation_check
-from evakit.web.shared_frames import FramesLayout, SharedFrames, attach
+from evakit.web.shared_frames import FramesLayout, SharedFrames, attach, block_size, room_for
 
 LOG = logging.getLogger("evakit.web")
 
@@ -236,8 +236,9 @@ class TrialWorkers:
                            lambda *a: build_live_parts(self.study, *a))
         layout, setup = await asyncio.wrap_future(job)
         frames = None
-        if self.in_process:  # the recording in shared memory, for the worker to save
-            frames = SharedFrames(live_arrays(setup.num_agents, setup.frames))
+        fields = live_arrays(setup.num_agents, setup.frames)
+        if self.in_process and room_for(block_size(fields)):
+            frames = SharedFrames(fields)  # the recording in shared memory, for the worker
         try:
             live = LiveTrial(self.study, layout, scenario, condition, participant, setup=setup,
                              buffers=None if frames is None else frames.arrays)

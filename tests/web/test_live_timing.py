@@ -125,6 +125,7 @@ def test_a_cancelled_session_still_saves_what_it_recorded(study, exp):
     asyncio.run(main())
     trial = load_trial(path)
     assert trial.meta["live"]["completed"] is False
+    assert trial.meta["live"]["ended_by"] == "stopped"
     assert 5 <= trial.num_frames == live.recorder.count < live.frames
 
 
@@ -132,7 +133,9 @@ def test_preparing_the_process_freezes_the_start_up_heap_and_shortens_the_gil_sl
     before = sys.getswitchinterval()
     try:
         frozen = prepare_process_for_live()
-        assert frozen == gc.get_freeze_count() > 1000
+        # (not == get_freeze_count() later: frozen objects that an earlier test's server
+        # thread still releases leave the count while this runs)
+        assert frozen > 1000 and gc.get_freeze_count() > 0.9 * frozen
         assert sys.getswitchinterval() == pytest.approx(LIVE_SWITCH_INTERVAL_S)
         assert LIVE_SWITCH_INTERVAL_S < 0.005  # Python's default
         # a full collection now visits only what was made after start-up, not the heap

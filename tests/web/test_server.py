@@ -129,13 +129,31 @@ def test_a_live_session_steps_records_and_counts_bad_input(study, exp):
 
 
 def test_a_closed_socket_ends_the_trial_and_keeps_the_recording(study, exp):
-    c = client(study, exp, duration_s=20.0)
-    with c.websocket_connect("/ws/trial/garden/eva-o?participant=P02") as ws:
-        ws.receive_json()
-        ws.send_bytes(encode_pose(1, START, FACING))
-        for _ in range(5):
-            ws.receive_bytes()
+    """A real server and client (Starlette's test client cancels the app as soon as its socket
+    closes, so the server could not see the close before it was stopped)."""
+    import asyncio
+    import time
+
+    import websockets
+
+    from evakit.web.serve import serving
+
     path = exp / "trials" / "garden__eva-o__P02.npz"
+
+    async def five_frames_then_close(url: str) -> None:
+        ws_url = url.replace("http://", "ws://") + "/ws/trial/garden/eva-o?participant=P02"
+        async with websockets.connect(ws_url) as ws:
+            await ws.recv()
+            await ws.send(encode_pose(1, START, FACING))
+            for _ in range(5):
+                await ws.recv()
+
+    settings = ServerSettings(study=study, experiment_dir=exp, duration_s=20.0)
+    with serving(settings) as url:
+        asyncio.run(five_frames_then_close(url))
+        deadline = time.monotonic() + 30
+        while not path.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
     trial = load_trial(path)
     live = trial.meta["live"]
     assert live["completed"] is False and live["ended_by"] == "closed"

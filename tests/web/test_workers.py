@@ -131,3 +131,17 @@ def test_a_dead_worker_loses_no_recording(study, library_exp, exp):
         live.release()
     finally:
         w.close()
+
+
+def test_a_trial_too_big_for_shared_memory_is_recorded_privately(exp, workers, monkeypatch):
+    """A full /dev/shm would kill the server (SIGBUS) while it writes the block: such a trial
+    is recorded in private memory and its arrays sent to the worker with the save."""
+    from evakit.web import shared_frames
+
+    assert shared_frames.room_for(1) and not shared_frames.room_for(2**62)
+    monkeypatch.setattr("evakit.web.workers.room_for", lambda size: False)
+    live = build(workers, exp, "W07")
+    assert live.shared_frames is None
+    walk(live)
+    path = workers.submit_save(live, exp / "trials" / "garden__eva-g__W07.npz").result(60)
+    assert path.read_bytes() == save_recording(live, exp / "trials" / "here.npz").read_bytes()

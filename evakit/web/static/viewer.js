@@ -110,13 +110,16 @@ function tellParent(message) {
   if (window.parent !== window) window.parent.postMessage(message, location.origin);
 }
 
+// The camera's pose in the world, sent after each render: on a desktop what desktopMove set;
+// in a headset what three.js copied into the camera from the XR viewer pose while rendering,
+// under the rig that places the tracked floor at the start point. (The XR camera itself,
+// renderer.xr.getCamera(), has no parent: its own pose is in the tracked floor's coordinates,
+// which the engine refused as outside the tracking area.)
 function sendPose() {
   const ws = state.ws;
   if (!ws || ws.readyState !== WebSocket.OPEN || ws.bufferedAmount > 4096) return;
-  const cam = renderer.xr.isPresenting ? renderer.xr.getCamera() : camera;
-  cam.updateMatrixWorld(true);
-  cam.getWorldPosition(_p);
-  cam.getWorldQuaternion(_q);
+  camera.getWorldPosition(_p); // updates the rig's and the camera's world matrices first
+  camera.getWorldQuaternion(_q);
   poseBuf[0] = performance.now();
   poseBuf[1] = _p.x; poseBuf[2] = _p.y; poseBuf[3] = _p.z;
   poseBuf[4] = _q.x; poseBuf[5] = _q.y; poseBuf[6] = _q.z; poseBuf[7] = _q.w;
@@ -180,12 +183,12 @@ function frame(t) {
   const dt = state.lastT === null ? 0 : Math.min((t - state.lastT) / 1000, 0.1);
   state.lastT = t;
   if (!renderer.xr.isPresenting && state.hello) desktopMove(dt);
-  if (state.status === 'live') sendPose();
   if (state.crowd && state.frame && !state.frozen) {
     const f = state.frame;
     state.crowd.update(f.joints, f.yaw, f.pitch);
   }
   renderer.render(scene, camera);
+  if (state.status === 'live') sendPose();
   if (t - hudAt > 250) { show(hudText()); hudAt = t; }
   // A finished trial stops drawing on a desktop (nothing moves any more, and a software
   // rasteriser would keep a core busy); a headset keeps rendering, as a frozen picture in
