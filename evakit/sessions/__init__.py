@@ -5,6 +5,8 @@
 - :mod:`evakit.sessions.tabs`: the one-tab rule (only one tab writes; another can take over)
   of sessions and the perception study alike;
 - :mod:`evakit.sessions.perception`: the gait perception study's clips and ratings;
+- :mod:`evakit.sessions.raters`: the researcher's overview of the perception study's raters
+  and of the raters per gait;
 - :mod:`evakit.sessions.submit`: one submitted page into the study database through the
   ingest checks (:func:`evakit.store.ingest.write_answers_in`);
 - :mod:`evakit.sessions.demographics`: the demographics answers and their summary;

@@ -66,12 +66,23 @@ def rater_gaits(study: Study, rater: str, gait_ids, n: int) -> list[str]:
     return [ids[i] for i in rng.choice(len(ids), size=min(n, len(ids)), replace=False)]
 
 
+_RATED = ("SELECT rater, gait_id FROM ratings {where} GROUP BY rater, gait_id "
+          "HAVING count(*) >= ?")
+"""A rated clip: a (rater, gait) with a rating on every emotion of the config."""
+
+
 def rated(conn: sqlite3.Connection, study: Study, rater: str) -> set[str]:
     """Gaits ``rater`` rated on every emotion."""
-    n = len(study.emotions)
-    return {g for g, k in conn.execute(
-        "SELECT gait_id, count(*) FROM ratings WHERE rater = ? GROUP BY gait_id", (rater,))
-        if k >= n}
+    return {g for _, g in conn.execute(_RATED.format(where="WHERE rater = ?"),
+                                       (rater, len(study.emotions)))}
+
+
+def rated_clips(conn: sqlite3.Connection, study: Study) -> dict[str, set[str]]:
+    """Rater -> the gaits it rated on every emotion (:func:`rated` of every rater at once)."""
+    out: dict[str, set[str]] = {}
+    for rater, gait in conn.execute(_RATED.format(where=""), (len(study.emotions),)):
+        out.setdefault(rater, set()).add(gait)
+    return out
 
 
 def next_gait(conn, study: Study, rater: str, plan: list[str]) -> str | None:

@@ -36,6 +36,11 @@ from evakit.web.app import ServerSettings
 from evakit.web.routes.sessions import elsewhere_page, esc, page_html, read_form, refusal
 
 
+def rater_link(secret: str, rater: str, **extra) -> str:
+    """The URL of ``rater``'s rating pages (its key, and ``extra`` query fields)."""
+    return f"/perception/{rater}?{urlencode({'key': rater_key(secret, rater), **extra})}"
+
+
 def routes(settings: ServerSettings) -> list:
     """The perception routes (none unless ``settings.perception_clips`` is set)."""
     n = settings.perception_clips
@@ -57,7 +62,7 @@ def routes(settings: ServerSettings) -> list:
         return key_matches(secret, rater, request.query_params.get("key"), kind="rater")
 
     def link(rater: str, **extra) -> str:
-        return f"/perception/{rater}?{urlencode({'key': rater_key(secret, rater), **extra})}"
+        return rater_link(secret, rater, **extra)
 
     def run(fn):
         def work():

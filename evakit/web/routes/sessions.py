@@ -6,6 +6,9 @@
                                                 links, the session log; needs the researcher
                                                 token (``?token=``, then a cookie)
 ``POST /researcher/reopen``                     let a participant change one answered page
+``GET  /researcher/raters``                     the perception study's raters (clips rated of
+                                                assigned, finished, answer times, links) and
+                                                the raters per gait; the researcher token
 ``GET  /session/{participant}``                 the participant's first unfinished page
                                                 (``?key=`` the participant key, ``&client=`` the
                                                 tab that may write)
@@ -35,6 +38,7 @@ from evakit.contracts.layout import ExperimentDir, identification_stem, trial_st
 from evakit.errors import EvakitError, ServeError
 from evakit.sessions.keys import key_matches, participant_key, session_secret
 from evakit.sessions.pages import Page, scheduled_participants, session_pages
+from evakit.sessions.perception import gait_clips
 from evakit.sessions.progress import current_page, progress, reopen_page
 from evakit.sessions.refusal import SessionRefusedError
 from evakit.sessions.submit import submit_page
@@ -170,17 +174,29 @@ def routes(settings: ServerSettings) -> list:
         return []
     srv = SessionServer(settings)
     study = srv.study
+    # the perception study's clips, read at start as its routes read them
+    clips = sorted(gait_clips(srv.exp)) if settings.perception_clips else None
+
+    def researcher_page(request, title: str, body: str) -> Response:
+        resp = page_html(title, body, wide=True)
+        if request.query_params.get("token"):
+            resp.set_cookie(RESEARCHER_COOKIE, settings.researcher_token, httponly=True,
+                            samesite="strict", path="/researcher")
+        return resp
 
     async def researcher(request) -> Response:
         if not srv.researcher_ok(request):
             return refusal(401, "the researcher page needs the researcher token: open the "
                            "researcher URL evakit serve printed")
         body = await asyncio.to_thread(_researcher_body, srv)
-        resp = page_html(f"{study.name}: sessions", body, wide=True)
-        if request.query_params.get("token"):
-            resp.set_cookie(RESEARCHER_COOKIE, settings.researcher_token, httponly=True,
-                            samesite="strict", path="/researcher")
-        return resp
+        return researcher_page(request, f"{study.name}: sessions", body)
+
+    async def raters(request) -> Response:
+        if not srv.researcher_ok(request):
+            return refusal(401, "the raters page needs the researcher token: open the "
+                           "researcher URL evakit serve printed")
+        body = await asyncio.to_thread(_raters_body, srv, clips)
+        return researcher_page(request, f"{study.name}: raters", body)
 
     async def reopen(request) -> Response:
         if not srv.researcher_ok(request):
@@ -279,6 +295,7 @@ def routes(settings: ServerSettings) -> list:
     return [
         Route("/researcher", researcher),
         Route("/researcher/reopen", reopen, methods=["POST"]),
+        Route("/researcher/raters", raters),
         Route("/session/{participant}", session_get, methods=["GET"]),
         Route("/session/{participant}", session_post, methods=["POST"]),
         Route("/session/{participant}/open", session_open, methods=["POST"]),
@@ -444,6 +461,7 @@ def _researcher_body(srv: SessionServer) -> str:
         f"<h1>{esc(study.title or study.name)}: sessions</h1>"
         f"<p>{len(rows)} participants scheduled, {status.complete_participants} complete. "
         f"Stimuli: {esc(srv.settings.stimuli)}. Database {esc(srv.db)}.</p>"
+        "<p><a id='raters-link' href='/researcher/raters'>Perception study: raters</a></p>"
         "<table id='participants'><caption>Participants</caption><tr><th scope='col'>"
         "participant</th><th scope='col'>pages</th><th scope='col'>questionnaire answers</th>"
         "<th scope='col'>identification answers</th><th scope='col'>next page</th>"
@@ -452,6 +470,83 @@ def _researcher_body(srv: SessionServer) -> str:
         "<h2>Session log</h2><table id='log'><tr><th scope='col'>time (UTC)</th>"
         "<th scope='col'>participant</th><th scope='col'>page</th><th scope='col'>client</th>"
         f"<th scope='col'>ingest</th></tr>{log_rows}</table>")
+
+
+def _raters_body(srv: SessionServer, clips: list[str] | None) -> str:
+    """The raters page: :func:`evakit.sessions.raters.rater_overview` as HTML."""
+    from evakit.sessions.raters import rater_overview
+    from evakit.web.routes.perception import rater_link
+
+    study = srv.study
+    n = srv.settings.perception_clips
+    with srv.connect() as conn:
+        ov = rater_overview(conn, study, gait_ids=clips, clips_per_rater=n)
+    k, emotions = ov.ratings_per_gait, len(study.emotions)
+    if n:
+        intro = (f"<p id='served'>Served: each rater rates {n} of the {len(clips)} rendered "
+                 "gait clips; send raters to <code>/perception</code>.</p>")
+    else:
+        intro = ("<p id='not-served' role='status'>The perception study is not served: start "
+                 "<code>evakit serve --perception N</code> to let raters rate gait clips. "
+                 + ("Below are the raters the database holds; nothing is assigned, so no rater "
+                    "counts as finished." if ov.raters else "") + "</p>")
+    short = ov.short_gaits
+    totals = (
+        "<ul id='totals'>"
+        f"<li>raters: <span id='n-raters'>{len(ov.raters)}</span>, "
+        f"<span id='n-started'>{ov.started}</span> started (at least one clip rated), "
+        f"<span id='n-finished'>{ov.finished}</span> finished (every assigned clip)</li>"
+        f"<li>ratings recorded: <span id='n-ratings'>{ov.ratings}</span> (one per gait, rater "
+        f"and emotion); <span id='n-clips'>{ov.clips_rated}</span> clips rated on all "
+        f"{emotions} emotions</li>"
+        f"<li>gaits: <span id='n-gaits'>{len(ov.gaits)}</span>, "
+        f"<span id='n-enough'>{len(ov.gaits) - len(short)}</span> with at least k = {k} "
+        f"raters, <span id='n-short'>{len(short)}</span> with fewer "
+        f"(<span id='n-missing'>{ov.missing_ratings}</span> clip ratings missing)</li></ul>"
+        f"<p>k is <code>perception.ratings_per_gait</code> (the paper: at least 10 raters per "
+        "video). A gait's raters n_p are the <code>n_ratings</code> of <code>gea.csv</code>; "
+        f"<code>evakit gea label</code> gives it the emotion whose mean rating is above "
+        f"&theta; = {esc(ov.threshold)}.</p>")
+    if not ov.raters:
+        rows = "<p id='no-raters'>No rater has opened the perception study yet.</p>"
+    else:
+        cells = []
+        for r in ov.raters:
+            clips_cell = (f"{r.clips_rated}/{r.clips_assigned}" if r.clips_assigned is not None
+                          else str(r.clips_rated))
+            finished = {True: "yes", False: "no", None: "&mdash;"}[r.finished]
+            if r.web and n:
+                reach = f"<a href='{esc(rater_link(srv.secret, r.rater))}'>rating link</a>"
+            elif r.web:
+                reach = "web rater (study not served)"
+            else:
+                reach = ""
+            if r.sources:
+                reach += ("; " if reach else "") + "ingested from " + ", ".join(
+                    f"<code>{esc(s)}</code>" for s in r.sources)
+            cells.append(
+                f"<tr><th scope='row'>{esc(r.rater)}</th><td>{clips_cell}</td>"
+                f"<td>{finished}</td><td>{r.ratings}</td><td>{esc(r.first_answer or '')}</td>"
+                f"<td>{esc(r.last_answer or '')}</td><td>{esc(r.tab_opened or '')}</td>"
+                f"<td>{reach}</td></tr>")
+        rows = ("<table id='raters'><caption>Raters</caption><tr><th scope='col'>rater</th>"
+                "<th scope='col'>clips rated / assigned</th><th scope='col'>finished</th>"
+                "<th scope='col'>ratings</th><th scope='col'>first answer (UTC)</th>"
+                "<th scope='col'>last answer (UTC)</th>"
+                "<th scope='col'>writing tab opened (UTC)</th><th scope='col'>link</th></tr>"
+                f"{''.join(cells)}</table>")
+    order = sorted(ov.gaits, key=lambda g: (g.raters >= k, g.raters, g.gait_id))
+    gait_rows = "".join(
+        f"<tr><th scope='row'>{esc(g.gait_id)}</th><td>{g.raters}</td>"
+        f"<td>{'yes' if g.raters >= k else 'no'}</td>"
+        f"<td>{'' if g.served or not n else 'not a served clip'}</td></tr>" for g in order)
+    gaits = (f"<table id='gaits'><caption>Raters per gait (fewest first)</caption><tr>"
+             "<th scope='col'>gait</th><th scope='col'>raters n_p</th>"
+             f"<th scope='col'>at least {k}</th><th scope='col'>note</th></tr>{gait_rows}"
+             "</table>" if ov.gaits else "<p id='no-gaits'>No gait is rated or served.</p>")
+    return (f"<h1>{esc(study.title or study.name)}: perception study raters</h1>"
+            "<p><a href='/researcher'>back to the sessions</a></p>"
+            f"{intro}{totals}{rows}<h2>Gaits</h2>{gaits}")
 
 
 def participant_access(settings: ServerSettings):
