@@ -2,8 +2,9 @@
 study database.
 
 Every rater the database knows is listed: raters of ``evakit serve --perception N`` (a writing
-tab in ``web_rater_clients`` or ratings written through the web, ingest format ``web``) and
-raters whose ratings were ingested from a file (``evakit ingest ratings``). For each: the clips
+tab, :func:`evakit.sessions.tabs.writing_tabs`, or ratings written through the web, ingest
+format ``web``) and raters whose ratings were ingested from a file (``evakit ingest
+ratings``). For each: the clips
 rated (a gait rated on every emotion of the config, the rule of
 :func:`evakit.sessions.perception.rated`) of the clips assigned
 (:func:`evakit.sessions.perception.rater_gaits`, web raters of a served study only), whether
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 
 from evakit.config.schema import Study
 from evakit.sessions.perception import rated_clips, rater_gaits
+from evakit.sessions.tabs import writing_tabs
 
 
 @dataclass(frozen=True)
@@ -145,7 +147,7 @@ def rater_overview(conn: sqlite3.Connection, study: Study, *,
     counts = {r: (n, first, last) for r, n, first, last in conn.execute(
         "SELECT r.rater, count(*), min(i.time), max(i.time) FROM ratings r "
         "JOIN ingests i ON i.id = r.ingest_id GROUP BY r.rater")}
-    tabs = dict(conn.execute("SELECT rater, opened FROM web_rater_clients"))
+    tabs = writing_tabs(conn, "rater")
     web = set(tabs) | {r for (r,) in conn.execute(
         "SELECT DISTINCT r.rater FROM ratings r JOIN ingests i ON i.id = r.ingest_id "
         "WHERE i.format = 'web'")}

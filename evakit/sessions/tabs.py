@@ -90,6 +90,15 @@ def writing_tab(conn: sqlite3.Connection, who: Writer) -> tuple[str, str] | None
     return (row[0], row[1]) if row else None
 
 
+def writing_tabs(conn: sqlite3.Connection, kind: str) -> dict[str, str]:
+    """Every writer of ``kind`` (``participant`` or ``rater``) that opened a tab -> when its
+    writing tab opened."""
+    if kind not in TAB_TABLES:
+        raise ValueError(f"writer kind '{kind}' is not one of {', '.join(TAB_TABLES)}")
+    table, column = TAB_TABLES[kind]
+    return dict(conn.execute(f"SELECT {column}, opened FROM {table}"))
+
+
 @dataclass(frozen=True)
 class TabVisit:
     """What a page visit from one tab may do.
