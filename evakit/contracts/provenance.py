@@ -4,15 +4,23 @@ Simulators write one beside every file they produce (ratings, answers, a gait li
 ``index.csv``); ingests store it in the database and reports mark their results as simulated
 when any input says ``"simulated": true``. This module is the one writer and the one reader.
 
-The sidecar is a JSON object: ``simulated`` (bool, required), ``generator`` (the program that
-wrote the file), ``seed`` (int or null), ``model`` (the simulator's parameters) and any further
-keys the writer adds, written with sorted keys and two-space indent (UTF-8).
+The sidecar is a JSON object: ``format`` (:data:`FORMAT`), ``simulated`` (bool, required),
+``generator`` (the program that wrote the file), ``seed`` (int or null), ``model`` (the
+simulator's parameters), ``file`` (the SHA-256 and size of exactly the data file's bytes it
+describes) and any further keys the writer adds, written with sorted keys and two-space indent
+(UTF-8). A sidecar describes its data file only while those bytes are unchanged:
+:func:`read_provenance` refuses one whose file was replaced or edited after it was written
+(:class:`ProvenanceMismatchError`). Sidecars of format 1 (no ``format`` key, no hash) are still
+read, marked :attr:`Provenance.verified` ``False``.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
-from collections.abc import Mapping
+import os
+import secrets
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,11 +30,22 @@ from evakit.errors import EvakitError
 SIDECAR_SUFFIX = ".provenance.json"
 """Appended to a data file's whole name: ``ratings.csv`` -> ``ratings.csv.provenance.json``."""
 
+FORMAT_NAME = "evakit-provenance"
+FORMAT_VERSION = 2
+FORMAT = f"{FORMAT_NAME}/{FORMAT_VERSION}"
+"""The ``format`` key of the sidecars this evakit writes. Version 1 (no ``format`` key) had no
+``file`` hash; version 2 added it."""
+
 
 class ProvenanceError(EvakitError):
     """A provenance sidecar exists but is not what :func:`read_provenance` expects."""
 
     bad_input_default = True
+
+
+class ProvenanceMismatchError(ProvenanceError):
+    """A sidecar's recorded SHA-256 and size are not those of the data file beside it: the file
+    was replaced or edited after the sidecar was written, so the sidecar does not describe it."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +64,12 @@ class Provenance:
         The sidecar read, or None when there is none.
     data : dict
         The whole JSON object (empty when there is no sidecar).
+    version : int
+        The sidecar's format version (:data:`FORMAT_VERSION` for the ones this evakit writes,
+        1 for older ones without a hash; 0 when there is no sidecar).
+    verified : bool
+        True when the sidecar recorded the data file's SHA-256 and size and they match the
+        file's bytes; False for a format-1 sidecar (nothing to check) or no sidecar.
     """
 
     simulated: bool = False
@@ -52,12 +77,105 @@ class Provenance:
     seed: int | None = None
     path: Path | None = None
     data: dict[str, Any] = field(default_factory=dict)
+    version: int = 0
+    verified: bool = False
+
+    @property
+    def unverified_note(self) -> str:
+        """Words for a report when the sidecar could not be checked against its file (format
+        1, no hash), else ``""``."""
+        if self.path is None or self.verified:
+            return ""
+        return UNVERIFIED_NOTE
+
+
+UNVERIFIED_NOTE = "sidecar of format 1 without a hash: not checked against the file"
+"""What reports say of a simulated input whose sidecar records no hash."""
 
 
 def sidecar_path(path: str | Path) -> Path:
     """``<path>.provenance.json``: the sidecar of the data file ``path``."""
     path = Path(path)
     return path.with_name(path.name + SIDECAR_SUFFIX)
+
+
+def file_fingerprint(data: bytes) -> dict[str, Any]:
+    """The sidecar's ``file`` entry for these bytes: ``{"sha256": hex, "size": bytes}``."""
+    return {"sha256": hashlib.sha256(data).hexdigest(), "size": len(data)}
+
+
+def _temp_beside(path: Path) -> Path:
+    """A fresh hidden name in ``path``'s folder that keeps its suffix (writers choose the
+    format by it): ``.responses.csv.<token>.tmp.csv``."""
+    return path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp{path.suffix}")
+
+
+def _replace_atomically(path: Path, write: Callable[[Path], object]) -> bytes:
+    """``write(tmp)`` into a temporary file beside ``path``, flush it to disk, move it onto
+    ``path`` (one rename: readers see the old file or the new one, never half of it) and return
+    the bytes written. A failed ``write`` leaves ``path`` as it was and no temporary file."""
+    tmp = _temp_beside(path)
+    try:
+        write(tmp)
+        with tmp.open("rb+") as fh:
+            data = fh.read()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return data
+
+
+def _payload(data: bytes, generator: str, seed: int | None, model: Mapping[str, Any] | None,
+             simulated: bool, extra: Mapping[str, Any]) -> bytes:
+    payload: dict[str, Any] = {"simulated": bool(simulated), "generator": generator, "seed": seed}
+    if model is not None:
+        payload["model"] = dict(model)
+    payload.update(extra)
+    payload["format"] = FORMAT
+    payload["file"] = file_fingerprint(data)
+    return (json.dumps(payload, indent=2, sort_keys=True) + "\n").encode("utf-8")
+
+
+def write_with_provenance(
+    path: str | Path,
+    write: Callable[[Path], object],
+    *,
+    generator: str,
+    seed: int | None,
+    model: Mapping[str, Any] | None = None,
+    simulated: bool = True,
+    **extra: Any,
+) -> tuple[Path, Path]:
+    """Write a data file and then its sidecar, each atomically, the sidecar recording the
+    SHA-256 and size of exactly the bytes written.
+
+    ``write(tmp)`` writes the data into a temporary file beside ``path`` (same suffix); its
+    bytes are read back and hashed, the file is renamed onto ``path``, then the sidecar is
+    written the same way. Should the process stop between the two renames, the older sidecar
+    left beside the new file no longer matches it and every reader refuses the pair.
+
+    Parameters
+    ----------
+    path : str or Path
+        The data file.
+    write : callable
+        ``write(tmp_path)`` writes the data file's contents to ``tmp_path``.
+    generator, seed, model, simulated, **extra
+        As :func:`write_provenance`.
+
+    Returns
+    -------
+    (Path, Path)
+        The data file and its sidecar.
+    """
+    path = Path(path)
+    data = _replace_atomically(path, write)
+    side = sidecar_path(path)
+    body = _payload(data, generator, seed, model, simulated, extra)
+    _replace_atomically(side, lambda tmp: tmp.write_bytes(body))
+    return path, side
 
 
 def write_provenance(
@@ -69,12 +187,15 @@ def write_provenance(
     simulated: bool = True,
     **extra: Any,
 ) -> Path:
-    """Write the sidecar of the data file ``path``.
+    """Write the sidecar of the existing data file ``path``, recording its bytes' SHA-256.
+
+    For a file written by other means (a notebook's own CSV); evakit's writers use
+    :func:`write_with_provenance`, which hashes exactly the bytes they wrote.
 
     Parameters
     ----------
     path : str or Path
-        The data file (not the sidecar).
+        The data file (not the sidecar); it must exist.
     generator : str
         The program that wrote the file (e.g. ``"evakit simulate responses"``).
     seed : int or None
@@ -89,14 +210,24 @@ def write_provenance(
     Returns
     -------
     Path
-        The sidecar written.
+        The sidecar written (atomically).
+
+    Raises
+    ------
+    ProvenanceError
+        (bad input) ``path`` is not a readable file.
     """
-    payload: dict[str, Any] = {"simulated": bool(simulated), "generator": generator, "seed": seed}
-    if model is not None:
-        payload["model"] = dict(model)
-    payload.update(extra)
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ProvenanceError(
+            f"{path}: cannot read the data file to hash it for its sidecar ({exc}); "
+            "write the data file first, then its sidecar"
+        ) from exc
     side = sidecar_path(path)
-    side.write_text(json.dumps(payload, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    body = _payload(data, generator, seed, model, simulated, extra)
+    _replace_atomically(side, lambda tmp: tmp.write_bytes(body))
     return side
 
 
@@ -113,43 +244,104 @@ def is_evakit_sidecar(side: str | Path) -> bool:
     return isinstance(generator, str) and generator.startswith("evakit")
 
 
-def read_provenance(path: str | Path) -> Provenance:
-    """Read the sidecar of the data file ``path``.
+def read_provenance(path: str | Path, *, data: bytes | None = None) -> Provenance:
+    """Read the sidecar of the data file ``path`` and check it describes that file's bytes.
 
     Parameters
     ----------
     path : str or Path
         The data file (not the sidecar).
+    data : bytes, optional
+        The data file's bytes when the caller has read them already (an ingest checks the
+        very bytes it parsed and hashed); else the file is read here.
 
     Returns
     -------
     Provenance
-        ``Provenance()`` (not simulated) when there is no sidecar.
+        ``Provenance()`` (not simulated) when there is no sidecar; ``verified`` False for a
+        format-1 sidecar, which records no hash.
 
     Raises
     ------
+    ProvenanceMismatchError
+        (bad input) The sidecar records a SHA-256 and size that are not the data file's: the
+        message names both files and what to do.
     ProvenanceError
-        (bad input) The sidecar exists but cannot be read, is not valid JSON, or is not an
-        object with a boolean ``simulated``.
+        (bad input) The sidecar exists but cannot be read, is not valid JSON, is not an
+        object with a boolean ``simulated``, is of an unknown format, or its data file is
+        missing.
     """
+    path = Path(path)
     side = sidecar_path(path)
     if not side.is_file():
         return Provenance()
     try:
-        data = json.loads(side.read_text(encoding="utf-8"))
+        obj = json.loads(side.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
         raise ProvenanceError(
             f"{side}: not valid JSON ({exc}); expected an object like "
             '{"simulated": true, "generator": "...", "seed": 1}'
         ) from exc
-    if not isinstance(data, dict) or not isinstance(data.get("simulated"), bool):
-        found = data.get("simulated") if isinstance(data, dict) else type(data).__name__
+    if not isinstance(obj, dict) or not isinstance(obj.get("simulated"), bool):
+        found = obj.get("simulated") if isinstance(obj, dict) else type(obj).__name__
         raise ProvenanceError(f"{side}: key 'simulated': expected true or false, found {found!r}")
-    seed = data.get("seed")
+    version = _version(obj, side)
+    if version >= 2:
+        _check_file(path, side, obj, data)
+    seed = obj.get("seed")
     return Provenance(
-        simulated=data["simulated"],
-        generator=str(data.get("generator") or ""),
+        simulated=obj["simulated"],
+        generator=str(obj.get("generator") or ""),
         seed=seed if isinstance(seed, int) and not isinstance(seed, bool) else None,
         path=side,
-        data=data,
+        data=obj,
+        version=version,
+        verified=version >= 2,
+    )
+
+
+def _version(obj: dict[str, Any], side: Path) -> int:
+    """The sidecar's format version: 1 without a ``format`` key, else ``evakit-provenance/N``
+    for an N this evakit reads."""
+    if "format" not in obj:
+        return 1
+    fmt = obj["format"]
+    name, _, number = fmt.partition("/") if isinstance(fmt, str) else ("", "", "")
+    if name != FORMAT_NAME or not number.isdigit() or not 1 <= int(number) <= FORMAT_VERSION:
+        raise ProvenanceError(
+            f"{side}: key 'format': expected '{FORMAT}' (or no key, format 1), found {fmt!r}; "
+            "a newer evakit may have written it"
+        )
+    return int(number)
+
+
+def _check_file(path: Path, side: Path, obj: dict[str, Any], data: bytes | None) -> None:
+    """Refuse when the ``file`` entry of a format-2 sidecar is malformed or is not ``path``'s."""
+    entry = obj.get("file")
+    if (not isinstance(entry, dict) or not isinstance(entry.get("sha256"), str)
+            or not isinstance(entry.get("size"), int) or isinstance(entry.get("size"), bool)):
+        raise ProvenanceError(
+            f"{side}: key 'file': expected an object "
+            '{"sha256": "<64 hex digits>", "size": <bytes>}, '
+            f"found {entry!r}"
+        )
+    if data is None:
+        try:
+            data = path.read_bytes()
+        except OSError as exc:
+            raise ProvenanceError(
+                f"{side}: its data file {path} cannot be read ({exc}); a sidecar describes "
+                "the file it sits beside: remove it, or put the file back"
+            ) from exc
+    found = file_fingerprint(data)
+    if found["size"] == entry["size"] and found["sha256"] == entry["sha256"].lower():
+        return
+    raise ProvenanceMismatchError(
+        f"{path}: its bytes do not match its provenance sidecar {side} "
+        f"(the sidecar records {entry['size']} bytes, SHA-256 {entry['sha256'][:12]}...; "
+        f"the file has {found['size']} bytes, SHA-256 {found['sha256'][:12]}...): the file "
+        "was replaced or edited after the sidecar was written, so the sidecar does not "
+        "describe it and nothing was read as simulated or real. If the file now holds real "
+        f"data, move {side} away (a file without a sidecar is real data); if it should be "
+        "evakit's simulated output, write it again (e.g. 'evakit simulate ... --force')"
     )

@@ -25,7 +25,7 @@ from evakit.contracts.overwrite import (
     refuse_to_replace_foreign,
     write_outputs,
 )
-from evakit.contracts.provenance import is_evakit_sidecar, sidecar_path, write_provenance
+from evakit.contracts.provenance import is_evakit_sidecar, sidecar_path, write_with_provenance
 from evakit.errors import ConfigError, GaitError, GeaError, OverwriteError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -133,10 +133,11 @@ def synthesize_gait_library(out: str | Path, *, n: int, seed: int, fps: float = 
     start = time.perf_counter()
     gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
     seconds = time.perf_counter() - start
-    index = save_library(gaits, out)
-    write_provenance(index, generator=SYNTH_GENERATOR, seed=seed, model={
-        "n": n, "fps": fps, "n_strides": n_strides,
-        "config": str(config) if config is not None else None,
+    index = save_library(gaits, out, provenance={
+        "generator": SYNTH_GENERATOR, "seed": seed, "model": {
+            "n": n, "fps": fps, "n_strides": n_strides,
+            "config": str(config) if config is not None else None,
+        },
     })
     return SynthesizedLibrary(gaits, index, seed, seconds)
 
@@ -250,13 +251,14 @@ def simulate_perception_study(library: str | Path, output: str | Path, *, seed: 
                              scale=scale, model=model)
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
-    write_frame(frame, output, index=False)
-    write_provenance(output, **ratings_provenance(seed, model, extra={
-        "library": str(library),
-        "n_gaits": len(gaits),
-        "ratings_per_gait": perception.ratings_per_gait,
-        "gaits_per_rater": 10,
-    }))
+    write_with_provenance(
+        output, lambda tmp: write_frame(frame, tmp, index=False),
+        **ratings_provenance(seed, model, extra={
+            "library": str(library),
+            "n_gaits": len(gaits),
+            "ratings_per_gait": perception.ratings_per_gait,
+            "gaits_per_rater": 10,
+        }))
     return SimulatedRatings(frame, output, len(gaits), seed)
 
 
@@ -581,19 +583,20 @@ def simulate_answers(study: Study, exp: ExperimentDir, *, seed: int | None = Non
     }
     written: list[Path] = []
     if layout == "qualtrics":
-        csv_path, mapping_path = write_qualtrics(answers, ident, out, study)
+        csv_path, mapping_path = write_qualtrics(answers, ident, out, study, provenance=info)
         written += [csv_path, mapping_path]
-        write_provenance(csv_path, **info)
     else:
         frame = answers if layout == "long" else to_wide(answers, "responses")
-        written.append(write_table(frame, out))
-        write_provenance(out, **info)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        written.append(write_with_provenance(
+            out, lambda tmp: write_table(frame, tmp), **info)[0])
         if ident is not None:
             ipath = (Path(identification_output) if identification_output
                      else identification_answers_path(out))
             iframe = ident if layout == "long" else to_wide(ident, "identification")
-            written.append(write_table(iframe, ipath))
-            write_provenance(ipath, **info)
+            ipath.parent.mkdir(parents=True, exist_ok=True)
+            written.append(write_with_provenance(
+                ipath, lambda tmp: write_table(iframe, tmp), **info)[0])
     return SimulatedAnswers(answers, ident, written, seed, source, len(trials),
                             trials["participant"].nunique())
 

@@ -10,7 +10,7 @@ index row and anything else the producer recorded). Saving then loading round-tr
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from evakit.contracts.layout import gait_file, gait_index
+from evakit.contracts.provenance import write_with_provenance
 from evakit.errors import GaitError
 from evakit.gait.skeleton import check_positions
 
@@ -103,7 +104,8 @@ def load_gait(path: str | Path) -> Gait:
     return Gait(gait_id=gait_id, positions=positions, fps=fps, meta=meta)
 
 
-def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
+def save_library(gaits: Iterable[Gait], directory: str | Path, *,
+                 provenance: Mapping[str, Any] | None = None) -> Path:
     """Write gaits as a library folder (``index.csv`` + one ``.npz`` per gait).
 
     Parameters
@@ -113,6 +115,9 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
     directory : str or Path
         Created if missing. Existing ``.npz`` files of other gaits are left alone, but
         ``index.csv`` is rewritten to list exactly ``gaits``.
+    provenance : mapping, optional
+        Keyword arguments of :func:`evakit.contracts.provenance.write_with_provenance`:
+        ``index.csv`` is then written atomically with its provenance sidecar.
 
     Returns
     -------
@@ -126,7 +131,12 @@ def save_library(gaits: Iterable[Gait], directory: str | Path) -> Path:
     for gait in gaits:
         save_gait(gait, gait_file(directory, gait.gait_id))
     index_path = gait_index(directory)
-    index_path.write_text(_index_csv(gaits), encoding="utf-8")
+    text = _index_csv(gaits)
+    if provenance is None:
+        index_path.write_text(text, encoding="utf-8")
+    else:
+        write_with_provenance(index_path, lambda tmp: tmp.write_text(text, encoding="utf-8"),
+                              **provenance)
     return index_path
 
 

@@ -330,7 +330,10 @@ def analyze_files(
     emotions of the identification task (the confusion matrix's axes, chance ``1 / k``) are
     ``emotions`` (default: evakit's happy, angry, sad, neutral), never the labels the answers
     happen to hold. Default ``out_dir``: ``reports/<stem of responses_path>/``. A sidecar
-    ``<file>.provenance.json`` saying ``"simulated": true`` marks the report as simulated.
+    ``<file>.provenance.json`` saying ``"simulated": true`` marks the report as simulated; one
+    whose recorded SHA-256 is not its file's refuses the report
+    (:class:`~evakit.contracts.provenance.ProvenanceMismatchError`, before anything is read
+    or written).
     """
     from evakit.contracts.provenance import read_provenance
     from evakit.report.longformat import (
@@ -340,25 +343,23 @@ def analyze_files(
     )
 
     rpath = Path(responses_path)
+    paths = [rpath] + ([Path(identification_path)] if identification_path is not None else [])
+    provenances = [read_provenance(p) for p in paths]  # a sidecar of other bytes refuses here
     responses = read_responses_csv(rpath)
-    ident = None
-    paths = [rpath]
-    if identification_path is not None:
-        ipath = Path(identification_path)
-        ident = read_identification_csv(ipath)
-        paths.append(ipath)
+    ident = read_identification_csv(paths[1]) if identification_path is not None else None
     spec = spec_from_data(responses, ident, name=rpath.stem, emotions=emotions).with_settings(
         alpha=alpha, correction=correction, p_method=p_method, seed=seed, missing=missing,
         binomial_alternative=binomial_alternative,
     )
     sources = []
-    for p in paths:
-        prov = read_provenance(p)
+    for p, prov in zip(paths, provenances, strict=True):
         detail = ""
         if prov.simulated:
-            detail = f"generator {prov.generator or 'unknown'}" + (
-                f", seed {prov.seed}" if prov.seed is not None else ""
-            )
+            detail = ", ".join(part for part in (
+                f"generator {prov.generator or 'unknown'}",
+                f"seed {prov.seed}" if prov.seed is not None else "",
+                prov.unverified_note,
+            ) if part)
         sources.append(InputSource(str(p), file_sha256(p), prov.simulated, detail))
     from evakit.contracts.layout import report_dir
 
@@ -416,6 +417,11 @@ def _provenance_detail(text: str) -> str:
     parts = [f"generator {data['generator']}"] if data.get("generator") else []
     if data.get("seed") is not None:
         parts.append(f"seed {data['seed']}")
+    if "file" not in data and data.get("source") != "web":
+        # a format-1 sidecar (no hash); a format-2 one was checked against the file at ingest
+        from evakit.contracts.provenance import UNVERIFIED_NOTE
+
+        parts.append(UNVERIFIED_NOTE)
     return ", ".join(parts)
 
 

@@ -66,6 +66,8 @@ class IngestResult:
     skipped: dict[str, int] = field(default_factory=dict)
     ignored_columns: list[str] = field(default_factory=list)
     simulated: bool = False
+    provenance_note: str = ""
+    """Said of a simulated file whose sidecar could not be checked (format 1, no hash)."""
     schedule: ScheduleRecord | None = None
     """Set when this ingest also recorded the schedule (first ingest of a study)."""
     previous_ingest: int | None = None
@@ -97,7 +99,7 @@ class IngestResult:
         else:
             lines.append(
                 f"ingest #{self.ingest_id}: {self.path.name} ({self.format}, {self.kind}"
-                f"{', simulated' if self.simulated else ''}): {self.added} added, "
+                f"{self._simulated_words()}): {self.added} added, "
                 f"{self.unchanged} unchanged, {self.replaced} replaced -> {self.db_path}"
             )
         for reason, n in sorted(self.skipped.items()):
@@ -105,6 +107,11 @@ class IngestResult:
         if self.ignored_columns:
             lines.append(f"ignored columns: {', '.join(self.ignored_columns)}")
         return "\n".join(lines)
+
+    def _simulated_words(self) -> str:
+        if not self.simulated:
+            return ""
+        return f", simulated ({self.provenance_note})" if self.provenance_note else ", simulated"
 
 
 def ingest_file(
@@ -163,6 +170,10 @@ def ingest_file(
         is unchanged.
     StoreError
         The database is unreadable, newer, or of another study.
+    ProvenanceError
+        The input's ``<file>.provenance.json`` is malformed, or records another file's
+        SHA-256 (:class:`~evakit.contracts.provenance.ProvenanceMismatchError`: the file was
+        replaced or edited after evakit wrote it); nothing is written.
 
     Examples
     --------
@@ -177,8 +188,9 @@ def ingest_file(
         path, kind, fmt=fmt, mapping=mapping, participant_column=participant_column, sheet=sheet,
         header_rows=header_rows,
     )
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    sidecar = read_provenance(path)
+    raw = path.read_bytes()
+    digest = hashlib.sha256(raw).hexdigest()
+    sidecar = read_provenance(path, data=raw)  # refuses a sidecar that does not match raw
     provenance = sidecar.data if sidecar.path is not None else None
     simulated = sidecar.simulated
     gait_ids = _gait_ids(exp) if kind == "ratings" else None
@@ -204,6 +216,7 @@ def ingest_file(
         raise
     result.schedule = recorded
     result.simulated = simulated
+    result.provenance_note = sidecar.unverified_note if simulated else ""
     remove_stale_rejects(path)  # only a rejects file evakit wrote; a user's file stays
     return result
 

@@ -6,10 +6,12 @@ tests; the writers and readers live side by side so that they stay inverse to ea
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from evakit.contracts.answers import SPECS
+from evakit.contracts.provenance import write_with_provenance
 from evakit.errors import IngestError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -72,6 +74,7 @@ def write_qualtrics(
     study: Study,
     *,
     preview_rows: int = 1,
+    provenance: Mapping[str, Any] | None = None,
 ) -> tuple[Path, Path]:
     """Write answers as a Qualtrics-style CSV export and its mapping YAML.
 
@@ -81,6 +84,8 @@ def write_qualtrics(
     answers as the scales' text labels (choice-text export) and the participant id as the
     embedded-data field ``participant``. ``preview_rows`` researcher test runs (Status
     ``Survey Preview``) come first, as in a real export; ingestion skips and counts them.
+    With ``provenance`` (keyword arguments of :func:`evakit.contracts.provenance.
+    write_with_provenance`) the CSV is written atomically with its sidecar.
 
     Returns
     -------
@@ -150,7 +155,13 @@ def write_qualtrics(
     for n, p in enumerate(participants, start=1):
         rows.append(_meta_row(n, "IP Address", f"R_{n:015d}") + answers[p] + [p])
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_rows(path, [texts, imports, *rows], header=header, encoding="utf-8-sig")
+    def write_csv(target: Path) -> None:
+        write_rows(target, [texts, imports, *rows], header=header, encoding="utf-8-sig")
+
+    if provenance is None:
+        write_csv(path)
+    else:
+        write_with_provenance(path, write_csv, **provenance)
     mapping = {
         "participant_column": "participant",
         "status_column": "Status",

@@ -8,6 +8,7 @@ channels in that document).
 
 from __future__ import annotations
 
+import hashlib
 import json
 
 import numpy as np
@@ -425,6 +426,8 @@ def test_cli_writes_library(tmp_path):
     assert len(index) == 8
     prov = json.loads((out / "index.csv.provenance.json").read_text())
     assert prov["simulated"] is True and prov["seed"] == 4
+    raw = (out / "index.csv").read_bytes()
+    assert prov["file"] == {"sha256": hashlib.sha256(raw).hexdigest(), "size": len(raw)}
     expected = synthesize_library(8, seed=4)
     np.testing.assert_array_equal(load_library(out)[3].positions, expected[3].positions)
 

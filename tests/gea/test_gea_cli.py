@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 
 import pandas as pd
@@ -62,6 +63,8 @@ def test_full_flow(flow, study_dir):
     assert ratings.groupby("gait_id")["rater"].nunique().min() >= 10  # ratings_per_gait: 10
     side = json.loads((study_dir / "ratings.csv.provenance.json").read_text())
     assert side["simulated"] is True and side["seed"] == 3 and side["model"]["n_gaits"] == 24
+    raw = (study_dir / "ratings.csv").read_bytes()
+    assert side["file"] == {"sha256": hashlib.sha256(raw).hexdigest(), "size": len(raw)}
 
     out = flow["label"].output
     assert "SIMULATED ratings" in out and "theta = 3.5" in out
@@ -105,6 +108,26 @@ def test_threshold_override(study_dir, tmp_path):
     gea = pd.read_csv(tmp_path / "o" / "g.csv")
     assert list(gea["label"]) == ["happy", "happy", "sad"]
     assert "not expressive" in r.output and "SIMULATED" not in r.output
+
+
+def test_label_marks_simulated_ratings_only_while_their_sidecar_matches(tmp_path):
+    from evakit.contracts.provenance import write_provenance
+
+    ratings = tmp_path / "r.csv"
+    pd.DataFrame(
+        {"gait_id": list("aabbcc"), "rater": ["r"] * 6, "emotion": ["happy", "sad"] * 3,
+         "rating": [4, 1, 3, 1, 1, 5]}
+    ).to_csv(ratings, index=False)  # fmt: skip
+    write_provenance(ratings, generator="evakit.participants.raters.simulate_ratings", seed=1)
+    r = run("gea", "label", ratings, "--threshold", 2.5)
+    assert r.exit_code == 0 and r.output.startswith("SIMULATED ratings: 3 gaits"), r.output
+    (tmp_path / "gea.csv").unlink()
+    ratings.write_text(ratings.read_text().replace("c,r,sad,5", "c,r,sad,4"))  # a real rating
+    r = run("gea", "label", ratings, "--threshold", 2.5)
+    assert r.exit_code == 2
+    assert f"{ratings}: its bytes do not match its provenance sidecar {ratings}.provenance" \
+        in r.output
+    assert not (tmp_path / "gea.csv").exists()  # refused before writing anything
 
 
 def test_bad_inputs_exit_2(flow, study_dir, tmp_path):

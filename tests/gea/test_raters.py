@@ -89,6 +89,7 @@ def test_errors_and_provenance(toy_gaits, tmp_path):
         simulate_ratings(toy_gaits[:2])
     with pytest.raises(GeaError, match="must be positive"):
         simulate_ratings(toy_gaits, ratings_per_gait=0)
+    (tmp_path / "r.csv").write_text("gait_id,rater,emotion,rating\n", encoding="utf-8")
     side = write_provenance(tmp_path / "r.csv",
                             **ratings_provenance(9, PerceptionModel(), extra={"n": 3}))
     payload = json.loads(side.read_text())

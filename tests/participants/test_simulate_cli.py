@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
+import shutil
 
 import pandas as pd
 import pytest
@@ -34,6 +36,14 @@ def _ingest(kind, path, config, exp, *args):
     return res
 
 
+def _assert_sidecar_hashes(path):
+    """The sidecar records the SHA-256 and size of the file's bytes as they are on disk."""
+    raw = path.read_bytes()
+    side = json.loads((path.parent / (path.name + ".provenance.json")).read_text())
+    assert side["format"] == "evakit-provenance/2"
+    assert side["file"] == {"sha256": hashlib.sha256(raw).hexdigest(), "size": len(raw)}
+
+
 def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     res = _simulate(eva_config_path, exp, "--seed", "7")
     assert "simulated 8 participants (seed 7" in res.output
@@ -56,6 +66,8 @@ def test_long_layout_and_provenance(eva_config_path, eva_study, exp):
     assert source["provenance"]["participants"] == 30
     assert prov["model"]["identification"]["default_table4"] is True
     assert (exp / "identification_responses.csv.provenance.json").is_file()
+    _assert_sidecar_hashes(exp / "responses.csv")
+    _assert_sidecar_hashes(exp / "identification_responses.csv")
     # deterministic: the same seed writes the same bytes
     first = (exp / "responses.csv").read_bytes()
     _simulate(eva_config_path, exp, "--seed", "7", "--force")  # replacing answers: --force
@@ -80,6 +92,7 @@ def test_other_layouts_ingest_to_the_same_answers(eva_config_path, exp, tmp_path
     _simulate(eva_config_path, exp, "--seed", "3", "--format", layout)
     path = exp / name
     assert path.is_file()
+    _assert_sidecar_hashes(path)
     res = _ingest("responses", path, eva_config_path, exp)
     assert f"({layout}, responses, simulated)" in res.output
     pd.testing.assert_frame_equal(read_responses(exp / "study.sqlite"),
@@ -101,6 +114,7 @@ def test_participants_option_and_xlsx(eva_config_path, exp, tmp_path):
     out = tmp_path / "a.xlsx"
     _simulate(eva_config_path, exp, "--participants", "3", "-o", str(out))
     frame = pd.read_excel(out)
+    _assert_sidecar_hashes(out)
     assert frame["participant"].nunique() == 3 and len(frame) == 180
     res = CliRunner().invoke(cli, ["simulate", "responses", str(eva_config_path), "-e",
                                    str(exp), "--participants", "9"])
@@ -141,3 +155,52 @@ def test_a_participants_answers_do_not_depend_on_how_many_are_simulated(eva_stud
     assert (merged["response_3"] == merged["response_4"]).all()
     other = simulate_responses(eva_study, sched.trials, seed=8)
     assert not four["response"].equals(other["response"])
+
+
+@pytest.mark.parametrize("change", ["real answers copied over", "one answer edited"])
+def test_ingest_and_analyze_refuse_a_simulated_file_changed_after_its_sidecar(
+        eva_config_path, exp, tmp_path, change):
+    """Real answers over a simulated responses.csv are never labelled simulated: both readers
+    refuse, naming the file and its sidecar, and write nothing; without the sidecar the same
+    file ingests as real data."""
+    _simulate(eva_config_path, exp, "--seed", "5")
+    path, side = exp / "responses.csv", exp / "responses.csv.provenance.json"
+    if change == "real answers copied over":
+        real = tmp_path / "real.csv"
+        _simulate(eva_config_path, exp, "--seed", "6", "-o", str(real))
+        shutil.copyfile(real, path)
+    else:
+        lines = path.read_text().splitlines(keepends=True)
+        last = lines[1].rstrip("\n")
+        lines[1] = last[:-1] + ("1" if last[-1] != "1" else "2") + "\n"
+        path.write_text("".join(lines))
+    before = (exp / "study.sqlite").read_bytes()
+    res = CliRunner().invoke(cli, ["ingest", "responses", str(path), "--config",
+                                   str(eva_config_path), "-e", str(exp)])
+    assert res.exit_code == 2, res.output
+    assert f"{path}: its bytes do not match its provenance sidecar {side}" in res.output
+    assert "Traceback" not in res.output
+    assert (exp / "study.sqlite").read_bytes() == before
+    assert read_ingests(exp / "study.sqlite").empty
+    report = tmp_path / "report"
+    res = CliRunner().invoke(cli, ["analyze", str(path), "-o", str(report)])
+    assert res.exit_code == 2 and f"provenance sidecar {side}" in res.output
+    assert not report.exists()
+
+    side.rename(tmp_path / "moved.provenance.json")  # what the message says to do
+    res = _ingest("responses", path, eva_config_path, exp)
+    assert "simulated" not in res.output
+    assert not read_ingests(exp / "study.sqlite")["simulated"].any()
+
+
+def test_a_format_1_sidecar_still_marks_its_ingest_and_says_it_was_not_checked(
+        eva_config_path, exp):
+    _simulate(eva_config_path, exp, "--seed", "5")
+    side = exp / "responses.csv.provenance.json"
+    old = json.loads(side.read_text())
+    del old["format"], old["file"]
+    side.write_text(json.dumps(old))
+    res = _ingest("responses", exp / "responses.csv", eva_config_path, exp)
+    assert ("(long, responses, simulated (sidecar of format 1 without a hash: not checked "
+            "against the file))") in res.output
+    assert read_ingests(exp / "study.sqlite")["simulated"].all()

@@ -86,7 +86,31 @@ def test_analyze_simulated_input_says_so(tmp_path):
     assert result.output.startswith("SIMULATED DATA")
     first = (tmp_path / "o" / "report.md").read_text().splitlines()[0]
     assert first.startswith("> **SIMULATED DATA")
-    assert "generator evakit simulate responses, seed 11" in first
+    # a format-1 sidecar (no hash, as evakit wrote before) still marks the report, and says
+    # it was not checked against the file
+    assert ("generator evakit simulate responses, seed 11, sidecar of format 1 without a hash: "
+            "not checked against the file") in first
+
+
+def test_analyze_checks_a_format_2_sidecar(tmp_path):
+    from evakit.contracts.provenance import write_provenance
+
+    path = _write_small(tmp_path / "sim.csv")
+    write_provenance(path, generator="evakit simulate responses", seed=11)
+    result = CliRunner().invoke(cli, ["analyze", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    first = (tmp_path / "o" / "report.md").read_text().splitlines()[0]
+    assert first.endswith("(generator evakit simulate responses, seed 11)**")  # checked: no note
+    ident = tmp_path / "ident.csv"
+    ident.write_text("participant,agent,emotion,response\np1,a1,happy,happy\n")
+    write_provenance(ident, generator="evakit simulate responses", seed=11)
+    ident.write_text("participant,agent,emotion,response\np1,a1,happy,sad\n")  # edited
+    result = CliRunner().invoke(cli, ["analyze", str(path), "--identification", str(ident),
+                                      "-o", str(tmp_path / "o2")])
+    assert result.exit_code == 2
+    side = f"{ident}.provenance.json"
+    assert f"{ident}: its bytes do not match its provenance sidecar {side}" in result.output
+    assert not (tmp_path / "o2").exists()
 
 
 @pytest.mark.parametrize(
@@ -242,6 +266,9 @@ def test_report_from_the_study_database(tmp_path, eva_study):
     assert result.output.startswith("SIMULATED DATA")
     md = (out / "report.md").read_text()
     assert md.splitlines()[0].startswith("> **SIMULATED DATA")
+    # the fixture's sidecars are of format 1 (no hash): the report says they were not checked
+    assert ("generator test, seed 2, sidecar of format 1 without a hash: not checked against "
+            "the file") in md.splitlines()[0]
     assert "# EVA: emotional virtual agents" in md
     assert "| Item | Crossing χ² | Crossing p | Garden χ² |" in md  # config names and order
     digest = hashlib.sha256((exp / "responses.csv").read_bytes()).hexdigest()
