@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import secrets
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from evakit.contracts.overwrite import replace_file
 from evakit.errors import EvakitError
 
 SIDECAR_SUFFIX = ".provenance.json"
@@ -104,27 +103,19 @@ def file_fingerprint(data: bytes) -> dict[str, Any]:
     return {"sha256": hashlib.sha256(data).hexdigest(), "size": len(data)}
 
 
-def _temp_beside(path: Path) -> Path:
-    """A fresh hidden name in ``path``'s folder that keeps its suffix (writers choose the
-    format by it): ``.responses.csv.<token>.tmp.csv``."""
-    return path.with_name(f".{path.name}.{secrets.token_hex(6)}.tmp{path.suffix}")
+def _write_and_read_back(path: Path, write: Callable[[Path], object]) -> bytes:
+    """``write`` the file at ``path`` atomically (:func:`evakit.contracts.overwrite.
+    replace_file`: a temporary file beside it renamed into place, so readers see the old file
+    or the new one, never half of it) and return exactly the bytes written, read from the
+    temporary file before the rename."""
+    written: list[bytes] = []
 
-
-def _replace_atomically(path: Path, write: Callable[[Path], object]) -> bytes:
-    """``write(tmp)`` into a temporary file beside ``path``, flush it to disk, move it onto
-    ``path`` (one rename: readers see the old file or the new one, never half of it) and return
-    the bytes written. A failed ``write`` leaves ``path`` as it was and no temporary file."""
-    tmp = _temp_beside(path)
-    try:
+    def write_then_read(tmp: Path) -> None:
         write(tmp)
-        with tmp.open("rb+") as fh:
-            data = fh.read()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-    return data
+        written.append(tmp.read_bytes())
+
+    replace_file(path, write_then_read)
+    return written[0]
 
 
 def _payload(data: bytes, generator: str, seed: int | None, model: Mapping[str, Any] | None,
@@ -171,10 +162,10 @@ def write_with_provenance(
         The data file and its sidecar.
     """
     path = Path(path)
-    data = _replace_atomically(path, write)
+    data = _write_and_read_back(path, write)
     side = sidecar_path(path)
     body = _payload(data, generator, seed, model, simulated, extra)
-    _replace_atomically(side, lambda tmp: tmp.write_bytes(body))
+    replace_file(side, lambda tmp: tmp.write_bytes(body))
     return path, side
 
 
@@ -227,7 +218,7 @@ def write_provenance(
         ) from exc
     side = sidecar_path(path)
     body = _payload(data, generator, seed, model, simulated, extra)
-    _replace_atomically(side, lambda tmp: tmp.write_bytes(body))
+    replace_file(side, lambda tmp: tmp.write_bytes(body))
     return side
 
 
