@@ -85,6 +85,9 @@ def test_raters_their_numbers_and_links(short, exp, tmp_path):
                                  **{e: "4" for e in short.emotions}}).status_code == 303
     idle = LINK.search(str(client.get("/perception").url)).group(1)  # opened, nothing rated
     ingest_file_rater(short, sexp, tmp_path)
+    assert ("Perception study: 3 raters, 2 started, 1 finished; 0 of 8 gaits have at least "
+            f"{short.perception.ratings_per_gait} raters.") in client.get(
+                "/researcher?token=R").text
     html = client.get("/researcher/raters?token=R").text
     emotions = len(short.emotions)
     assert [span(html, n) for n in ("n-raters", "n-started", "n-finished", "n-ratings",
@@ -109,6 +112,7 @@ def test_without_perception_the_page_says_it_is_not_served(short, exp, tmp_path)
     client = client_of(short, sexp, None)
     html = client.get("/researcher/raters?token=R").text
     assert "The perception study is not served" in html
+    assert "Perception study: not served." in client.get("/researcher?token=R").text
     assert "No rater has opened" in html and "No gait is rated or served" in html
     ingest_file_rater(short, sexp, tmp_path)
     html = client.get("/researcher/raters?token=R").text

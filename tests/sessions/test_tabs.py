@@ -22,6 +22,7 @@ from evakit.sessions.tabs import (
     require_tab,
     visit,
     writing_tab,
+    writing_tabs,
 )
 from evakit.store.database import open_database
 
@@ -77,3 +78,15 @@ def test_only_the_tabs_module_touches_the_tab_tables():
     users = sorted(str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py")
                    if re.search(r"\bweb_(rater_)?clients\b", p.read_text(encoding="utf-8")))
     assert users == ["sessions/tabs.py", "store/database.py"]
+
+
+def test_writing_tabs_lists_each_kinds_writers_apart(conn):
+    assert writing_tabs(conn, "rater") == {} == writing_tabs(conn, "participant")
+    open_tab(conn, rater_writer("RB"))
+    open_tab(conn, rater_writer("RA"))
+    open_tab(conn, participant_writer("P01"))
+    raters = writing_tabs(conn, "rater")
+    assert raters == {r: writing_tab(conn, rater_writer(r))[1] for r in ("RA", "RB")}
+    assert list(writing_tabs(conn, "participant")) == ["P01"]
+    with pytest.raises(ValueError, match="writer kind 'web_clients'"):
+        writing_tabs(conn, "web_clients")

@@ -188,7 +188,7 @@ def routes(settings: ServerSettings) -> list:
         if not srv.researcher_ok(request):
             return refusal(401, "the researcher page needs the researcher token: open the "
                            "researcher URL evakit serve printed")
-        body = await asyncio.to_thread(_researcher_body, srv)
+        body = await asyncio.to_thread(_researcher_body, srv, clips)
         return researcher_page(request, f"{study.name}: sessions", body)
 
     async def raters(request) -> Response:
@@ -427,7 +427,7 @@ def _item_fieldset(study, q) -> str:
 # ---------------------------------------------------------------------- researcher page
 
 
-def _researcher_body(srv: SessionServer) -> str:
+def _researcher_body(srv: SessionServer, clips: list[str] | None) -> str:
     from evakit.store.status import study_status
 
     study = srv.study
@@ -461,7 +461,8 @@ def _researcher_body(srv: SessionServer) -> str:
         f"<h1>{esc(study.title or study.name)}: sessions</h1>"
         f"<p>{len(rows)} participants scheduled, {status.complete_participants} complete. "
         f"Stimuli: {esc(srv.settings.stimuli)}. Database {esc(srv.db)}.</p>"
-        "<p><a id='raters-link' href='/researcher/raters'>Perception study: raters</a></p>"
+        f"<p id='perception'>{_perception_summary(srv, clips)} "
+        "<a id='raters-link' href='/researcher/raters'>Raters page</a></p>"
         "<table id='participants'><caption>Participants</caption><tr><th scope='col'>"
         "participant</th><th scope='col'>pages</th><th scope='col'>questionnaire answers</th>"
         "<th scope='col'>identification answers</th><th scope='col'>next page</th>"
@@ -470,6 +471,21 @@ def _researcher_body(srv: SessionServer) -> str:
         "<h2>Session log</h2><table id='log'><tr><th scope='col'>time (UTC)</th>"
         "<th scope='col'>participant</th><th scope='col'>page</th><th scope='col'>client</th>"
         f"<th scope='col'>ingest</th></tr>{log_rows}</table>")
+
+
+def _perception_summary(srv: SessionServer, clips: list[str] | None) -> str:
+    """One line on the perception study for the researcher page (the raters page has it
+    all)."""
+    from evakit.sessions.raters import rater_overview
+
+    if not srv.settings.perception_clips:
+        return "Perception study: not served."
+    with srv.connect() as conn:
+        ov = rater_overview(conn, srv.study, gait_ids=clips,
+                            clips_per_rater=srv.settings.perception_clips)
+    return (f"Perception study: {len(ov.raters)} raters, {ov.started} started, {ov.finished} "
+            f"finished; {len(ov.gaits) - len(ov.short_gaits)} of {len(ov.gaits)} gaits have "
+            f"at least {ov.ratings_per_gait} raters.")
 
 
 def _raters_body(srv: SessionServer, clips: list[str] | None) -> str:
