@@ -45,6 +45,8 @@ A trial being built, or a recording being saved, runs in a worker thread that ho
 while it runs Python code; the event loop stepping the other sessions waits up to one switch
 interval for the GIL every time it has released it (each socket read, write or wait), so with
 the default a step can wait several times 5 ms."""
+SERVER_STOPPING_CODE = 1012
+"""The WebSocket close code uvicorn gives every open socket when the server shuts down."""
 STARVED_FRACTION = 0.5
 """A late step counts as *starved* when the server process used less CPU time than this
 fraction of the step's lateness while it waited (it was off the CPU, not busy)."""
@@ -416,10 +418,10 @@ class LiveTrial:
         )
 
     def release(self) -> None:
-        """Give back the shared memory the recording was kept in (after it was saved)."""
+        """Remove the shared-memory block the recording was kept in (after it was saved); its
+        pages go with this trial's arrays."""
         if self.shared_frames is not None:
             self.shared_frames.release()
-            self.shared_frames = None
 
     def hello(self, scene_url: str) -> dict:
         """The ``hello`` message: what the viewer needs to draw this trial."""
@@ -484,7 +486,9 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None,
                 msg = await ws.receive()
                 kind = msg.get("type")
                 if kind == "websocket.disconnect":
-                    live.ended_by = live.ended_by or "closed"
+                    # 1012 (service restart): uvicorn closing the socket as the server stops
+                    stopped = msg.get("code") == SERVER_STOPPING_CODE
+                    live.ended_by = live.ended_by or ("stopped" if stopped else "closed")
                     break
                 data = msg.get("bytes")
                 if data is None:

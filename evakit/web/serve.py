@@ -76,14 +76,21 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
     from evakit.web.scene import warm_scenes
 
     app = create_app(settings)
-    warm_scenes(settings.study)
+    sock = bind(host, port)  # a port in use is said at once, before seconds of warm-up
     own_workers = settings.stimuli == "live" and settings.workers is None
-    if own_workers:
-        settings.workers = start_workers(settings)
-    if settings.stimuli == "live":
-        warm_up_live(settings.study, settings.experiment_dir)
-    prepare_process_for_live()
-    sock = bind(host, port)
+    try:
+        warm_scenes(settings.study)
+        if own_workers:
+            settings.workers = start_workers(settings)
+        if settings.stimuli == "live":
+            warm_up_live(settings.study, settings.experiment_dir)
+        prepare_process_for_live()
+    except BaseException:
+        sock.close()
+        if own_workers and settings.workers is not None:
+            settings.workers.close()
+            settings.workers = None
+        raise
     try:
         server = uvicorn.Server(uvicorn_config(app, log_level))
         on_ready(server_url(sock, host, settings.token))
@@ -125,8 +132,10 @@ def start_workers(settings: ServerSettings):
     A worker that cannot start leaves the builds and saves to threads of this process (as
     :class:`~evakit.web.workers.TrialWorkers` does when its worker dies), logged.
     """
+    from evakit.web.shared_frames import sweep_stale_blocks
     from evakit.web.workers import TrialWorkers
 
+    sweep_stale_blocks()  # left by servers killed with their workers
     workers = TrialWorkers(settings.study, settings.experiment_dir)
     try:
         workers.start()

@@ -29,6 +29,7 @@ import logging
 import multiprocessing
 import multiprocessing.connection
 import os
+import signal
 import threading
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -36,7 +37,7 @@ from pathlib import Path
 from evakit.config.schema import Study
 from evakit.sim.manipulation import CheckSettings
 from evakit.sim.trial import Trial, TrialSetup, add_manipulation_check
-from evakit.web.shared_frames import FramesLayout, SharedFrames, attach, block_size, room_for
+from evakit.web.shared_frames import FramesLayout, SharedFrames, attach
 
 LOG = logging.getLogger("evakit.web")
 
@@ -53,24 +54,36 @@ steps during which the server was off the CPU, counted as *starved* in ``meta.li
 lower priority the worker runs when the server waits."""
 
 
+_JOB = threading.Lock()
+"""Held by the worker while it builds or saves (the parent watch waits for it)."""
+SAVE_GRACE_S = 60.0
+"""How long a worker whose server is gone keeps going to finish the save it is writing."""
+
+
 def _exit_with_parent() -> None:
-    """End this worker as soon as the server's process is gone (killed, crashed): a worker
-    that outlived it would wait for work forever."""
+    """End this worker once the server's process is gone (killed, crashed), after the save it
+    is writing if any: a worker that outlived its server would wait for work forever."""
     parent = multiprocessing.parent_process()
     if parent is None:  # pragma: no cover - always set in a worker started by multiprocessing
         return
 
     def watch() -> None:
         multiprocessing.connection.wait([parent.sentinel])
+        _JOB.acquire(timeout=SAVE_GRACE_S)  # the mapping outlives the server's unlink
         os._exit(0)
 
     threading.Thread(target=watch, name="evakit-parent-watch", daemon=True).start()
 
 
 def _start_worker(study: Study, experiment_dir: str | None) -> None:
-    """Worker process start: follow the server's process, lower its priority, keep the study,
-    import and warm up what a build uses."""
+    """Worker process start: ignore Ctrl-C, follow the server's process, lower its priority,
+    keep the study, import and warm up what a build uses.
+
+    Ctrl-C in the terminal reaches every process of the foreground group; the worker leaves it
+    to the server, which stops it once the saves it gave it are written (an interrupted save
+    lost its recording)."""
     global _STUDY
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _exit_with_parent()
     if hasattr(os, "nice"):
         os.nice(WORKER_NICENESS)
@@ -78,7 +91,8 @@ def _start_worker(study: Study, experiment_dir: str | None) -> None:
     if experiment_dir is not None:
         from evakit.web.live import warm_up_live
 
-        warm_up_live(study, Path(experiment_dir))  # a trial it cannot build is left to builds
+        with _JOB:
+            warm_up_live(study, Path(experiment_dir))  # a trial it cannot build: left to builds
 
 
 def _ready() -> bool:
@@ -88,7 +102,27 @@ def _ready() -> bool:
 def build_live_parts(study: Study, scenario: str, condition: str, participant: str,
                      library_dir: str, gea_path: str, rate_hz: float,
                      duration_s: float | None):
-    """The layout and the (unstepped, picklable) setup of a live trial."""
+    """The layout and the (unstepped, picklable) setup of a live trial.
+
+    Parameters
+    ----------
+    study : Study
+    scenario, condition, participant : str
+    library_dir, gea_path : str
+        The gait library and ``gea.csv``.
+    rate_hz : float
+    duration_s : float or None
+        Default: the layout's.
+
+    Returns
+    -------
+    (Layout, TrialSetup)
+
+    Raises
+    ------
+    EvakitError
+        The trial cannot be built (as :func:`evakit.web.live.prepare_live_setup` raises it).
+    """
     from evakit.config.load import load_layout
     from evakit.web.live import prepare_live_setup
 
@@ -101,26 +135,47 @@ def build_live_parts(study: Study, scenario: str, condition: str, participant: s
 
 def _build_in_worker(*args):
     """:func:`build_live_parts` with the worker's study."""
-    return build_live_parts(_STUDY, *args)
+    with _JOB:
+        return build_live_parts(_STUDY, *args)
 
 
 def save_checked(trial: Trial, check: CheckSettings, path: Path) -> Path:
-    """Add the manipulation check to a recorded ``trial`` and save it at ``path``."""
+    """Add the manipulation check to a recorded ``trial`` and save it at ``path``.
+
+    Parameters
+    ----------
+    trial : Trial
+        Recorded without its check (:meth:`evakit.web.live.LiveTrial.trial` ``check=False``).
+    check : CheckSettings
+    path : Path
+
+    Returns
+    -------
+    Path
+        ``path``, written (temporary name, then renamed).
+    """
     return add_manipulation_check(trial, check).save(path)
+
+
+def _save_checked_in_worker(trial: Trial, check: CheckSettings, path: Path) -> Path:
+    with _JOB:
+        return save_checked(trial, check, path)
 
 
 def _save_shared(light: Trial, layout: FramesLayout, count: int, check: CheckSettings,
                  path: Path) -> Path:
     """In the worker: :func:`save_checked` of ``light`` with its first ``count`` frames read
     from the shared block of ``layout``."""
-    arrays, close = attach(layout)
-    try:
+    with _JOB:
+        arrays = attach(layout)
         return save_checked(
             dataclasses.replace(light, **{k: a[:count] for k, a in arrays.items()}),
             check, path)
-    finally:
-        arrays.clear()
-        close()
+
+
+LOST = (BrokenProcessPool, KeyboardInterrupt, SystemExit)
+"""What a call in the worker can end with when the worker, not the call, failed: it died, or
+an interrupt reached it (the call is then done again in this process)."""
 
 
 class TrialWorkers:
@@ -198,8 +253,10 @@ class TrialWorkers:
             return self._threads.submit(here, *args)
         try:
             inner = self._pool.submit(in_worker, *args)
-        except (BrokenProcessPool, RuntimeError) as exc:
+        except BrokenProcessPool as exc:
             self.mark_lost(exc)
+            return self._threads.submit(here, *args)
+        except RuntimeError:  # shut down already (the server is stopping): do it here
             return self._threads.submit(here, *args)
         outer: concurrent.futures.Future = concurrent.futures.Future()
 
@@ -208,7 +265,7 @@ class TrialWorkers:
                 outer.cancel()
                 return
             exc = done.exception()
-            if isinstance(exc, BrokenProcessPool):
+            if isinstance(exc, LOST):
                 self.mark_lost(exc)
                 self._threads.submit(here, *args).add_done_callback(settle)
             elif exc is not None:
@@ -236,9 +293,12 @@ class TrialWorkers:
                            lambda *a: build_live_parts(self.study, *a))
         layout, setup = await asyncio.wrap_future(job)
         frames = None
-        fields = live_arrays(setup.num_agents, setup.frames)
-        if self.in_process and room_for(block_size(fields)):
-            frames = SharedFrames(fields)  # the recording in shared memory, for the worker
+        if self.in_process:  # the recording in shared memory, for the worker to save
+            try:
+                frames = SharedFrames(live_arrays(setup.num_agents, setup.frames))
+            except OSError as exc:  # no room in /dev/shm: recorded in private memory
+                LOG.warning("evakit serve: no shared memory for %s's recording (%s); it is "
+                            "kept in the server's memory", participant, exc)
         try:
             live = LiveTrial(self.study, layout, scenario, condition, participant, setup=setup,
                              buffers=None if frames is None else frames.arrays)
@@ -260,7 +320,8 @@ class TrialWorkers:
         trial = live.trial(check=False)
         frames: SharedFrames | None = live.shared_frames
         if frames is None:
-            return self._submit(save_checked, (trial, setup.check, Path(path)), save_checked)
+            return self._submit(_save_checked_in_worker, (trial, setup.check, Path(path)),
+                                save_checked)
         light = dataclasses.replace(trial, **dict.fromkeys(frames.layout_keys))
         return self._submit(
             _save_shared, (light, frames.layout, trial.num_frames, setup.check, Path(path)),

@@ -58,10 +58,10 @@ async def one_trial(url: str) -> dict:
     raise AssertionError("the server closed without an end message")
 
 
-def serve(exp: Path) -> tuple[subprocess.Popen, str]:
+def serve(exp: Path, duration_s: float = 0.5) -> tuple[subprocess.Popen, str]:
     """``evakit serve`` in a subprocess on a free port: (the process, its URL)."""
     cmd = [sys.executable, "-c", "from evakit.cli import main; main()", "serve", str(CONFIG),
-           "-e", str(exp), "--port", "0", "--duration", "0.5"]
+           "-e", str(exp), "--port", "0", "--duration", str(duration_s)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"})
     line = ""
@@ -110,3 +110,39 @@ def test_a_killed_server_leaves_no_worker_behind(exp):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_a_session_the_server_stops_is_saved_as_stopped(exp):
+    """SIGTERM while a participant is in a trial: uvicorn closes the socket with 1012, the
+    recording keeps what was stepped and says the server stopped it (not the participant)."""
+    import websockets
+
+    proc, url = serve(exp, duration_s=30.0)
+
+    async def stopped_midway() -> int:
+        ws_url = url.replace("http://", "ws://") + "/ws/trial/garden/eva-g?participant=PX2"
+        frames = 0
+        async with websockets.connect(ws_url) as ws:
+            hello = json.loads(await ws.recv())
+            x, z = hello["start"]["position"]
+            await ws.send(struct.pack("<8d", 1.0, x, 1.65, z, 0.0, 0.0, 0.0, 1.0))
+            try:
+                async for msg in ws:
+                    frames += isinstance(msg, bytes)
+                    if frames == 30:
+                        proc.send_signal(signal.SIGTERM)
+            except websockets.ConnectionClosed:
+                pass
+        return frames
+
+    try:
+        frames = asyncio.run(stopped_midway())
+        assert proc.wait(timeout=30) == 128 + signal.SIGTERM
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    trial = load_trial(exp / "trials" / "garden__eva-g__PX2.npz")
+    live = trial.meta["live"]
+    assert live["ended_by"] == "stopped" and live["completed"] is False
+    assert frames >= 30 and 30 <= trial.num_frames < live["frames_planned"]

@@ -88,10 +88,12 @@ def test_the_worker_saves_the_bytes_the_server_would(exp, workers):
     assert trial.num_frames == live.frames - 5 and trial.meta["manipulation"]
     assert not list((exp / "trials").glob("*.tmp"))
     name = live.shared_frames.layout.name
+    assert name.startswith(f"evakit-{os.getpid()}-")
     live.release()
-    assert live.shared_frames is None
+    assert live.shared_frames.released
     if SHM.is_dir():
         assert not (SHM / name.lstrip("/")).exists()
+    assert live.recorder.joints[0].sum() == load_trial(theirs).joints[0].sum()  # still mapped
 
 
 def test_a_trial_that_cannot_be_built_says_why_through_the_worker(exp, workers):
@@ -104,14 +106,78 @@ def test_shared_frames_are_read_by_another_mapping_and_removed():
     frames = SharedFrames({"a": ((3, 2), "float32"), "b": ((5,), "float64")})
     frames.arrays["a"][:] = np.arange(6).reshape(3, 2)
     frames.arrays["b"][:] = 0.5
-    seen, close = attach(frames.layout)
+    seen = attach(frames.layout)
     assert seen["a"].tolist() == [[0, 1], [2, 3], [4, 5]] and seen["b"].tolist() == [0.5] * 5
     assert seen["b"].ctypes.data % 64 == 0  # every array aligned
-    seen.clear()
-    close()
     frames.release()
+    frames.release()  # twice is fine
     with pytest.raises(FileNotFoundError):
         attach(frames.layout)
+    assert seen["a"][2, 1] == 5  # what was opened stays readable
+
+
+def test_an_array_outlives_its_released_block():
+    """The mapping goes with the last array on it, not with the block object (SharedMemory's
+    own close unmapped pages that arrays still pointed into: the next write crashed). In a
+    subprocess, so that a crash fails this test instead of stopping the run."""
+    import subprocess
+    import sys
+
+    code = ("import gc; from evakit.web.shared_frames import SharedFrames\n"
+            "f = SharedFrames({'a': ((1000,), 'float64')}); held = f.arrays['a']\n"
+            "f.release(); del f; gc.collect(); held[:] = 1.5; print(held.sum())\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "1500.0"
+
+
+@pytest.mark.skipif(not hasattr(os, "posix_fallocate") or not SHM.is_dir(),
+                    reason="Linux's /dev/shm and posix_fallocate")
+def test_a_block_that_does_not_fit_is_refused_when_made():
+    """Without the pages taken at once a full tmpfs would kill the server with SIGBUS
+    when the recording reached them; 256 GiB cannot be given here."""
+    before = {p.name for p in SHM.iterdir()}
+    with pytest.raises(OSError):
+        SharedFrames({"a": ((2**38,), "uint8")})
+    assert {p.name for p in SHM.iterdir()} <= before  # nothing left behind
+
+
+@pytest.mark.skipif(not SHM.is_dir(), reason="Linux's /dev/shm")
+def test_blocks_of_dead_servers_are_swept():
+    import subprocess
+    import sys
+
+    from evakit.web.shared_frames import sweep_stale_blocks
+
+    gone = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True)
+    dead = SHM / f"evakit-{int(gone.stdout)}-abc123"
+    mine = SHM / f"evakit-{os.getpid()}-abc123"
+    other = SHM / "somebody-else-123"
+    for p in (dead, mine, other):
+        p.write_bytes(b"x")
+    try:
+        assert dead.name in sweep_stale_blocks()
+        assert not dead.exists() and mine.exists() and other.exists()
+    finally:
+        for p in (dead, mine, other):
+            p.unlink(missing_ok=True)
+
+
+def test_ctrl_c_in_the_terminal_leaves_the_worker_saving(exp, workers):
+    """Ctrl-C reaches the worker too (the terminal's whole process group): it ignores it, so a
+    save in flight is written and the worker stays in use."""
+    live = build(workers, exp, "W08")
+    walk(live)
+    os.kill(workers.worker_pid, signal.SIGINT)
+    path = workers.submit_save(live, exp / "trials" / "garden__eva-g__W08.npz").result(60)
+    assert load_trial(path).num_frames == live.frames
+    assert workers.in_process and not workers.broken
+    again = build(workers, exp, "W09")
+    assert again.shared_frames is not None
+    again.release()
+    live.release()
 
 
 def test_a_dead_worker_loses_no_recording(study, library_exp, exp):
@@ -134,12 +200,14 @@ def test_a_dead_worker_loses_no_recording(study, library_exp, exp):
 
 
 def test_a_trial_too_big_for_shared_memory_is_recorded_privately(exp, workers, monkeypatch):
-    """A full /dev/shm would kill the server (SIGBUS) while it writes the block: such a trial
-    is recorded in private memory and its arrays sent to the worker with the save."""
-    from evakit.web import shared_frames
+    """No room in /dev/shm (the block is refused when made): the trial is recorded in private
+    memory and its arrays sent to the worker with the save."""
+    import errno
 
-    assert shared_frames.room_for(1) and not shared_frames.room_for(2**62)
-    monkeypatch.setattr("evakit.web.workers.room_for", lambda size: False)
+    def full(fields):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("evakit.web.workers.SharedFrames", full)
     live = build(workers, exp, "W07")
     assert live.shared_frames is None
     walk(live)
