@@ -47,6 +47,9 @@ interval for the GIL every time it has released it (each socket read, write or w
 the default a step can wait several times 5 ms."""
 SERVER_STOPPING_CODE = 1012
 """The WebSocket close code uvicorn gives every open socket when the server shuts down."""
+DISCONNECT_WAIT_S = 0.25
+"""How long a session whose frame could not be sent waits for the socket's disconnect message
+(which says whether the server is stopping) before it records a closed tab."""
 STARVED_FRACTION = 0.5
 """A late step counts as *starved* when the server process used less CPU time than this
 fraction of the step's lateness while it waited (it was off the CPU, not busy)."""
@@ -536,13 +539,19 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None,
                 continue
             try:
                 await ws.send_bytes(frame)
-            except Exception:  # noqa: BLE001 - the client went away
-                live.ended_by = live.ended_by or "closed"
+            except Exception:  # noqa: BLE001 - the client went away, or the server stops
                 closed = True
                 break
             live.frame_sent(time.perf_counter())
         if live.done:
             live.ended_by = "completed"
+        elif closed and not reader.done():
+            # why the socket closed is in the disconnect message the reader is about to get
+            # (1012 when the server stops): give it a moment before calling it a closed tab
+            with contextlib.suppress(asyncio.TimeoutError):
+                await asyncio.wait_for(asyncio.shield(reader), DISCONNECT_WAIT_S)
+        if closed:
+            live.ended_by = live.ended_by or "closed"
     except asyncio.CancelledError:
         # the server stops this session (shutting down, a test client closing): keep what was
         # recorded, saved at once on this thread
