@@ -327,7 +327,7 @@ def test_ratings_ingest_and_gait_library_check(tmp_path, eva_study, rows_csv):
 
 
 def test_simulated_flag_from_provenance(tmp_path, eva_study, exp, answers):
-    from evakit.contracts.provenance import write_provenance
+    from evakit.contracts.provenance import ProvenanceMismatchError, write_provenance
 
     path = tmp_path / "answers.csv"
     answers.to_csv(path, index=False)
@@ -337,6 +337,19 @@ def test_simulated_flag_from_provenance(tmp_path, eva_study, exp, answers):
     log = read_ingests(exp / "study.sqlite")
     assert log.loc[0, "simulated"]
     assert json.loads(log.loc[0, "provenance"])["seed"] == 3
+    # the sidecar (format 2) was checked against the file at ingest: a report on the database
+    # names generator and seed without the note of an unchecked (format-1) sidecar
+    from evakit.report.build import database_sources
+
+    (source,) = database_sources(exp / "study.sqlite")
+    assert source.simulated and source.detail == "generator test, seed 3"
+    edited = tmp_path / "edited.csv"
+    (tmp_path / "edited.csv.provenance.json").write_bytes(
+        (tmp_path / "answers.csv.provenance.json").read_bytes())  # the sidecar of other bytes
+    edited.write_bytes(path.read_bytes().replace(b"\n", b"\r\n"))
+    with pytest.raises(ProvenanceMismatchError, match="edited.csv: its bytes do not match"):
+        ingest_file(edited, eva_study, kind="responses", experiment_dir=exp)
+    assert len(read_ingests(exp / "study.sqlite")) == 1
 
 
 def test_cli_exit_codes_and_messages(tmp_path, eva_config_path, exp, answers, rows_csv):
