@@ -8,6 +8,7 @@ import click
 
 from evakit._cli.errors import os_errors_as
 from evakit._cli.options import experiment_dir_option
+from evakit._cli.overwrite import force_option
 from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
 
@@ -127,8 +128,12 @@ def import_command(files: tuple[str, ...], output: str | None, experiment_dir: P
               help="Folder for the exported files (one <gait_id>.bvh a gait).")
 @click.option("--gait", "gait_ids", multiple=True, metavar="GAIT_ID",
               help="Export only this gait (repeatable; default: every gait).")
+@force_option(help="Replace files of the exported names (<gait_id>.bvh, gaits.csv) that "
+                   "evakit did not write (without it the command refuses, exit 2; evakit's "
+                   "own earlier export is replaced anyway).")
 @os_errors_as(GaitError)
-def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...]) -> None:
+def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...],
+                   force: bool) -> None:
     """Export a gait library as BVH (canonical skeleton, metres, Y up).
 
     The files read back with 'evakit gait import' (preset evakit) to the same joint
@@ -141,7 +146,7 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
     """
     from evakit.contracts.layout import gait_file
     from evakit.errors import GaitError
-    from evakit.gait.bvh import write_bvh, write_export_meta
+    from evakit.gait.bvh import EXPORT_META, export_gaits
     from evakit.gait.library import load_gait, read_index
 
     index = read_index(library)
@@ -154,12 +159,7 @@ def export_command(library: str, fmt: str, output: str, gait_ids: tuple[str, ...
             )
         ids = list(gait_ids)
     out = Path(output)
-    gaits = []
-    for gait_id in ids:
-        gait = load_gait(gait_file(library, gait_id))
-        write_bvh(gait, out / f"{gait_id}.{fmt}")
-        gaits.append(gait)
-    out.mkdir(parents=True, exist_ok=True)
-    meta = write_export_meta(gaits, out)
+    gaits = [load_gait(gait_file(library, gait_id)) for gait_id in ids]
+    export_gaits(gaits, out, force=force)
     click.echo(f"wrote {len(ids)} {fmt.upper()} file(s) to {out} (subject, gender and "
-               f"emotion in {meta.name}, read back by 'evakit gait import')")
+               f"emotion in {EXPORT_META}, read back by 'evakit gait import')")

@@ -79,7 +79,7 @@ def test_export_selected_gait(library, tmp_path):
                     "dataset-1_walk_sad_001")
     assert result.exit_code == 0
     assert sorted(p.name for p in (tmp_path / "one").iterdir()) == [
-        "dataset-1_walk_sad_001.bvh", "gaits.csv"]
+        ".evakit-outputs.json", "dataset-1_walk_sad_001.bvh", "gaits.csv"]  # + evakit's record
     result = invoke("gait", "export", library, "-o", tmp_path / "x", "--gait", "nobody")
     assert result.exit_code == 2 and "no gait nobody in index.csv" in result.output
 

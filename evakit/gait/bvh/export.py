@@ -240,6 +240,46 @@ def write_export_meta(gaits: Iterable[Gait], folder: str | Path) -> Path:
     ), header=EXPORT_META_COLUMNS, lineterminator="\r\n")
 
 
+EXPORT_META_HEADER = ",".join(EXPORT_META_COLUMNS) + "\r\n"
+"""The first line of every :data:`EXPORT_META` evakit writes (how it tells its own)."""
+
+
+def export_gaits(gaits: Iterable[Gait], folder: str | Path, *, force: bool = False
+                 ) -> list[Path]:
+    """Write each gait as ``<gait_id>.bvh`` and their :data:`EXPORT_META` into ``folder``.
+
+    ``folder`` may be a user's (the one holding the original mocap, even): a file of one of
+    these names is replaced only when evakit wrote it (``gaits.csv`` by its header line,
+    every file by the folder's record of what evakit wrote:
+    :func:`evakit.contracts.overwrite.is_evakit_output`), or with ``force``. All files are
+    written or none.
+
+    Returns
+    -------
+    list of Path
+        The BVH files, then ``gaits.csv``.
+
+    Raises
+    ------
+    OverwriteError
+        A file of those names exists, evakit did not write it, and ``force`` is False
+        (nothing is written).
+    """
+    from evakit.contracts.overwrite import Output, write_outputs
+
+    gaits = list(gaits)
+    folder = Path(folder)
+    outputs = [Output(folder / f"{g.gait_id}.bvh") for g in gaits]
+    outputs.append(Output(folder / EXPORT_META, EXPORT_META_HEADER))
+
+    def write(stage: Path) -> None:
+        for g in gaits:
+            write_bvh(g, stage / f"{g.gait_id}.bvh")
+        write_export_meta(gaits, stage)
+
+    return write_outputs(folder, outputs, write, force=force, what="exported gaits")
+
+
 def _bad_meta(message: str) -> GaitError:
     return GaitError(message, bad_input=True)
 
