@@ -41,11 +41,14 @@ GENDERS = ("female", "male", "unknown")
 @click.option("--strict", is_flag=True,
               help="Refuse the whole batch (exit 2, nothing written) when any file is "
                    "refused.")
+@force_option(help="Replace an index.csv or <gait_id>.npz in OUTPUT that evakit did not write "
+                   "(without it the command refuses, exit 2; evakit's own library files are "
+                   "replaced anyway).")
 @os_errors_as(GaitError)
 def import_command(files: tuple[str, ...], output: str | None, experiment_dir: Path | None,
                    skeleton: str | None, gender: str | None, emotion: str | None,
                    subject: str | None, append: bool, allow_irregular: bool,
-                   strict: bool) -> None:
+                   strict: bool, force: bool) -> None:
     """Import BVH files into a gait library.
 
     Each file is read with full forward kinematics, mapped to the 16 canonical joints,
@@ -102,7 +105,8 @@ def import_command(files: tuple[str, ...], output: str | None, experiment_dir: P
                 bad_input=True,
             )
         seen.add(g.gait_id)
-    index = save_library(existing + gaits, output)
+    index = save_library(existing + gaits, output, force=force,
+                         unchanged=[g.gait_id for g in existing])
     for g in gaits:
         m = g.meta
         preset = f"{m['skeleton']} ({'detected' if m.get('skeleton_detected') else 'given'})"

@@ -8,6 +8,7 @@ import click
 
 from evakit._cli.errors import os_errors_as
 from evakit._cli.options import config_option, experiment_dir_option, seed_option
+from evakit._cli.overwrite import force_option
 from evakit.contracts.emotions import EMOTIONS
 from evakit.errors import GaitError
 
@@ -52,6 +53,9 @@ DEFAULT_STUDY = "eva2019"
     show_default=True,
     help="Whole strides per looping clip.",
 )
+@force_option(help="Replace an index.csv or <gait_id>.npz in the library folder that evakit "
+                   "did not write (without it the command refuses, exit 2; evakit's own "
+                   "library files are replaced anyway).")
 @os_errors_as(GaitError)
 def synth_command(
     n: int | None,
@@ -61,6 +65,7 @@ def synth_command(
     experiment_dir: Path | None,
     fps: float,
     n_strides: int,
+    force: bool,
 ) -> None:
     """Synthesise a library of emotional walking gaits (index.csv + one .npz a gait).
 
@@ -89,7 +94,7 @@ def synth_command(
                                   experiment_dir)
     out = output if output is not None else exp.gaits
     made = synthesize_gait_library(out, n=n, seed=seed, fps=fps, n_strides=n_strides,
-                                   config=config)
+                                   config=config, force=force)
     gaits, elapsed = made.gaits, made.seconds
 
     click.echo(f"synthesised {len(gaits)} gaits in {elapsed:.2f} s (seed {seed}) -> {out}")

@@ -137,7 +137,7 @@ def run_demo(settings: DemoSettings, *,
         ("schedule", lambda: stages.schedule_experiment(
             study, exp, participants=settings.participants, replace=True)),
         ("synthesise gait library", lambda: stages.synthesize_gait_library(
-            exp.gaits, n=n_gaits, seed=study.seed, config=config_path)),
+            exp.gaits, n=n_gaits, seed=study.seed, config=config_path, force=True)),
         ("gait features", lambda: stages.write_gait_features(
             exp.gaits, exp.features, force=True)),
         ("simulated perception study", lambda: stages.simulate_perception_study(

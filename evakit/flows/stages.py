@@ -115,14 +115,18 @@ class SynthesizedLibrary:
 
 
 def synthesize_gait_library(out: str | Path, *, n: int, seed: int, fps: float = 30.0,
-                            n_strides: int = 2, config: str | Path | None = None
-                            ) -> SynthesizedLibrary:
-    """Synthesise ``n`` gaits and write them as a library folder with a provenance sidecar.
+                            n_strides: int = 2, config: str | Path | None = None,
+                            force: bool = False) -> SynthesizedLibrary:
+    """Synthesise ``n`` gaits and write them as a library folder with a provenance sidecar
+    (replacing only library files evakit wrote, unless ``force``:
+    :func:`evakit.gait.library.save_library`).
 
     Raises
     ------
     GaitError
         (bad input) ``out`` exists and is not a folder.
+    OverwriteError
+        A file it would write exists, evakit did not write it, and ``force`` is False.
     """
     from evakit.gait.library import save_library
     from evakit.gait.synth import synthesize_library
@@ -133,7 +137,7 @@ def synthesize_gait_library(out: str | Path, *, n: int, seed: int, fps: float = 
     start = time.perf_counter()
     gaits = synthesize_library(n, seed=seed, fps=fps, n_strides=n_strides)
     seconds = time.perf_counter() - start
-    index = save_library(gaits, out, provenance={
+    index = save_library(gaits, out, force=force, provenance={
         "generator": SYNTH_GENERATOR, "seed": seed, "model": {
             "n": n, "fps": fps, "n_strides": n_strides,
             "config": str(config) if config is not None else None,

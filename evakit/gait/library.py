@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from evakit.contracts.layout import gait_file, gait_index
-from evakit.contracts.provenance import write_with_provenance
+from evakit.contracts.provenance import write_provenance
 from evakit.errors import GaitError
 from evakit.gait.skeleton import check_positions
 
@@ -105,7 +105,8 @@ def load_gait(path: str | Path) -> Gait:
 
 
 def save_library(gaits: Iterable[Gait], directory: str | Path, *,
-                 provenance: Mapping[str, Any] | None = None) -> Path:
+                 provenance: Mapping[str, Any] | None = None, force: bool = False,
+                 unchanged: Iterable[str] = ()) -> Path:
     """Write gaits as a library folder (``index.csv`` + one ``.npz`` per gait).
 
     Parameters
@@ -116,27 +117,49 @@ def save_library(gaits: Iterable[Gait], directory: str | Path, *,
         Created if missing. Existing ``.npz`` files of other gaits are left alone, but
         ``index.csv`` is rewritten to list exactly ``gaits``.
     provenance : mapping, optional
-        Keyword arguments of :func:`evakit.contracts.provenance.write_with_provenance`:
-        ``index.csv`` is then written atomically with its provenance sidecar.
+        Keyword arguments of :func:`evakit.contracts.provenance.write_provenance`:
+        ``index.csv`` then gets its provenance sidecar (written atomically once the library's
+        files are in place, recording the index's SHA-256).
+    force : bool, default False
+        Replace files of these names that evakit did not write. Without it an existing
+        ``index.csv`` or ``<gait_id>.npz`` is replaced only when evakit wrote it (the index by
+        its header line, every file by the folder's record of what evakit wrote:
+        :func:`evakit.contracts.overwrite.is_evakit_output`).
+    unchanged : iterable of str
+        Ids of gaits already in the folder as they are (``--append``): listed in the index,
+        their ``.npz`` not rewritten.
 
     Returns
     -------
     Path
         The path of ``index.csv``.
+
+    Raises
+    ------
+    OverwriteError
+        A file it would write exists, evakit did not write it, and ``force`` is False
+        (nothing is written; all files are written or none).
     """
+    from evakit.contracts.overwrite import Output, csv_header, write_outputs
+
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
     gaits = list(gaits)
     _check_unique(gaits, f"library {directory}")
-    for gait in gaits:
-        save_gait(gait, gait_file(directory, gait.gait_id))
+    kept = set(unchanged)
+    written = [g for g in gaits if g.gait_id not in kept]
     index_path = gait_index(directory)
     text = _index_csv(gaits)
-    if provenance is None:
-        index_path.write_text(text, encoding="utf-8")
-    else:
-        write_with_provenance(index_path, lambda tmp: tmp.write_text(text, encoding="utf-8"),
-                              **provenance)
+    outputs = [Output(gait_file(directory, g.gait_id)) for g in written]
+    outputs.append(Output(index_path, csv_header(text)))
+
+    def write(stage: Path) -> None:
+        for gait in written:
+            save_gait(gait, gait_file(stage, gait.gait_id))
+        gait_index(stage).write_bytes(text.encode("utf-8"))
+
+    write_outputs(directory, outputs, write, force=force, what="a gait library")
+    if provenance is not None:
+        write_provenance(index_path, **provenance)
     return index_path
 
 
