@@ -19,7 +19,8 @@ from evakit.errors import ScheduleError
 @seed_option("Seed of the assignment [default: the config's seed].")
 @click.option("--replace", "--force", "replace", is_flag=True,
               help="Replace a different schedule already recorded in study.sqlite or written "
-                   "in schedule.csv / identification.csv (without it, the command refuses).")
+                   "in schedule.csv / identification.csv, or a balance.md evakit did not "
+                   "write (without it, the command refuses).")
 @os_errors_as(ScheduleError)
 def schedule_command(config: str, experiment_dir: Path | None, participants: int | None,
                      seed: int | None, replace: bool) -> None:

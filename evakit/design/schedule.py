@@ -206,6 +206,7 @@ def write_schedule(schedule: Schedule, directory: str | Path, study: Study) -> d
     dict of str to Path
         ``{"schedule": ..., "identification": ..., "balance": ...}``.
     """
+    from evakit.contracts.overwrite import record_outputs, replace_file
     from evakit.design.balance import balance_markdown
 
     exp = ExperimentDir(directory).mkdir()
@@ -218,7 +219,9 @@ def write_schedule(schedule: Schedule, directory: str | Path, study: Study) -> d
 
     write_frame(schedule.trials, paths["schedule"], index=False)
     write_frame(schedule.identification, paths["identification"], index=False)
-    paths["balance"].write_text(balance_markdown(schedule, study), encoding="utf-8")
+    text = balance_markdown(schedule, study)
+    replace_file(paths["balance"], lambda tmp: tmp.write_text(text, encoding="utf-8"))
+    record_outputs([paths["balance"]])  # evakit's own: a re-run may rewrite it
     return paths
 
 

@@ -60,8 +60,10 @@ def schedule_experiment(study: Study, exp: ExperimentDir, *, participants: int |
     """Build the counterbalanced schedule, record it in the study database, write its files.
 
     Without ``replace`` it refuses to rewrite a schedule.csv or identification.csv that holds a
-    different schedule, and the database refuses another schedule with answers; the files
-    are checked first and the database written before the files, so a refusal changes nothing.
+    different schedule, or a balance.md that evakit did not write
+    (:func:`evakit.contracts.overwrite.is_evakit_output`: its first line, or the folder's
+    record), and the database refuses another schedule with answers; the files are checked
+    first and the database written before the files, so a refusal changes nothing.
 
     Returns
     -------
@@ -70,14 +72,19 @@ def schedule_experiment(study: Study, exp: ExperimentDir, *, participants: int |
     Raises
     ------
     OverwriteError
-        A different schedule is already written in the directory and ``replace`` is False.
+        A different schedule (or a user's balance.md) is already in the directory and
+        ``replace`` is False.
     """
+    from evakit.design.balance import balance_markdown
     from evakit.design.schedule import build_schedule, write_schedule
     from evakit.store.database import record_schedule
 
     schedule = build_schedule(study, participants=participants, seed=seed)
     if not replace:
         _refuse_a_different_schedule(schedule, exp)
+        # balance.md is derived: evakit's own (its first line) is rewritten, a user's is not
+        refuse_foreign_outputs([Output(exp.balance, csv_header(balance_markdown(schedule, study)))],
+                               force=False, what="the schedule's balance report")
     exp.mkdir()
     record = record_schedule(exp.database, study, schedule, replace=replace)
     paths = write_schedule(schedule, exp.root, study)
