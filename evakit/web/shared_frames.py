@@ -49,11 +49,6 @@ def _layout(fields: Mapping[str, tuple[tuple[int, ...], str]]):
     return tuple(out), max(offset, 1)
 
 
-def block_size(fields: Mapping[str, tuple[tuple[int, ...], str]]) -> int:
-    """Bytes of the block that :class:`SharedFrames` makes for ``fields``."""
-    return _layout(fields)[1]
-
-
 SHM_DIR = Path("/dev/shm")
 """Where Linux keeps shared-memory blocks (a tmpfs, 64 MB by default in a Docker container)."""
 NAME_PREFIX = "evakit-"

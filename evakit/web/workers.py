@@ -133,10 +133,15 @@ def build_live_parts(study: Study, scenario: str, condition: str, participant: s
     return layout, setup
 
 
+def _as_job(fn, *args):
+    """In the worker: ``fn(*args)`` holding :data:`_JOB` (every call the server sends)."""
+    with _JOB:
+        return fn(*args)
+
+
 def _build_in_worker(*args):
     """:func:`build_live_parts` with the worker's study."""
-    with _JOB:
-        return build_live_parts(_STUDY, *args)
+    return build_live_parts(_STUDY, *args)
 
 
 def save_checked(trial: Trial, check: CheckSettings, path: Path) -> Path:
@@ -157,20 +162,14 @@ def save_checked(trial: Trial, check: CheckSettings, path: Path) -> Path:
     return add_manipulation_check(trial, check).save(path)
 
 
-def _save_checked_in_worker(trial: Trial, check: CheckSettings, path: Path) -> Path:
-    with _JOB:
-        return save_checked(trial, check, path)
-
-
 def _save_shared(light: Trial, layout: FramesLayout, count: int, check: CheckSettings,
                  path: Path) -> Path:
     """In the worker: :func:`save_checked` of ``light`` with its first ``count`` frames read
     from the shared block of ``layout``."""
-    with _JOB:
-        arrays = attach(layout)
-        return save_checked(
-            dataclasses.replace(light, **{k: a[:count] for k, a in arrays.items()}),
-            check, path)
+    arrays = attach(layout)
+    return save_checked(
+        dataclasses.replace(light, **{k: a[:count] for k, a in arrays.items()}),
+        check, path)
 
 
 LOST = (BrokenProcessPool, KeyboardInterrupt, SystemExit)
@@ -252,7 +251,7 @@ class TrialWorkers:
         if not self.in_process:
             return self._threads.submit(here, *args)
         try:
-            inner = self._pool.submit(in_worker, *args)
+            inner = self._pool.submit(_as_job, in_worker, *args)
         except BrokenProcessPool as exc:
             self.mark_lost(exc)
             return self._threads.submit(here, *args)
@@ -320,8 +319,7 @@ class TrialWorkers:
         trial = live.trial(check=False)
         frames: SharedFrames | None = live.shared_frames
         if frames is None:
-            return self._submit(_save_checked_in_worker, (trial, setup.check, Path(path)),
-                                save_checked)
+            return self._submit(save_checked, (trial, setup.check, Path(path)), save_checked)
         light = dataclasses.replace(trial, **dict.fromkeys(frames.layout_keys))
         return self._submit(
             _save_shared, (light, frames.layout, trial.num_frames, setup.check, Path(path)),
