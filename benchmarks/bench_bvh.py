@@ -13,12 +13,11 @@ Usage: ``python benchmarks/bench_bvh.py [--quick]``
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from run_all import median_time
 
 from evakit.contracts.shared_data import not_found_where, shared_data_path
 
@@ -90,15 +89,6 @@ def baseline_read(path: Path) -> np.ndarray:
     return out
 
 
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def run(quick: bool = False) -> list[dict]:
     """Median times of evakit's import and the PyPI ``bvh`` baseline on a ~500 KB file."""
     from evakit.gait.bvh import forward_kinematics, parse_bvh, read_bvh
@@ -119,13 +109,13 @@ def run(quick: bool = False) -> list[dict]:
         read_bvh(path)  # warm up lazy imports
         repeats = 5 if quick else 21
         base_repeats = 2 if quick else 5
-        subject = _median_time(lambda: read_bvh(path), repeats)
-        subject_parse = _median_time(lambda: parse_bvh(path), repeats)
-        baseline = _median_time(lambda: baseline_read(path), base_repeats)
+        subject = median_time(lambda: read_bvh(path), repeats)
+        subject_parse = median_time(lambda: parse_bvh(path), repeats)
+        baseline = median_time(lambda: baseline_read(path), base_repeats)
 
         from bvh import Bvh
 
-        text_reads = _median_time(lambda: Bvh(path.read_text()), base_repeats)
+        text_reads = median_time(lambda: Bvh(path.read_text()), base_repeats)
     label = f"{kb:.0f} KB, {bvh.motion.shape[0]} frames"
     return [
         {

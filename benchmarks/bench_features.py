@@ -24,10 +24,10 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
 import time
 
 import numpy as np
+from run_all import median_time
 
 
 def _per_frame(gait, start: int, end: int) -> np.ndarray:
@@ -80,15 +80,6 @@ def _per_frame(gait, start: int, end: int) -> np.ndarray:
     return np.array(out)
 
 
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def run(quick: bool = False) -> list[dict]:
     """Time the subject and both baselines; return rows for ``benchmarks/run_all.py``."""
     from evakit.gait.features import compute_features, find_cycles, resample_operator
@@ -116,16 +107,16 @@ def run(quick: bool = False) -> list[dict]:
     )
     np.testing.assert_allclose(slow, subject.to_numpy()[:n_slow], rtol=1e-6, atol=1e-9)
 
-    t_subject = _median_time(lambda: compute_features(gaits, cycles=cycles, paper=True), repeats)
-    t_invariant = _median_time(lambda: compute_features(gaits, cycles=cycles), repeats)
+    t_subject = median_time(lambda: compute_features(gaits, cycles=cycles, paper=True), repeats)
+    t_invariant = median_time(lambda: compute_features(gaits, cycles=cycles), repeats)
 
     def cold():
         resample_operator.cache_clear()
         return compute_features(gaits, cycles=cycles)
 
-    t_cold = _median_time(cold, repeats)
-    t_loop = _median_time(loop, max(1, repeats // 3))
-    t_slow = _median_time(
+    t_cold = median_time(cold, repeats)
+    t_loop = median_time(loop, max(1, repeats // 3))
+    t_slow = median_time(
         lambda: [
             _per_frame(g, c.start, c.end)
             for g, c in zip(gaits[:n_slow], cycles[:n_slow], strict=True)

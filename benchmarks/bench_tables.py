@@ -12,12 +12,11 @@ Usage: ``python benchmarks/bench_tables.py [--quick]``
 from __future__ import annotations
 
 import csv
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
+from run_all import median_time
 
 COLUMNS = ("rater", "gait_id", "emotion", "rating", "seconds")
 
@@ -33,15 +32,6 @@ def write_ratings(path: Path, rows: int, seed: int = 0) -> Path:
                                           rng.gamma(4.0, 1.5, rows).round(3), strict=True)):
             w.writerow((f"R{k // 500:03d}", f"g{k % 500:04d}", emotions[e], int(r), s))
     return path
-
-
-def _median_s(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
 
 
 def run(quick: bool = False) -> list[dict]:
@@ -68,10 +58,10 @@ def run(quick: bool = False) -> list[dict]:
         a = strict_frame()
         b = pd.read_csv(path, dtype={"rater": str, "gait_id": str, "emotion": str})
         pd.testing.assert_frame_equal(a, b)
-        t_strict = _median_s(strict, repeats)
-        t_frame = _median_s(strict_frame, repeats)
-        t_pandas = _median_s(lambda: pd.read_csv(path), repeats)
-        t_csv = _median_s(bare_csv, repeats)
+        t_strict = median_time(strict, repeats)
+        t_frame = median_time(strict_frame, repeats)
+        t_pandas = median_time(lambda: pd.read_csv(path), repeats)
+        t_csv = median_time(bare_csv, repeats)
     return [
         {"benchmark": f"strict read, {rows} rows x 5 columns (cells checked, no frame)",
          "subject": "read_data_table", "baseline": "csv.reader (no checks)",
