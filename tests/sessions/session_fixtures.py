@@ -2,17 +2,9 @@
 
 from __future__ import annotations
 
-import sqlite3
 from pathlib import Path
 
-
-def dump(db: Path) -> str:
-    """The whole database as SQL text (equal dumps: equal contents)."""
-    conn = sqlite3.connect(db)
-    try:
-        return "\n".join(conn.iterdump())
-    finally:
-        conn.close()
+from db_dump import dump  # noqa: F401 - re-exported for the tests here
 
 
 def gait_experiment(directory: Path) -> Path:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import csv
-import sqlite3
 from pathlib import Path
 
 import pytest
+from db_dump import dump
 
 N_PARTICIPANTS = 6
 
@@ -50,15 +50,6 @@ def write_rows(path: Path, rows: list[list]) -> Path:
     with path.open("w", newline="", encoding="utf-8") as fh:
         csv.writer(fh).writerows(rows)
     return path
-
-
-def dump(db: Path) -> str:
-    """The whole database as SQL text (equal dumps = equal contents)."""
-    conn = sqlite3.connect(db)
-    try:
-        return "\n".join(conn.iterdump())
-    finally:
-        conn.close()
 
 
 @pytest.fixture
