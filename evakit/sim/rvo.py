@@ -90,7 +90,6 @@ class RVOCrowd:
         radius: float = 0.3,
         max_speed: float = 2.5,
     ) -> None:
-        import pyrvo
 
         self.time_step = _positive("time_step", time_step)
         self.neighbor_dist = _positive("neighbor_dist", neighbor_dist)
@@ -105,17 +104,7 @@ class RVOCrowd:
         self.time_horizon_obst = _positive("time_horizon_obst", time_horizon_obst)
         self.radius = _positive("radius", radius)
         self.max_speed = _positive("max_speed", max_speed)
-        self._sim = pyrvo.RVOSimulator()
-        self._sim.set_time_step(self.time_step)
-        # Defaults must be set before any add_agent (else add_agent returns RVO_ERROR).
-        self._sim.set_agent_defaults(
-            self.neighbor_dist,
-            self.max_neighbors,
-            self.time_horizon,
-            self.time_horizon_obst,
-            self.radius,
-            self.max_speed,
-        )
+        self._sim = self._new_simulator()
         self._n = 0
         self._obstacles: list[np.ndarray] = []
         self._processed = False
@@ -124,6 +113,17 @@ class RVOCrowd:
         """Number of pyrvo calls made per kind (for benchmarks)."""
         self.step_times: list[float] | None = None
         """Set to a list to record the wall time (s) of every ``do_step`` call in it."""
+
+    def _new_simulator(self):
+        """An empty RVO2 simulator with this crowd's time step and agent defaults."""
+        import pyrvo
+
+        sim = pyrvo.RVOSimulator()
+        sim.set_time_step(self.time_step)
+        # Defaults must be set before any add_agent (else add_agent returns RVO_ERROR).
+        sim.set_agent_defaults(self.neighbor_dist, self.max_neighbors, self.time_horizon,
+                               self.time_horizon_obst, self.radius, self.max_speed)
+        return sim
 
     # ------------------------------------------------------------------ copying
     def __getstate__(self) -> dict:
@@ -160,15 +160,11 @@ class RVOCrowd:
         return state
 
     def __setstate__(self, state: dict) -> None:
-        import pyrvo
 
         state = dict(state)
         agents = state.pop("_agents")
         self.__dict__.update(state)
-        sim = pyrvo.RVOSimulator()
-        sim.set_time_step(self.time_step)
-        sim.set_agent_defaults(self.neighbor_dist, self.max_neighbors, self.time_horizon,
-                               self.time_horizon_obst, self.radius, self.max_speed)
+        sim = self._new_simulator()
         for poly in self._obstacles:
             sim.add_obstacle(poly.tolist())
         if self._processed:
