@@ -15,6 +15,8 @@ module spells a file name of the layout. The files (docs/file-formats.md describ
       pep/, pep/model.joblib        .pep, .pep_model  (evakit gea evaluate | train)
       trials/<s>__<c>[__<p>].npz    .trials, .trial(s, c, p), .identification_trial(agent)
       trials/manipulation.csv       .manipulation     (evakit simulate trial)
+      trials/conflicts/             .conflicts, conflict_recording(path, stamp, n)
+                                    (live recordings whose name another evakit took first)
       stimuli/, stimuli.csv         .stimuli, .stimuli_csv  (evakit render)
       gait_clips/                   .gait_clips       (evakit render gaits)
       responses.csv, ...            .responses, .identification_responses, .answers(layout)
@@ -52,6 +54,32 @@ ANSWER_FILE_NAMES: dict[str, str] = {
 def trial_stem(scenario: str, condition: str, participant: str | None = None) -> str:
     """``<scenario>__<condition>[__<participant>]``: a trial's manifest and stimulus stem."""
     return f"{scenario}__{condition}" + (f"__{participant}" if participant else "")
+
+
+CONFLICTS_DIR_NAME = "conflicts"
+"""The folder inside ``trials/`` where ``evakit serve`` keeps a live recording whose name
+another evakit (a second server on the same experiment folder) wrote first."""
+
+
+def conflict_recording(recording: Path, stamp: str, n: int = 1) -> Path:
+    """Where a live recording that could not take the name ``recording`` is kept:
+    ``<folder>/conflicts/<stem>.conflict-<stamp>[-<n>].npz`` (``-<n>`` from n = 2).
+
+    A folder of its own, so that every listing of the trials (``trials/*.npz``, ``evakit render
+    trials --recorded``) leaves it out; the stem keeps the recording's ids, and
+    :func:`is_conflict_recording` tells such a file even when it is moved beside the trials.
+
+    >>> conflict_recording(Path("trials/crossing__eva-g__P01.npz"), "20261215T110203Z").as_posix()
+    'trials/conflicts/crossing__eva-g__P01.conflict-20261215T110203Z.npz'
+    """
+    extra = "" if n == 1 else f"-{n}"
+    return (Path(recording).parent / CONFLICTS_DIR_NAME
+            / f"{Path(recording).stem}.conflict-{stamp}{extra}.npz")
+
+
+def is_conflict_recording(path: str | Path) -> bool:
+    """Whether ``path`` is named as :func:`conflict_recording` names a file."""
+    return ".conflict-" in Path(path).name
 
 
 def identification_stem(agent: str) -> str:
@@ -186,6 +214,12 @@ class ExperimentDir:
     def trial(self, scenario: str, condition: str, participant: str | None = None) -> Path:
         """``trials/<scenario>__<condition>[__<participant>].npz``."""
         return self.trials / f"{trial_stem(scenario, condition, participant)}.npz"
+
+    @property
+    def conflicts(self) -> Path:
+        """``trials/conflicts/``: live recordings kept under a conflict name
+        (:func:`conflict_recording`)."""
+        return self.trials / CONFLICTS_DIR_NAME
 
     @property
     def manipulation(self) -> Path:

@@ -10,6 +10,10 @@
   the user's input) replace only files evakit wrote itself (told by a CSV's header line or by
   the folder's :data:`OUTPUTS_RECORD`), or with consent; each is written under a temporary name
   and moved into place.
+- :func:`write_new_file`, :func:`keep_new_file`: a file that must never replace another (a live
+  recording: two servers on one experiment folder could both pass an existence check) is
+  written under a unique temporary name and then hard-linked to its name, which fails when the
+  name is taken; :func:`keep_new_file` then keeps it under another name.
 
 A library function calls these before it writes anything, so the refusal holds from a notebook,
 from ``evakit demo`` and from each command alike; the commands pass their ``--force`` flag as
@@ -18,6 +22,7 @@ from ``evakit demo`` and from each command alike; the commands pass their ``--fo
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -289,6 +294,150 @@ def record_outputs(paths: Iterable[str | Path]) -> None:
                      lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
 
 
+# ------------------------------------------------------------------ files never written over
+
+NO_HARD_LINKS = frozenset(
+    getattr(errno, name) for name in ("EPERM", "ENOTSUP", "EOPNOTSUPP", "ENOSYS", "EXDEV")
+    if hasattr(errno, name))
+"""``os.link`` errors that mean the file system cannot hard-link here (FAT, some network
+shares), not that the name is taken: :func:`write_new_file` then creates the file itself."""
+
+
+def partial_file(path: str | Path) -> Path:
+    """A new, empty file of a unique name beside ``path`` (``.<name>.<random>.partial``, made
+    with ``O_EXCL``: no other writer, in this process or another, gets the same name), with the
+    permissions a new file would get. Its name ends in ``.partial``, so no glob of the
+    finished files' suffix (``*.npz``, ``*.csv``) lists it."""
+    path = Path(path)
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    os.close(fd)
+    os.chmod(name, 0o666 & ~_umask())
+    return Path(name)
+
+
+def replace_bytes(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` at ``path``, replacing what is there: a unique temporary name
+    (:func:`partial_file`), then one ``os.replace``; a failed write leaves ``path`` as it was."""
+    path = Path(path)
+    tmp = partial_file(path)
+    try:
+        tmp.write_bytes(data)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_new_file(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` as a new file at ``path``; an existing file of that name is never touched.
+
+    The bytes go to a unique temporary name beside ``path`` (:func:`partial_file`), are flushed
+    to disk, and the file is then hard-linked to ``path`` (``os.link`` fails when the name
+    exists, however many processes race for it) and the temporary name removed: ``path`` appears
+    whole or not at all. Where the file system has no hard links (:data:`NO_HARD_LINKS`) the file
+    is created with ``open(path, "xb")`` (exclusive too, but visible while it is written; a
+    failed write removes it).
+
+    Parameters
+    ----------
+    path : str or Path
+        The new file (its folder must exist).
+    data : bytes
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    FileExistsError
+        ``path`` exists (nothing was written there).
+    """
+    path = Path(path)
+    tmp = partial_file(path)
+    try:
+        with tmp.open("wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        try:
+            os.link(tmp, path)
+        except FileExistsError:
+            raise
+        except OSError as exc:
+            if exc.errno not in NO_HARD_LINKS:
+                raise
+            _create_exclusive(path, data)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def _create_exclusive(path: Path, data: bytes) -> None:
+    """``data`` into a new file ``path`` opened with ``"xb"`` (FileExistsError when taken)."""
+    with path.open("xb") as fh:
+        try:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        except BaseException:
+            fh.close()
+            path.unlink(missing_ok=True)
+            raise
+
+
+MAX_ALTERNATIVES = 1000
+"""How many other names :func:`keep_new_file` tries before it gives up."""
+
+
+def keep_new_file(path: str | Path, data: bytes, *, replace: bool,
+                  elsewhere: Callable[[int], Path]) -> Path:
+    """Write ``data`` at ``path`` without ever replacing a file; when ``path`` is taken, keep
+    the bytes under another name.
+
+    Parameters
+    ----------
+    path : str or Path
+        The name wanted (its folder is created).
+    data : bytes
+    replace : bool
+        Replace a file at ``path`` (the commands' ``--force``, :func:`replace_bytes`).
+    elsewhere : callable
+        ``elsewhere(n)`` for n = 1, 2, ...: the n-th other name to try when ``path`` is taken
+        (each is written with :func:`write_new_file` too, so none replaces a file either; its
+        folder is created).
+
+    Returns
+    -------
+    Path
+        Where the bytes are: ``path``, or the first free ``elsewhere(n)``.
+
+    Raises
+    ------
+    OverwriteError
+        ``path`` and the first :data:`MAX_ALTERNATIVES` other names are all taken.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if replace:
+        return replace_bytes(path, data)
+    try:
+        return write_new_file(path, data)
+    except FileExistsError:
+        pass
+    for n in range(1, MAX_ALTERNATIVES + 1):
+        other = Path(elsewhere(n))
+        other.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            return write_new_file(other, data)
+        except FileExistsError:
+            continue
+    raise OverwriteError(f"{path} exists and so do {MAX_ALTERNATIVES} other names for it "
+                         f"(such as {Path(elsewhere(1))}); nothing was written")
+
+
 def _read_record(folder: Path) -> dict[str, str] | None:
     """The ``name -> sha256`` of ``folder``'s record, or None when it has none (or the file
     of that name is not one)."""
@@ -311,6 +460,15 @@ def _sha256(path: Path) -> str:
 
 
 def _umask() -> int:
+    """This process's umask: read from ``/proc/self/status`` where Linux has it (setting it to
+    read it back would, for a moment, give files other threads create no umask at all)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
     current = os.umask(0)
     os.umask(current)
     return current

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from evakit.config.schema import Study
-from evakit.contracts.layout import ExperimentDir, trial_stem
+from evakit.contracts.layout import ExperimentDir, is_conflict_recording, trial_stem
 from evakit.errors import RenderError
 
 STIMULI_COLUMNS: tuple[str, ...] = (
@@ -102,13 +102,15 @@ def plan_recorded(study: Study, experiment_dir: str | Path) -> list[TrialJob]:
     participant's recorded eye; sorted by file name.
 
     A recording is a ``<scenario>__<condition>__<participant>.npz`` of the study's ids that
-    holds a participant pose track.
+    holds a participant pose track; a recording kept under a conflict name
+    (:func:`evakit.contracts.layout.conflict_recording`, in ``trials/conflicts/`` or moved
+    beside the trials) is not one.
     """
     exp = Path(experiment_dir)
     jobs = []
     for path in sorted((exp / "trials").glob("*__*__*.npz")):
         parts = path.stem.split("__")
-        if len(parts) != 3 or parts[0] not in study.scenario_ids \
+        if is_conflict_recording(path) or len(parts) != 3 or parts[0] not in study.scenario_ids \
                 or parts[1] not in study.condition_ids:
             continue
         try:

@@ -31,17 +31,18 @@ from __future__ import annotations
 
 import io
 import json
-import os
 import zipfile
 import zlib
 from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from evakit.config.schema import Layout, Study
-from evakit.contracts.layout import ExperimentDir
+from evakit.contracts.layout import ExperimentDir, conflict_recording
+from evakit.contracts.overwrite import keep_new_file, replace_bytes
 from evakit.errors import SimulationError
 from evakit.gait.library import GaitLibrary
 from evakit.gait.skeleton import N_JOINTS
@@ -147,16 +148,51 @@ class Trial:
             "pose_log": np.asarray(self.pose_log, dtype=np.float64).reshape(-1, 9),
         }
 
-    def save(self, path: str | Path) -> Path:
-        """Write the manifest to ``path`` (exactly that name; folders created); returns it."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+    def to_bytes(self) -> bytes:
+        """The manifest's ``.npz`` bytes, as :meth:`save` writes them."""
         buf = io.BytesIO()
         np.savez(buf, **self.arrays())
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_bytes(buf.getvalue())
-        os.replace(tmp, path)
-        return path
+        return buf.getvalue()
+
+    def save(self, path: str | Path) -> Path:
+        """Write the manifest to ``path`` (exactly that name; folders created); returns it.
+
+        The bytes go to a temporary name of this writer's own beside ``path``, then replace
+        ``path`` in one step (:func:`evakit.contracts.overwrite.replace_bytes`): two processes
+        saving the same trial at once each write whole files."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return replace_bytes(path, self.to_bytes())
+
+    def save_new(self, path: str | Path, *, replace: bool = False,
+                 now: datetime | None = None) -> Path:
+        """Write the manifest to ``path`` only if no file has that name, else keep it under a
+        conflict name; returns where it is.
+
+        For live recordings (``evakit serve``): two servers on one experiment folder may both
+        find a participant's recording absent when the trial starts. The file is written
+        exclusively (:func:`evakit.contracts.overwrite.write_new_file`: it appears whole, and
+        never replaces another); when ``path`` was taken meanwhile, the bytes are kept at
+        :func:`evakit.contracts.layout.conflict_recording` (``trials/conflicts/<stem>.conflict-
+        <UTC time>[-n].npz``), which never replaces a file either.
+
+        Parameters
+        ----------
+        path : str or Path
+        replace : bool
+            Replace a file at ``path`` instead (``evakit serve --force``).
+        now : datetime, optional
+            The time in the conflict name (default: now, UTC).
+
+        Returns
+        -------
+        Path
+            ``path``, or the conflict name the recording was kept under.
+        """
+        stamp = (now or datetime.now(UTC)).astimezone(UTC)
+        text = stamp.strftime("%Y%m%dT%H%M%SZ")
+        return keep_new_file(path, self.to_bytes(), replace=replace,
+                             elsewhere=lambda n: conflict_recording(Path(path), text, n))
 
 
 def load_trial(path: str | Path) -> Trial:

@@ -14,6 +14,7 @@ import concurrent.futures
 import contextlib
 import gc
 import json
+import logging
 import math
 import sys
 import time
@@ -33,6 +34,8 @@ from evakit.sim.trial import (
     recorded_arrays,
 )
 from evakit.web.protocol import Pose, PoseGate, encode_frame
+
+LOG = logging.getLogger("evakit.web")
 
 LIVE_RATE_HZ = 90.0
 """Engine steps per second of a live trial (a headset's display rate)."""
@@ -460,26 +463,60 @@ _SAVER = concurrent.futures.ThreadPoolExecutor(max_workers=4, thread_name_prefix
 """Where recordings are saved, off the event loop (threads start when first used)."""
 
 
-def save_recording(live: LiveTrial, path: Path) -> Path:
-    """Save what ``live`` recorded so far as its trial manifest at ``path``; returns the path."""
-    return live.trial().save(path)
+def save_recording(live: LiveTrial, path: Path, *, replace: bool = False) -> Path:
+    """Save what ``live`` recorded so far as its trial manifest at ``path``, never over another
+    file (:meth:`evakit.sim.trial.Trial.save_new`); returns where it was kept.
+
+    Parameters
+    ----------
+    live : LiveTrial
+    path : Path
+        The recording's name.
+    replace : bool
+        Replace a file at ``path`` (``evakit serve --force``).
+
+    Returns
+    -------
+    Path
+        ``path``, or the conflict name it was kept under when another writer (a second server
+        on the same experiment folder) took ``path`` during the trial.
+    """
+    return live.trial().save_new(path, replace=replace)
 
 
-def save_in_thread(live: LiveTrial, path: Path) -> concurrent.futures.Future:
-    """:func:`save_recording` in a thread of this process; the future's result is the path."""
-    return _SAVER.submit(save_recording, live, path)
+def save_in_thread(live: LiveTrial, path: Path, *,
+                   replace: bool = False) -> concurrent.futures.Future:
+    """:func:`save_recording` in a thread of this process; the future's result is where the
+    recording was kept."""
+    return _SAVER.submit(save_recording, live, path, replace=replace)
+
+
+def report_conflict(participant: str, wanted: Path, kept: Path) -> str:
+    """The server's log line for a recording kept under a conflict name (logged as a warning
+    on ``evakit.web``); returns it."""
+    message = (f"evakit serve: {wanted} was written by another evakit while {participant}'s "
+               f"trial ran (two servers on one experiment folder?); nothing was overwritten: "
+               f"this recording is kept as {kept}")
+    LOG.warning("%s", message)
+    return message
 
 
 async def run_session(live: LiveTrial, ws, save_to: Path | None,
-                      submit_save=save_in_thread) -> Path | None:
+                      submit_save=save_in_thread, *, replace: bool = False) -> Path | None:
     """Step ``live`` in real time over ``ws`` until it ends; save the recording.
 
     The trial ends when every frame is stepped, the client sends ``{"type": "end"}`` or the
     socket closes; what was recorded is saved to ``save_to`` in each case (when at least one
-    frame was stepped) with ``submit_save(live, save_to)``, which returns a
+    frame was stepped) with ``submit_save(live, save_to, replace=replace)``, which returns a
     :class:`concurrent.futures.Future` of the path: by default a thread of this process; the
     server gives :meth:`evakit.web.workers.TrialWorkers.submit_save` (a worker process), so
-    that the other sessions keep stepping. Returns the saved path (None when nothing was saved).
+    that the other sessions keep stepping. Returns where the recording was saved (None when
+    nothing was saved).
+
+    The save never replaces a file unless ``replace`` (:func:`save_recording`): when another
+    writer took ``save_to`` during the trial, the recording is kept under a conflict name, the
+    server logs it (:func:`report_conflict`), and the ``end`` message says so (``conflict``:
+    the name wanted; ``kept_as``: where the recording is, relative to ``save_to``'s folder).
     """
     stop = asyncio.Event()
 
@@ -557,7 +594,9 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None,
         # recorded, saved at once on this thread
         live.ended_by = live.ended_by or "stopped"
         if save_to is not None and live.recorder.count > 0:
-            save_recording(live, save_to)
+            kept = save_recording(live, save_to, replace=replace)
+            if kept != save_to:
+                report_conflict(live.participant, save_to, kept)
         raise
     finally:
         stop.set()
@@ -568,19 +607,25 @@ async def run_session(live: LiveTrial, ws, save_to: Path | None,
     if save_to is not None and live.recorder.count > 0:
         # off the event loop: the manipulation check and the compression took 5-30 ms on it,
         # a stall for every other session
-        job = submit_save(live, save_to)
+        job = submit_save(live, save_to, replace=replace)
         try:
             saved = await asyncio.shield(asyncio.wrap_future(job))
         except asyncio.CancelledError:
-            job.result()  # stopped while saving: wait for the file (never left half-written)
+            # stopped while saving: wait for the file (never left half-written)
+            kept = job.result()
+            if kept != save_to:
+                report_conflict(live.participant, save_to, kept)
             raise
+    end = {"type": "end", "ended_by": live.ended_by,
+           "recording": saved.name if saved else None,
+           "frames": live.recorder.count, "poses": live.gate.counts()}
+    if saved is not None and saved != save_to:
+        report_conflict(live.participant, save_to, saved)
+        end.update(conflict=save_to.name,
+                   kept_as=saved.relative_to(save_to.parent).as_posix())
     if not closed:
         try:
-            await ws.send_text(json.dumps({
-                "type": "end", "ended_by": live.ended_by,
-                "recording": saved.name if saved else None,
-                "frames": live.recorder.count, "poses": live.gate.counts(),
-            }))
+            await ws.send_text(json.dumps(end))
             await ws.close()
         except Exception:  # noqa: BLE001 - already closed
             pass

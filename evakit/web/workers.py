@@ -144,8 +144,9 @@ def _build_in_worker(*args):
     return build_live_parts(_STUDY, *args)
 
 
-def save_checked(trial: Trial, check: CheckSettings, path: Path) -> Path:
-    """Add the manipulation check to a recorded ``trial`` and save it at ``path``.
+def save_checked(trial: Trial, check: CheckSettings, path: Path, replace: bool = False) -> Path:
+    """Add the manipulation check to a recorded ``trial`` and save it at ``path``, never over
+    another file unless ``replace`` (:meth:`evakit.sim.trial.Trial.save_new`).
 
     Parameters
     ----------
@@ -153,23 +154,26 @@ def save_checked(trial: Trial, check: CheckSettings, path: Path) -> Path:
         Recorded without its check (:meth:`evakit.web.live.LiveTrial.trial` ``check=False``).
     check : CheckSettings
     path : Path
+    replace : bool
+        Replace a file at ``path`` (``evakit serve --force``).
 
     Returns
     -------
     Path
-        ``path``, written (temporary name, then renamed).
+        Where it was written: ``path``, or the conflict name it was kept under when ``path``
+        was taken.
     """
-    return add_manipulation_check(trial, check).save(path)
+    return add_manipulation_check(trial, check).save_new(path, replace=replace)
 
 
 def _save_shared(light: Trial, layout: FramesLayout, count: int, check: CheckSettings,
-                 path: Path) -> Path:
+                 path: Path, replace: bool = False) -> Path:
     """In the worker: :func:`save_checked` of ``light`` with its first ``count`` frames read
     from the shared block of ``layout``."""
     arrays = attach(layout)
     return save_checked(
         dataclasses.replace(light, **{k: a[:count] for k, a in arrays.items()}),
-        check, path)
+        check, path, replace)
 
 
 LOST = (BrokenProcessPool, KeyboardInterrupt, SystemExit)
@@ -308,9 +312,10 @@ class TrialWorkers:
         live.shared_frames = frames
         return live
 
-    def submit_save(self, live, path: Path) -> concurrent.futures.Future:
-        """Save what ``live`` (a :class:`~evakit.web.live.LiveTrial`) recorded at ``path``;
-        the future's result is the path.
+    def submit_save(self, live, path: Path, *, replace: bool = False) -> concurrent.futures.Future:
+        """Save what ``live`` (a :class:`~evakit.web.live.LiveTrial`) recorded at ``path``
+        (:func:`save_checked`: never over another file unless ``replace``); the future's result
+        is where it was kept.
 
         A trial recorded in shared memory (built by :meth:`build` with a worker) is saved by
         the worker from there: only the block's name and the small arrays (the pose log, the
@@ -319,8 +324,10 @@ class TrialWorkers:
         trial = live.trial(check=False)
         frames: SharedFrames | None = live.shared_frames
         if frames is None:
-            return self._submit(save_checked, (trial, setup.check, Path(path)), save_checked)
+            return self._submit(save_checked, (trial, setup.check, Path(path), replace),
+                                save_checked)
         light = dataclasses.replace(trial, **dict.fromkeys(frames.layout_keys))
         return self._submit(
-            _save_shared, (light, frames.layout, trial.num_frames, setup.check, Path(path)),
-            lambda *_: save_checked(trial, setup.check, Path(path)))
+            _save_shared,
+            (light, frames.layout, trial.num_frames, setup.check, Path(path), replace),
+            lambda *_: save_checked(trial, setup.check, Path(path), replace))

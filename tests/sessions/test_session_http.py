@@ -245,3 +245,15 @@ def test_the_researcher_page_needs_its_token(app, sexp):
     tab = Tab(client, sexp, "P01")
     assert client.get(f"/researcher?key={tab.key}").status_code == 401
     assert client.get("/researcher?token=R").status_code == 200
+
+
+def test_the_researcher_page_lists_recordings_kept_under_a_conflict_name(app, sexp):
+    """A live recording another server took the name of is kept in trials/conflicts/: the
+    researcher is told on the sessions page (nothing is shown when there is none)."""
+    client = TestClient(app)
+    assert "id='conflicts'" not in client.get("/researcher?token=R").text
+    kept = sexp / "trials" / "conflicts" / "garden__eva-g__P01.conflict-20261215T110203Z.npz"
+    kept.parent.mkdir(parents=True)
+    kept.write_bytes(b"kept")
+    text = client.get("/researcher?token=R").text
+    assert "id='conflicts'" in text and kept.name in text and "nothing was overwritten" in text

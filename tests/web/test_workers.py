@@ -86,7 +86,7 @@ def test_the_worker_saves_the_bytes_the_server_would(exp, workers):
     assert theirs.read_bytes() == mine.read_bytes()
     trial = load_trial(theirs)
     assert trial.num_frames == live.frames - 5 and trial.meta["manipulation"]
-    assert not list((exp / "trials").glob("*.tmp"))
+    assert not list((exp / "trials").glob(".*partial"))
     name = live.shared_frames.layout.name
     assert name.startswith(f"evakit-{os.getpid()}-")
     live.release()
@@ -94,6 +94,22 @@ def test_the_worker_saves_the_bytes_the_server_would(exp, workers):
     if SHM.is_dir():
         assert not (SHM / name.lstrip("/")).exists()
     assert live.recorder.joints[0].sum() == load_trial(theirs).joints[0].sum()  # still mapped
+
+
+def test_the_worker_never_saves_over_a_recording_unless_told_to(exp, workers):
+    """A recording whose name another server took meanwhile is kept in trials/conflicts/ by
+    the worker too; ``replace=True`` (``evakit serve --force``) replaces it."""
+    path = exp / "trials" / "garden__eva-g__W09.npz"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(b"another server's recording")
+    live = build(workers, exp, "W09")
+    walk(live, frames=4)
+    kept = workers.submit_save(live, path).result(60)
+    assert path.read_bytes() == b"another server's recording"
+    assert kept.parent == exp / "trials" / "conflicts" and load_trial(kept).num_frames == 4
+    assert workers.submit_save(live, path, replace=True).result(60) == path
+    assert load_trial(path).num_frames == 4
+    live.release()
 
 
 def test_a_trial_that_cannot_be_built_says_why_through_the_worker(exp, workers):

@@ -459,6 +459,7 @@ def _researcher_body(srv: SessionServer, clips: list[str] | None) -> str:
         f"<td>{'' if i is None else '#' + str(i)}</td></tr>" for t, p, pg, c, i in log)
     return (
         f"<h1>{esc(study.title or study.name)}: sessions</h1>"
+        f"{_conflicts_note(srv)}"
         f"<p>{len(rows)} participants scheduled, {status.complete_participants} complete. "
         f"Stimuli: {esc(srv.settings.stimuli)}. Database {esc(srv.db)}.</p>"
         f"<p id='perception'>{_perception_summary(srv, clips)} "
@@ -471,6 +472,22 @@ def _researcher_body(srv: SessionServer, clips: list[str] | None) -> str:
         "<h2>Session log</h2><table id='log'><tr><th scope='col'>time (UTC)</th>"
         "<th scope='col'>participant</th><th scope='col'>page</th><th scope='col'>client</th>"
         f"<th scope='col'>ingest</th></tr>{log_rows}</table>")
+
+
+def _conflicts_note(srv: SessionServer) -> str:
+    """The live recordings kept under a conflict name (``trials/conflicts/``), or ''."""
+    try:
+        kept = sorted(p.name for p in srv.exp.conflicts.glob("*.npz"))
+    except OSError:
+        kept = []
+    if not kept:
+        return ""
+    items = "".join(f"<li>{esc(name)}</li>" for name in kept)
+    return (f"<div id='conflicts' class='error' role='alert'><p>{len(kept)} live recording(s) "
+            f"are kept in {esc(srv.exp.conflicts)} because another evakit (a second server on "
+            "this experiment folder?) had written a recording of the same name first; nothing "
+            "was overwritten. Compare each with the recording of its name in trials/ and keep "
+            f"the right one:</p><ul>{items}</ul></div>")
 
 
 def _perception_summary(srv: SessionServer, clips: list[str] | None) -> str:

@@ -12,7 +12,9 @@
 
 A scenario or condition not in the config is a 404 saying which ids exist; a participant id
 that cannot be a file name is a 400; a recording that exists already is a 409 (unless the server
-runs with ``--force``).
+runs with ``--force``). That check is made when the trial starts; the recording is written when
+it ends, exclusively (never over a file another server wrote meanwhile: that one is kept, and
+this one goes to ``trials/conflicts/``, see :func:`evakit.web.live.run_session`).
 """
 
 from __future__ import annotations
@@ -210,7 +212,7 @@ def routes(settings: ServerSettings) -> list:
             try:
                 await ws.accept()
                 await ws.send_json(trial.hello(f"/scene/{s}.glb"))
-                await run_session(trial, ws, path, workers.submit_save)
+                await run_session(trial, ws, path, workers.submit_save, replace=settings.force)
             finally:
                 trial.release()  # run_session returns once the recording is saved
         finally:

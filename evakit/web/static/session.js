@@ -11,7 +11,14 @@ function open(text) {
 }
 window.addEventListener('message', (ev) => {
   if (ev.origin !== location.origin || !ev.data) return;
-  if (ev.data.type === 'evakit-trial-end') open('The scene has ended: please answer below.');
+  if (ev.data.type === 'evakit-trial-end') {
+    // a recording kept under a conflict name (another server wrote its name first): the
+    // researcher page lists it; the participant goes on
+    open(ev.data.conflict
+      ? 'The scene has ended: please answer below, and tell the researcher that the ' +
+        'recording was kept under another name.'
+      : 'The scene has ended: please answer below.');
+  }
   if (ev.data.type === 'evakit-trial-error') open('The scene could not be shown: ' + ev.data.message);
 });
 const video = document.querySelector('video.stage');

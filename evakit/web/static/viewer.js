@@ -154,7 +154,8 @@ function connect() {
     } else if (msg.type === 'end') {
       state.end = msg;
       state.status = 'ended';
-      tellParent({ type: 'evakit-trial-end', recording: msg.recording || null });
+      tellParent({ type: 'evakit-trial-end', recording: msg.recording || null,
+        conflict: msg.conflict || null });
     } else if (msg.type === 'error') {
       state.error = msg.message;
       state.status = 'error';
@@ -173,7 +174,11 @@ function hudText() {
   const lines = [`${h.scenario} / ${h.condition} / ${h.participant}   ${state.status}`,
     `${t.toFixed(1)} / ${h.duration_s.toFixed(0)} s   ${clock.fps(1000).toFixed(0)} fps   quality ${quality.name}`];
   if (!renderer.xr.isPresenting) lines.push('drag or double-click: look   WASD/arrows: walk');
-  if (state.end) lines.push(`trial over: ${state.end.recording || 'nothing'} recorded`);
+  if (state.end && state.end.conflict) {
+    // another server wrote this recording's name first: nothing was overwritten
+    lines.push(`trial over: ${state.end.conflict} was already written by another evakit; ` +
+      `this recording is kept as ${state.end.kept_as}: tell the researcher`);
+  } else if (state.end) lines.push(`trial over: ${state.end.recording || 'nothing'} recorded`);
   return lines.join('\n');
 }
 
