@@ -16,7 +16,10 @@
   step. A second row starts the four sessions 1 s apart, so that every trial is built and
   every recording saved while the others step (what a lab does). Each row also gives, measured
   at the same time, four bare 90 Hz asyncio timers doing no work in a process of their own:
-  the late wake-ups that this machine gives any event loop under the same load.
+  the late wake-ups that this machine gives any event loop under the same load. The server
+  runs its event loop under real-time scheduling where this user may (``evakit serve``'s
+  default, see the first row); a third row runs the four sessions at once on a server started
+  with ``--no-realtime``, the normal policy, in the same run.
 
 The clients run in this process, the server in another, on the same cores: with four clients
 at 90 Hz the measuring process takes a share of the CPU the server would have alone, and any
@@ -211,12 +214,16 @@ def live_meta(exp: Path, participant: str) -> dict:
 def run(quick: bool = False) -> list[dict]:
     import os
 
+    from evakit.web.realtime import probe_realtime
+
     load = os.getloadavg()[0]
+    scheduling = probe_realtime().description
     seconds = 10.0 if quick else 30.0
     live_ms, offline_ms = step_times(seconds)
     rows = [{
         "benchmark": f"live step p99, 8 agents, 90 Hz ({len(live_ms)} steps; p50 "
-                     f"{np.median(live_ms):.2f} ms; load average {load:.1f})",
+                     f"{np.median(live_ms):.2f} ms; load average {load:.1f}; the server's "
+                     f"event loop: {scheduling})",
         "subject": "live step: pose in + EVA step + moving RVO2 obstacle + frame out",
         "baseline": "offline step, fixed eye (same trial, same process)",
         "subject_median_s": float(np.percentile(live_ms, 99)) / 1e3,
@@ -255,6 +262,15 @@ def run(quick: bool = False) -> list[dict]:
         asyncio.run(staggered())
         stagger_timers = timer_counts(timers)
         stagger_live = [live_meta(exp, f"S{k}") for k in range(4)]
+    with served(session_s, ("--no-realtime",)) as (url, exp):
+        async def four_normal():
+            return await asyncio.gather(*(live_client(url, f"N{k}", session_s)
+                                          for k in range(4)))
+
+        timers = bare_timers(session_s)
+        asyncio.run(four_normal())
+        normal_timers = timer_counts(timers)
+        normal_live = [live_meta(exp, f"N{k}") for k in range(4)]
     lat = np.array(one["latency_ms"])
     rows.append({
         "benchmark": f"pose in -> agents out p95, loopback, 90 Hz ({len(lat)} poses; p50 "
@@ -272,6 +288,7 @@ def run(quick: bool = False) -> list[dict]:
          f"; {sum(m['unsent_frames'] for m in four_live)} frames not sent; pose->frame p95 "
          f"{np.percentile(lat4, 95):.1f} ms"),
         (f"4 live sessions started {STAGGER_S:g} s apart", stagger_live, stagger_timers, ""),
+        ("4 live sessions at once, server --no-realtime", normal_live, normal_timers, ""),
     ):
         four_s = lateness(metas)
         rows.append({

@@ -128,7 +128,7 @@ def run(quick: bool = False) -> list[dict]:
         raise RuntimeError("needs Debian's chromium and chromium-driver")
     rounds, seconds = (2, 4.0) if quick else (4, 6.0)
     rows = []
-    with served(600.0) as (url, _):
+    with served(600.0) as (url, exp):
         for width, height, quality in ((1280, 720, "default"), (640, 360, "default"),
                                        (1280, 720, "high")):
             viewer, bare = measure(url, width, height, quality, rounds, seconds)
@@ -145,7 +145,40 @@ def run(quick: bool = False) -> list[dict]:
                 "baseline_median_s": 1.0 / b if b else None,
                 "ratio": (b / v) if v else None,
             })
+        rows.append(server_lateness_while_drawing(exp))
     return rows
+
+
+def server_lateness_while_drawing(exp: Path, wait_s: float = 10.0) -> dict:
+    """The late steps of the viewer's trials (``meta.live``): the server stepping on the same
+    cores as a browser that keeps them busy, the desktop case."""
+    import json
+
+    import numpy as np
+
+    deadline = time.monotonic() + wait_s  # the last trial's recording is saved as it ends
+    seen, since = -1, time.monotonic()
+    while time.monotonic() < deadline and time.monotonic() - since < 2.0:
+        n = len(list((exp / "trials").glob("*.npz")))
+        if n != seen:
+            seen, since = n, time.monotonic()
+        time.sleep(0.2)
+    metas = [json.loads(str(np.load(f)["meta"]))["live"]
+             for f in sorted((exp / "trials").glob("*.npz"))]
+    steps = sum(m["steps"] for m in metas)
+    late = sum(m["late_steps"] for m in metas)
+    worst = max((m["max_lateness_ms"] for m in metas), default=float("nan"))
+    p99 = max((m["step_ms_p99"] or 0.0 for m in metas), default=float("nan"))
+    return {
+        "benchmark": f"server while the browser drew ({len(metas)} viewer trials): {late} of "
+                     f"{steps} steps > 1 period late, worst {worst:.0f} ms, step p99 up to "
+                     f"{p99:.2f} ms",
+        "subject": "worst step lateness of the viewer's trials",
+        "baseline": "one 90 Hz period",
+        "subject_median_s": worst / 1e3,
+        "baseline_median_s": 1 / 90,
+        "ratio": worst / 1e3 * 90,
+    }
 
 
 def main() -> None:

@@ -31,9 +31,14 @@ from evakit._cli.options import config_argument, experiment_dir_option
 @click.option("--perception", "perception", type=click.IntRange(min=1), default=None,
               help="Also serve the gait perception study at /perception: each rater rates "
               "this many clips of `evakit render gaits` on every emotion.")
+@click.option("--realtime/--no-realtime", default=None,
+              help="Step the live trials under real-time scheduling (Linux SCHED_RR), so "
+              "that a browser or other work on the same cores does not delay a step. "
+              "Default: used where this user may, else the normal policy (said at start); "
+              "--realtime: refuse to start without it.")
 def serve_command(config: Path, experiment_dir: Path | None, host: str, port: int,
                   token: str | None, rate: float, duration: float | None, force: bool,
-                  stimuli: str, perception: int | None) -> None:
+                  stimuli: str, perception: int | None, realtime: bool | None) -> None:
     """Serve live trials: the EVA engine in real time and a WebGL/WebXR viewer.
 
     With a recorded schedule (`evakit schedule`) it also runs whole participant sessions:
@@ -81,7 +86,11 @@ def serve_command(config: Path, experiment_dir: Path | None, host: str, port: in
             click.echo(f"perception study ({perception} clips per rater): "
                        f"{url.split('?')[0]}perception")
 
+    def scheduled(how) -> None:
+        click.echo(f"engine: {how.description}")
+
     try:
-        run_server(settings, host, port, on_ready=ready)
+        run_server(settings, host, port, on_ready=ready, realtime=realtime,
+                   on_scheduling=scheduled)
     except KeyboardInterrupt:  # pragma: no cover - interactive stop
         click.echo("stopped")

@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterator
 
 from evakit.errors import ServeError
 from evakit.web.app import ServerSettings, create_app, is_loopback
+from evakit.web.realtime import Scheduling, probe_realtime, release_realtime, request_realtime
 
 
 def bind(host: str, port: int) -> socket.socket:
@@ -56,14 +57,34 @@ def uvicorn_config(app, log_level: str):
 
 
 def run_server(settings: ServerSettings, host: str, port: int, *,
-               on_ready: Callable[[str], None] = print, log_level: str = "warning") -> None:
+               on_ready: Callable[[str], None] = print, log_level: str = "warning",
+               realtime: bool | None = None,
+               on_scheduling: Callable[[Scheduling], None] | None = None) -> None:
     """Serve ``settings`` until interrupted (Ctrl-C).
+
+    Parameters
+    ----------
+    settings : ServerSettings
+    host, port : str, int
+        Where to listen (port 0: any free port).
+    on_ready : callable
+        Called with the URL to open once the server listens.
+    log_level : str
+        uvicorn's.
+    realtime : bool or None
+        Run the event loop, which steps every live trial, under real-time scheduling
+        (:mod:`evakit.web.realtime`): None tries and goes on without it where the system
+        does not allow it, True requires it, False keeps the normal policy.
+    on_scheduling : callable or None
+        Called with the event loop's :class:`~evakit.web.realtime.Scheduling` before
+        ``on_ready``.
 
     Raises
     ------
     ServeError
-        Bound beyond loopback without a token, the port cannot be bound, or the app cannot
-        be made (see :func:`evakit.web.app.create_app`).
+        Bound beyond loopback without a token, the port cannot be bound, real-time scheduling
+        was required and is not allowed, or the app cannot be made (see
+        :func:`evakit.web.app.create_app`).
     """
     import uvicorn
 
@@ -72,6 +93,10 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             f"--host {host} is reachable from other machines: give --token (or let evakit "
             "serve make one; see --help)"
         )
+    if realtime:
+        probe = probe_realtime()  # said at once, not after seconds of warm-up
+        if not probe.realtime:
+            raise ServeError(f"--realtime: {probe.description}")
     from evakit.web.live import prepare_process_for_live, warm_up_live
     from evakit.web.scene import warm_scenes
 
@@ -91,12 +116,22 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             settings.workers.close()
             settings.workers = None
         raise
+    scheduling = Scheduling(False, "normal scheduling (real-time not asked for)")
     try:
+        if realtime is not False:
+            # last, so that the worker process and the warm-up ran under the normal policy
+            scheduling = request_realtime()
+            if realtime and not scheduling.realtime:
+                raise ServeError(f"--realtime: {scheduling.description}")
+        if on_scheduling is not None:
+            on_scheduling(scheduling)
         server = uvicorn.Server(uvicorn_config(app, log_level))
         on_ready(server_url(sock, host, settings.token))
         with exit_on_sigterm():
             server.run(sockets=[sock])
     finally:
+        if scheduling.realtime:
+            release_realtime()  # the clean-up (and the caller) under the normal policy
         sock.close()
         if own_workers:
             settings.workers.close()  # after the recordings it was saving
