@@ -10,18 +10,33 @@ throttling, ``sched_rt_runtime_us``, keeps a share for them whatever happens).
 
 The policy is set with ``SCHED_RESET_ON_FORK``: threads and processes the engine thread starts
 later (thread pools, the trial worker) get the normal policy, so only the event loop runs
-real-time.
+real-time. A :class:`RealtimeGuard` puts the thread back under the normal policy if it ever
+keeps a core busy (more sessions or a higher rate than the machine can step, or a fault), so
+that a real-time loop can never take a core from the rest of the machine for long.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import threading
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
+
+LOG = logging.getLogger("evakit.web")
 
 REALTIME_PRIORITY = 10
 """``SCHED_RR`` priority of the engine thread (1-99): above every normal thread, below the
 real-time threads of audio servers and the kernel (which use 50 and more)."""
+
+MAX_CPU_SHARE = 0.9
+"""A real-time engine thread that uses more than this share of a core for
+:data:`GUARD_STRIKES` windows in a row is put back under the normal policy (four sessions at
+90 Hz use about a quarter of a core)."""
+
+GUARD_WINDOW_S = 1.0
+GUARD_STRIKES = 3
 
 HOW_TO_ALLOW = ("allow it with a real-time priority limit of at least "
                 f"{REALTIME_PRIORITY} for this user (`rtprio` in /etc/security/limits.conf, "
@@ -92,3 +107,85 @@ def is_realtime(pid: int = 0) -> bool:
     """Whether thread ``pid`` (0: the calling one) runs ``SCHED_RR`` or ``SCHED_FIFO``."""
     policy = os.sched_getscheduler(pid) & ~getattr(os, "SCHED_RESET_ON_FORK", 0)
     return policy in (getattr(os, "SCHED_RR", -1), getattr(os, "SCHED_FIFO", -1))
+
+
+class RealtimeGuard:
+    """Watch a real-time thread from a normal one; put it back under the normal policy when it
+    keeps a core busy.
+
+    Parameters
+    ----------
+    native_id : int
+        The watched thread's id (``threading.get_native_id()`` on it).
+    cpu_clock : int
+        Its CPU-time clock (``time.pthread_getcpuclockid(threading.get_ident())`` on it).
+    limit : float
+        CPU share of one core (0-1) that counts as busy in a window.
+    window_s : float
+        How often the share is measured.
+    strikes : int
+        Busy windows in a row before the thread is released.
+    on_release : callable or None
+        Called with the last window's share when the thread is released (default: a warning
+        on the ``evakit.web`` logger).
+
+    Attributes
+    ----------
+    released_share : float or None
+        The CPU share that made the guard release the thread, None while it has not.
+    """
+
+    def __init__(self, native_id: int, cpu_clock: int, *, limit: float = MAX_CPU_SHARE,
+                 window_s: float = GUARD_WINDOW_S, strikes: int = GUARD_STRIKES,
+                 on_release: Callable[[float], None] | None = None) -> None:
+        self.native_id, self.cpu_clock = native_id, cpu_clock
+        self.limit, self.window_s, self.strikes = limit, window_s, strikes
+        self.on_release = on_release or self._warn
+        self.released_share: float | None = None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._watch, name="evakit-realtime-guard",
+                                        daemon=True)
+
+    @classmethod
+    def for_this_thread(cls, **kwargs) -> RealtimeGuard:
+        """A guard (not started) of the calling thread."""
+        return cls(threading.get_native_id(),
+                   time.pthread_getcpuclockid(threading.get_ident()), **kwargs)
+
+    def start(self) -> RealtimeGuard:
+        self._thread.start()
+        return self
+
+    def stop(self) -> None:
+        """Stop watching (the thread's policy is left as it is)."""
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join()
+
+    def _watch(self) -> None:
+        busy = 0
+        try:
+            cpu, wall = time.clock_gettime(self.cpu_clock), time.monotonic()
+        except OSError:  # the thread has ended
+            return
+        while not self._stop.wait(self.window_s):
+            try:
+                now_cpu, now = time.clock_gettime(self.cpu_clock), time.monotonic()
+            except OSError:
+                return
+            share = (now_cpu - cpu) / max(now - wall, 1e-9)
+            cpu, wall = now_cpu, now
+            busy = busy + 1 if share > self.limit else 0
+            if busy >= self.strikes:
+                try:
+                    os.sched_setscheduler(self.native_id, os.SCHED_OTHER, os.sched_param(0))
+                except OSError:  # the thread has ended
+                    return
+                self.released_share = share
+                self.on_release(share)
+                return
+
+    def _warn(self, share: float) -> None:
+        LOG.warning("evakit serve: the engine thread used %.0f %% of a core for %d s; it runs "
+                    "under normal scheduling from now on (too many sessions, or too high a "
+                    "--rate, for this machine?)", 100 * share, self.strikes * self.window_s)

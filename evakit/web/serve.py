@@ -11,7 +11,13 @@ from collections.abc import Callable, Iterator
 
 from evakit.errors import ServeError
 from evakit.web.app import ServerSettings, create_app, is_loopback
-from evakit.web.realtime import Scheduling, probe_realtime, release_realtime, request_realtime
+from evakit.web.realtime import (
+    RealtimeGuard,
+    Scheduling,
+    probe_realtime,
+    release_realtime,
+    request_realtime,
+)
 
 
 def bind(host: str, port: int) -> socket.socket:
@@ -117,6 +123,7 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
             settings.workers = None
         raise
     scheduling = Scheduling(False, "normal scheduling (real-time not asked for)")
+    guard = None
     try:
         if realtime is not False:
             # last, so that the worker process and the warm-up ran under the normal policy
@@ -125,11 +132,15 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
                 raise ServeError(f"--realtime: {scheduling.description}")
         if on_scheduling is not None:
             on_scheduling(scheduling)
+        if scheduling.realtime:
+            guard = RealtimeGuard.for_this_thread().start()
         server = uvicorn.Server(uvicorn_config(app, log_level))
         on_ready(server_url(sock, host, settings.token))
         with exit_on_sigterm():
             server.run(sockets=[sock])
     finally:
+        if guard is not None:
+            guard.stop()
         if scheduling.realtime:
             release_realtime()  # the clean-up (and the caller) under the normal policy
         sock.close()

@@ -16,6 +16,7 @@ from click.testing import CliRunner
 from evakit.web import realtime
 from evakit.web.realtime import (
     REALTIME_PRIORITY,
+    RealtimeGuard,
     is_realtime,
     probe_realtime,
     release_realtime,
@@ -184,3 +185,45 @@ def test_serve_steps_on_a_realtime_loop_and_nothing_else_is(exp):
     finally:
         proc.terminate()
         proc.wait(timeout=30)
+
+
+@needs_permission
+def test_the_guard_releases_a_thread_that_keeps_a_core_busy():
+    def body():
+        request_realtime()
+        released = []
+        guard = RealtimeGuard.for_this_thread(limit=0.5, window_s=0.1, strikes=2,
+                                              on_release=released.append).start()
+        t0 = time.monotonic()
+        while is_realtime() and time.monotonic() - t0 < 5.0:
+            sum(range(20000))  # a loop that never sleeps
+        took = time.monotonic() - t0
+        still = is_realtime()
+        guard.stop()
+        release_realtime()
+        return took, still, released, guard.released_share
+
+    took, still, released, share = in_thread(body)
+    assert not still, "the guard did not release a thread busy for 5 s"
+    assert took < 3.0
+    assert len(released) == 1 and released[0] == share and share > 0.5
+
+
+@needs_permission
+def test_the_guard_leaves_a_thread_that_sleeps_between_steps():
+    def body():
+        request_realtime()
+        guard = RealtimeGuard.for_this_thread(limit=0.5, window_s=0.1, strikes=2).start()
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 0.8:  # 90 Hz steps of about 1 ms
+            t = time.monotonic()
+            while time.monotonic() - t < 0.001:
+                pass
+            time.sleep(1 / 90)
+        still = is_realtime()
+        guard.stop()
+        release_realtime()
+        return still, guard.released_share
+
+    still, share = in_thread(body)
+    assert still and share is None
