@@ -7,6 +7,7 @@ share. Defaults are those of the EVA paper's study (Randhavane et al., SAP 2019)
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Literal
 
@@ -181,6 +182,16 @@ class Participants(Model):
                 ("id_format",),
                 f"'{self.id_format}' makes the id {bad!r}; expected ids that are not blank and "
                 "hold no slash, comma, quote or line break",
+            )
+        from evakit.contracts.csv_out import safe_cell
+
+        bad = next((i for i in ids if safe_cell(i) != i), None)
+        if bad is not None:
+            raise KeyPathError(
+                ("id_format",),
+                f"'{self.id_format}' makes the id {bad!r}, which starts with {bad[0]!r}: "
+                f"evakit's CSV files write such a cell as '{bad} (spreadsheet-safe) and could "
+                "not match it back; expected ids that start with a letter, a digit or '_'",
             )
         if len(set(ids)) != len(ids):
             dup = next(i for i in ids if ids.count(i) > 1)
@@ -459,8 +470,9 @@ class Study(Model):
             if not ids:
                 raise KeyPathError((what,), f"{what} must not be empty")
             for i, ident in enumerate(ids):
+                loc = (what, i) if field is None else (what, i, field)
+                _check_id(loc, what, ident)
                 if ident in ids[:i]:
-                    loc = (what, i) if field is None else (what, i, field)
                     raise KeyPathError(
                         loc, f"duplicate id '{ident}' (also {what}[{ids.index(ident)}]); "
                         f"expected unique {what} ids"
@@ -578,6 +590,28 @@ def _parse_loc(where: str) -> tuple:
         loc.append(name)
         loc.extend(int(i) for i in indices)
     return tuple(loc)
+
+
+_ID = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+"""An id of a scenario, condition, item or emotion: it names files
+(``trials/<scenario>__<condition>.npz``), wide answer columns
+(``<scenario>.<condition>.<item>``) and CSV cells, so it is a plain word."""
+
+
+def _check_id(loc: tuple, what: str, ident: str) -> None:
+    """Refuse an id that a file name, a wide column or a spreadsheet cell would change."""
+    if not _ID.fullmatch(ident):
+        raise KeyPathError(
+            loc, f"the id {ident!r} of {what}: expected letters, digits, '_' and '-' only, "
+            "starting with a letter or digit (ids name files, the wide answer columns "
+            "<scenario>.<condition>.<item> and CSV cells)",
+        )
+    if what in ("scenarios", "conditions") and "__" in ident:
+        raise KeyPathError(
+            loc, f"the id {ident!r} of {what} holds '__', which separates scenario, condition "
+            "and participant in trial and stimulus file names "
+            "(<scenario>__<condition>__<participant>.npz); expected no double underscore",
+        )
 
 
 def _did_you_mean(value: str, allowed) -> str:

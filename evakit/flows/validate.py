@@ -32,6 +32,39 @@ def check_layouts(study: Study) -> dict[str, object]:
     return layouts
 
 
+def check_model_file(study: Study) -> Path | None:
+    """Load the study's fitted response model (``simulation.responses.model_file``), if any.
+
+    Returns
+    -------
+    Path or None
+        The model file, or None when the config names none.
+
+    Raises
+    ------
+    ConfigError
+        The file is missing (the message names the config key), invalid, or does not cover
+        the study's scenarios, items and conditions.
+    """
+    from evakit.participants.model_file import load_fitted_model, model_file_path
+
+    path = model_file_path(study)
+    if path is not None:
+        try:
+            load_fitted_model(path, study)
+        except ConfigError as exc:
+            if "simulation.responses.model_file" in exc.message:
+                raise
+            raise ConfigError(
+                f"{study.source}: simulation.responses.model_file names {path.name}, which "
+                f"does not fit this study (the simulators and 'evakit power' use it; fit one to a "
+                f"pilot with 'evakit power CONFIG --pilot FILE --write-model MODEL.yaml', or "
+                f"remove model_file):\n  "
+                f"{exc.message}"
+            ) from exc
+    return path
+
+
 def validate_study(path: str | Path) -> str:
     """Validate a config and its layouts and return a human-readable summary.
 
@@ -43,6 +76,7 @@ def validate_study(path: str | Path) -> str:
 
     study = load_study(path)
     layouts = check_layouts(study)
+    model_path = check_model_file(study)
     cb = study.counterbalancing
     lines = [f"{study.source}: valid study '{study.name}'"]
     if study.title:
@@ -77,5 +111,7 @@ def validate_study(path: str | Path) -> str:
     lines.append(f"  analysis: alpha {an.alpha:g}, {an.correction}, p-values as {an.p_method}, "
                  f"post hoc {gate}, missing answers {an.missing}, binomial test "
                  f"{an.binomial_alternative}")
+    if model_path is not None:
+        lines.append(f"  simulated participants: fitted model {model_path.name}")
     lines.append(f"  seed: {study.seed}")
     return "\n".join(lines)

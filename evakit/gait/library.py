@@ -163,9 +163,31 @@ def save_library(gaits: Iterable[Gait], directory: str | Path, *,
     return index_path
 
 
+def gait_id_problem(gait_id: str) -> str | None:
+    """Why ``gait_id`` cannot name a gait of a library (None when it can).
+
+    The id is the ``.npz`` stem and a cell of ``index.csv``, ``features.csv`` and ``gea.csv``:
+    it must be a file name, and a cell that evakit's spreadsheet-safe writer
+    (:func:`evakit.contracts.csv_out.safe_cell`) leaves as it is, or the library's own index
+    would name a file that does not exist (``'-walk``).
+    """
+    from evakit.contracts.csv_out import safe_cell
+
+    if not gait_id.strip() or any(c in gait_id for c in "/\\\n\r") or gait_id.startswith("."):
+        return f"the gait id {gait_id!r} is not a file name"
+    if safe_cell(gait_id) != gait_id:
+        return (f"the gait id {gait_id!r} starts with {gait_id[0]!r}, which spreadsheets read "
+                f"as a formula: evakit's CSVs write it as '{gait_id} and could not match it "
+                "back; expected an id starting with a letter, a digit or '_'")
+    return None
+
+
 def _check_unique(gaits: list[Gait], where: str) -> None:
     seen: set[str] = set()
     for gait in gaits:
+        problem = gait_id_problem(gait.gait_id)
+        if problem is not None:
+            raise GaitError(f"{where}: {problem}", bad_input=True)
         if gait.gait_id in seen:
             raise GaitError(f"duplicate gait_id '{gait.gait_id}' in {where}")
         seen.add(gait.gait_id)

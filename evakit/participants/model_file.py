@@ -45,6 +45,14 @@ def load_fitted_model(path, study):
     """
     from evakit.config.load import load_response_model_file
 
+    path = Path(path)
+    if not path.is_file() and path == model_file_path(study):
+        where = study.source if study.source is not None else f"study {study.name}"
+        raise ConfigError(
+            f"{where}: simulation.responses.model_file: no such file: {path} (expected a "
+            "fitted response-model YAML, relative to the config: copy it beside the config, "
+            "e.g. configs/eva2019.response-model.yaml, or remove model_file)"
+        )
     fitted = load_response_model_file(path)
     return model_from_file(fitted, study), fitted
 

@@ -17,7 +17,7 @@ from evakit.errors import GaitError
 from evakit.gait.bvh.export import emotion_from_filename, read_export_meta
 from evakit.gait.bvh.retarget import read_bvh
 from evakit.gait.bvh.rigs import SkeletonMapping, resolve_skeleton
-from evakit.gait.library import Gait
+from evakit.gait.library import Gait, gait_id_problem
 
 
 @dataclass(frozen=True)
@@ -141,6 +141,10 @@ def import_bvh_files(
         folder = Path(path).parent
         if folder not in sidecars:
             sidecars[folder] = read_export_meta(folder)
+        bad_id = gait_id_problem(Path(path).stem)
+        if bad_id is not None:
+            result.refused.append(Refusal(str(path), f"{path}: {bad_id} (rename the file)"))
+            continue
         try:
             gait = measure_walk(read_bvh(path, skeleton=mapping), allow_irregular=allow_irregular)
         except GaitError as exc:
