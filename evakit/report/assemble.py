@@ -107,7 +107,7 @@ def _summary_lines(res: ReportResults) -> list[str]:
         extras = []
         kappa = getattr(ia, "kappa", None)
         if kappa is not None and math.isfinite(float(kappa)):
-            extras.append(f"Cohen's kappa {float(kappa):.3f}")
+            extras.append(f"Cohen's kappa {format_number(kappa, 3)}")
         bp = getattr(ia, "binomial_p", None)
         chance = getattr(ia, "chance", None)
         if bp is not None:

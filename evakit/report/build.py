@@ -126,6 +126,7 @@ def build_report(
     manipulation=None,
     expected_answers: int | None = None,
     demographics=None,
+    identification_source_name: str | None = None,
 ) -> ReportSummary:
     """Analyse the answers and write the whole report into ``out_dir``, atomically.
 
@@ -163,6 +164,9 @@ def build_report(
         The participants' demographics (:func:`evakit.report.demographics.read_demographics`):
         written to ``demographics.csv`` and a "Participants" section of ``report.md``,
         ``report.html`` and ``report.json``; None: no such section.
+    identification_source_name : str, optional
+        How the identification answers are named in error messages (default
+        ``source_name``; ``evakit analyze`` names their own file).
 
     Returns
     -------
@@ -178,7 +182,8 @@ def build_report(
     t0 = time.perf_counter()
     if spec is None:
         spec = spec_from_data(responses, identification)
-    check_against_spec(responses, identification, spec, source_name)
+    check_against_spec(responses, identification, spec, source_name,
+                       identification_source=identification_source_name)
     from evakit.report.folder import check_target
 
     check_target(Path(out_dir).resolve())  # refuse before any work: -o / is not a report
@@ -365,7 +370,8 @@ def analyze_files(
 
     out = report_dir(rpath.stem, out_dir)
     return build_report(
-        responses, ident, spec=spec, out_dir=out, sources=sources, source_name=str(rpath)
+        responses, ident, spec=spec, out_dir=out, sources=sources, source_name=str(rpath),
+        identification_source_name=str(paths[1]) if ident is not None else None,
     )
 
 

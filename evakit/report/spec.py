@@ -213,9 +213,13 @@ def _emotion_list(emotions) -> tuple[str, ...]:
 
 
 def check_against_spec(
-    responses: pd.DataFrame, identification: pd.DataFrame | None, spec: ReportSpec, source: str
+    responses: pd.DataFrame, identification: pd.DataFrame | None, spec: ReportSpec, source: str,
+    *, identification_source: str | None = None,
 ) -> None:
     """Every id in the data is one the spec knows.
+
+    ``source`` names the answers in the messages, ``identification_source`` (default
+    ``source``) the identification answers.
 
     Raises
     ------
@@ -228,7 +232,7 @@ def check_against_spec(
         (responses, "item", spec.items),
     ]
     if identification is not None:
-        _check_emotions(identification, spec, source)
+        _check_emotions(identification, spec, identification_source or source)
     for df, col, allowed in checks:
         unknown = [v for v in dict.fromkeys(df[col].astype(str)) if v not in allowed]
         if unknown:

@@ -43,14 +43,30 @@ def format_p(p: float | None) -> str:
     p = float(p)
     if p < 0.001:
         return "<.001"
-    return f"{p:.3f}"
+    return _decimal_text(p, 3)
 
 
 def format_number(x: float | None, decimals: int = 2) -> str:
-    """A number to a fixed number of decimals, a dash when undefined."""
+    """A number to a fixed number of decimals, a dash when undefined.
+
+    Rounded half up (away from zero) from the number's shortest decimal form, the value the
+    CSV tables hold, so the text agrees with rounding that CSV cell by hand or in a
+    spreadsheet: a mean of 49/8 = 6.125 prints 6.13 (binary round-half-even would print
+    6.12 beside 4.375 -> 4.38).
+
+    >>> format_number(6.125), format_number(5.625), format_number(4.375), format_number(-2.125)
+    ('6.13', '5.63', '4.38', '-2.13')
+    """
     if x is None or not math.isfinite(float(x)):
         return DASH
-    return f"{float(x):.{decimals}f}"
+    return _decimal_text(float(x), decimals)
+
+
+def _decimal_text(x: float, decimals: int) -> str:
+    if abs(x) >= 1e15:  # beyond Decimal's default precision once quantized; no tie to break
+        return f"{x:.{decimals}f}"
+    quant = Decimal(1).scaleb(-decimals)
+    return str(Decimal(repr(x)).quantize(quant, rounding=ROUND_HALF_UP))
 
 
 def round_half_up(value: Fraction | Decimal | int, decimals: int = 2) -> str:
