@@ -148,7 +148,8 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
 @_look_options
 @force_option(help="Replace an existing output file that evakit did not write (without it "
                    "the command refuses, exit 2; evakit's own earlier output is replaced "
-                   "anyway).")
+                   "anyway), and remove the clips of other gaits evakit wrote there before "
+                   "(e.g. with a larger --limit) that are unchanged since.")
 def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, duration,
                   no_shadows, no_progress, force):
     """Render one short clip per gait, seen from in front of the walker, plus a contact sheet.
@@ -163,7 +164,7 @@ def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, d
     """
     from evakit.contracts.layout import ExperimentDir
     from evakit.gait.library import load_library
-    from evakit.render.gaits import GaitClipOptions, render_gaits
+    from evakit.render.gaits import GaitClipOptions, render_gaits, stale_gait_clips
 
     if width % 2 or height % 2:
         raise RenderError(f"--width and --height must be even, got {width}x{height}",
@@ -181,9 +182,21 @@ def gaits_command(library, out_dir, experiment_dir, limit, width, height, fps, d
     out = out_dir or (exp or ExperimentDir(library.parent)).gait_clips
     opts = GaitClipOptions(width=width, height=height, fps=fps, duration_s=duration,
                            shadows=not no_shadows)
-    rows = render_gaits(gaits, out, opts, progress=not no_progress, force=force)
+    stale = stale_gait_clips(out, [g.gait_id for g in gaits])
+    rows = render_gaits(gaits, out, opts, progress=not no_progress, force=force,
+                        remove_stale=force)
     click.echo(f"rendered {len(rows)} gait clips to {out}; contact sheet "
                f"{out / 'contact_sheet.png'}")
+    if stale:
+        gaits_of = len({p.stem for p in stale})
+        if force:
+            click.echo(f"removed {len(stale)} file(s) of {gaits_of} gait(s) that an earlier "
+                       f"run wrote to {out} and this one did not (evakit's own, unchanged)")
+        else:
+            click.echo(f"note: {len(stale)} file(s) of {gaits_of} gait(s) from an earlier run "
+                       f"stay in {out} (not in this run's gait_clips.csv), e.g. "
+                       f"{stale[0].name}; pass --force to remove them (only files evakit "
+                       "wrote and that are unchanged since are removed)")
 
 
 @click.command("render")

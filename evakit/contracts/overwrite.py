@@ -9,7 +9,8 @@
   :func:`publish_outputs`: the derived outputs a command writes under fixed names (often beside
   the user's input) replace only files evakit wrote itself (told by a CSV's header line or by
   the folder's :data:`OUTPUTS_RECORD`), or with consent; each is written under a temporary name
-  and moved into place.
+  and moved into place; :func:`recorded_outputs` and :func:`remove_outputs` find and remove
+  evakit's own earlier outputs that a run no longer writes (never another file).
 - :func:`write_new_file`, :func:`keep_new_file`: a file that must never replace another (a live
   recording: two servers on one experiment folder could both pass an existence check) is
   written under a unique temporary name and then hard-linked to its name, which fails when the
@@ -292,6 +293,35 @@ def record_outputs(paths: Iterable[str | Path]) -> None:
                           indent=1) + "\n"
         replace_file(folder / OUTPUTS_RECORD,
                      lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
+
+
+def recorded_outputs(folder: str | Path) -> list[Path]:
+    """The files of ``folder`` that its :data:`OUTPUTS_RECORD` lists and that are unchanged
+    since evakit wrote them (:func:`is_evakit_output` by the record), sorted by name."""
+    folder = Path(folder)
+    recorded = _read_record(folder) or {}
+    return [folder / n for n in sorted(recorded)
+            if is_evakit_output(Output(folder / n)) and (folder / n).parent == folder]
+
+
+def remove_outputs(paths: Iterable[str | Path]) -> list[Path]:
+    """Delete each file that is evakit's own unchanged output (its folder's record lists it
+    with its present SHA-256, checked again here), and drop it from the record; any other file
+    is left alone. Returns the files deleted."""
+    removed: list[Path] = []
+    for p in paths:
+        p = Path(p)
+        if p.name != OUTPUTS_RECORD and is_evakit_output(Output(p)):
+            p.unlink()
+            removed.append(p)
+    for folder in {p.parent for p in removed}:
+        record = {n: h for n, h in (_read_record(folder) or {}).items()
+                  if (folder / n).is_file()}
+        text = json.dumps({"kind": _RECORD_KIND, "files": dict(sorted(record.items()))},
+                          indent=1) + "\n"
+        replace_file(folder / OUTPUTS_RECORD,
+                     lambda tmp, text=text: tmp.write_text(text, encoding="utf-8"))
+    return removed
 
 
 # ------------------------------------------------------------------ files never written over

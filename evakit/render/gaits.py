@@ -135,6 +135,26 @@ def contact_sheet(
     return path
 
 
+CLIP_SUFFIXES = (".mp4", ".png")
+"""The files of one gait's clip: ``<gait_id>.mp4`` and its poster ``<gait_id>.png``."""
+CONTACT_SHEET = "contact_sheet.png"
+
+
+def stale_gait_clips(out_dir: str | Path, gait_ids) -> list[Path]:
+    """Clip files in ``out_dir`` from an earlier run that a run of ``gait_ids`` does not write.
+
+    Only files evakit wrote there and that are unchanged since count (the folder's record of
+    outputs, :func:`evakit.contracts.overwrite.recorded_outputs`): ``<gait_id>.mp4`` or
+    ``.png`` of a gait not in ``gait_ids`` (an earlier run with a larger ``--limit``, or a
+    gait since removed from the library). A file evakit did not write is never one.
+    """
+    from evakit.contracts.overwrite import recorded_outputs
+
+    keep = set(gait_ids)
+    return [p for p in recorded_outputs(out_dir)
+            if p.suffix in CLIP_SUFFIXES and p.name != CONTACT_SHEET and p.stem not in keep]
+
+
 def render_gaits(
     gaits: list[Gait],
     out_dir: str | Path,
@@ -142,6 +162,7 @@ def render_gaits(
     *,
     progress: bool = True,
     force: bool = False,
+    remove_stale: bool = False,
 ) -> list[dict]:
     """Render every gait's clip, ``gait_clips.csv`` and ``contact_sheet.png`` in ``out_dir``.
 
@@ -151,6 +172,11 @@ def render_gaits(
     checked before anything is rendered. Everything is rendered into a hidden folder first
     and moved into place at the end, so a failed render leaves ``out_dir`` as it was.
 
+    ``gait_clips.csv`` and the contact sheet list exactly the clips of this run. Clips of
+    other gaits that evakit wrote there before (:func:`stale_gait_clips`: a run with a larger
+    ``--limit``) are left in place, or with ``remove_stale`` deleted after the new files are
+    in place; a file evakit did not write is never deleted.
+
     Raises
     ------
     OverwriteError
@@ -159,12 +185,12 @@ def render_gaits(
     from tqdm import tqdm
 
     from evakit.contracts.csv_out import write_dicts
-    from evakit.contracts.overwrite import Output, write_outputs
+    from evakit.contracts.overwrite import Output, remove_outputs, write_outputs
 
     out = Path(out_dir)
-    outputs = [Output(out / f"{g.gait_id}{ext}") for g in gaits for ext in (".mp4", ".png")]
+    outputs = [Output(out / f"{g.gait_id}{ext}") for g in gaits for ext in CLIP_SUFFIXES]
     outputs += [Output(out / "gait_clips.csv", ",".join(CLIP_COLUMNS) + "\n"),
-                Output(out / "contact_sheet.png")]
+                Output(out / CONTACT_SHEET)]
     rows: list[dict] = []
 
     def write(stage: Path) -> None:
@@ -176,7 +202,9 @@ def render_gaits(
             for r in rows
         ]
         contact_sheet([stage / f"{r['gait_id']}.png" for r in rows], labels,
-                      stage / "contact_sheet.png")
+                      stage / CONTACT_SHEET)
 
     write_outputs(out, outputs, write, force=force, what="gait clips")
+    if remove_stale:
+        remove_outputs(stale_gait_clips(out, [g.gait_id for g in gaits]))
     return rows
