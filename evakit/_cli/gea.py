@@ -56,31 +56,6 @@ def _beside(exp: ExperimentDir | None, source: Path) -> ExperimentDir:
     return exp if exp is not None else ExperimentDir(source.parent)
 
 
-def _is_simulated(path: Path) -> bool:
-    """Whether ``path`` is marked as simulated: its provenance sidecar, or for a study database
-    any simulated ratings ingest. A sidecar that records other bytes than the file's raises
-    :class:`~evakit.contracts.provenance.ProvenanceMismatchError` (the command refuses); a
-    malformed one counts as no mark."""
-    from evakit.contracts.provenance import (
-        ProvenanceError,
-        ProvenanceMismatchError,
-        read_provenance,
-    )
-
-    if path.suffix in {".sqlite", ".db", ".sqlite3"}:
-        from evakit.store.database import read_ingests
-
-        log = read_ingests(path)
-        rated = log[(log["kind"] == "ratings") & (log["rows_added"] + log["rows_replaced"] > 0)]
-        return bool(rated["simulated"].any())
-    try:
-        return read_provenance(path).simulated
-    except ProvenanceMismatchError:
-        raise
-    except ProvenanceError:
-        return False
-
-
 @click.command("features")
 @click.argument("library", required=False,
                 type=click.Path(exists=True, file_okay=False, path_type=Path))
@@ -173,10 +148,9 @@ def label_command(
     study = _study(config)
     exp = _experiment(experiment_dir) if ratings is not None else _experiment(experiment_dir, study)
     ratings = _input(ratings, exp and exp.ratings, "RATINGS")
-    simulated = _is_simulated(ratings)  # before writing: a mismatched sidecar refuses
     made = label_gaits_file(ratings, output or _beside(exp, ratings).gea, study=study,
                             threshold=threshold, force=force)
-    gea, paths, theta = made.gea, made.paths, made.threshold
+    gea, paths, theta, simulated = made.gea, made.paths, made.threshold, made.simulated
     n_expr = int(gea["label"].notna().sum())
     counts = gea["label"].value_counts()
     summary = ", ".join(f"{e} {int(counts.get(e, 0))}" for e in EMOTIONS)

@@ -6,10 +6,13 @@ import click
 
 from evakit._cli.errors import os_errors_as
 from evakit._cli.options import config_argument, seed_option
+from evakit.contracts.overwrite import refuse_foreign_outputs, write_outputs
 from evakit.errors import PowerError
+from evakit.power.outputs import CHECK_FILES, POWER_FILES, REPLICATION_FILES
 
 DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
 """Simulated studies per participant count when --reps is not given, per mode."""
+OUTPUTS_WHAT = "power analysis outputs"
 
 
 @click.command("power")
@@ -40,7 +43,9 @@ DEFAULT_REPS = {"power": 10_000, "replicate": 2000, "check": 200}
                    "and use it.")
 @click.option("--write-model", type=click.Path(dir_okay=False), default=None,
               help="Write the fitted model (--fit or --pilot) to this YAML file.")
-@click.option("--force", is_flag=True, help="Replace an existing --write-model file.")
+@click.option("--force", is_flag=True,
+              help="Replace an existing --write-model file, and output files of the same "
+                   "names that evakit did not write (or that changed since).")
 @click.option("--fit-reps", type=click.IntRange(min=10), default=None,
               help="Simulated studies per candidate effect in the fit (default 1000).")
 @os_errors_as(PowerError)
@@ -90,6 +95,12 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
     if write_model is not None and Path(write_model).exists() and not force:
         raise PowerError(f"--write-model {write_model}: exists; pass --force to replace the "
                          f"fitted model", bad_input=True)
+    out = report_dir(study.name, None) / "power" if output_dir is None else report_dir(
+        study.name, output_dir)
+    names = ((CHECK_FILES if check_fit else ()) + (REPLICATION_FILES if replicate else ())
+             + (() if check_fit or replicate else POWER_FILES))
+    # derived outputs: replace only evakit's own files (checked before any simulation)
+    refuse_foreign_outputs([out / n for n in names], force=force, what=OUTPUTS_WHAT)
     published = (_published_targets(study) if (check_fit or replicate) and pilot is None
                  else None)
     model, source, fit, targets = _model(study, config, pilot, refit, seed, fit_reps)
@@ -111,21 +122,18 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
         except ConfigError as exc:
             raise PowerError(exc.message, bad_input=True) from exc
         click.echo(f"wrote {path}")
-    out = report_dir(study.name, None) / "power" if output_dir is None else report_dir(
-        study.name, output_dir)
     if (check_fit or replicate) and targets is None:
         targets = _published_targets(study)
     if check_fit:
-        _check(study, model, targets, reps or DEFAULT_REPS["check"], seed, out)
+        _check(study, model, targets, reps or DEFAULT_REPS["check"], seed, out, force)
     if replicate:
         _replicate(study, model, targets, participants_spec, reps or DEFAULT_REPS["replicate"],
-                   seed, family_patterns, out, source)
+                   seed, family_patterns, out, source, force)
     if check_fit or replicate:
         return
     reps = reps or DEFAULT_REPS["power"]
     counts = (parse_participants(participants_spec) if participants_spec is not None
               else (study.participants.count,))
-    out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     # off a terminal click prints only the bare label: show the bar on terminals only
     with click.progressbar(length=len(counts), label="participant counts",
@@ -133,11 +141,6 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
         result = power_analysis(study, counts, reps=reps, seed=seed, model=model,
                                 progress=lambda n: bar.update(1))
     elapsed = time.perf_counter() - t0
-    from evakit.contracts.csv_out import write_frame
-
-    write_frame(result.table, out / "power.csv", index=False)
-    write_frame(result.primary, out / "power_primary.csv", index=False)
-    figures = power_figure(result, out / "power_curves")
     meta = {
         "study": study.name, "config": str(config), "participants": list(result.participants),
         "reps": result.reps, "seed": result.seed, "alpha": result.alpha,
@@ -147,7 +150,17 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
         "model_source": source, "model": result.model, "notes": list(result.notes),
         "seconds": round(elapsed, 3),
     }
-    (out / "power.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+    def write(stage: Path) -> None:
+        from evakit.contracts.csv_out import write_frame
+
+        write_frame(result.table, stage / "power.csv", index=False)
+        write_frame(result.primary, stage / "power_primary.csv", index=False)
+        power_figure(result, stage / "power_curves")
+        (stage / "power.json").write_text(json.dumps(meta, indent=2) + "\n")
+
+    written = write_outputs(out, [out / n for n in POWER_FILES], write, force=force,
+                            what=OUTPUTS_WHAT)
     click.echo(f"{len(counts)} participant count(s) x {reps} replicates in {elapsed:.1f} s "
                f"(model: {source}; counterbalancing cycle {result.cycle or 'none'})")
     for row in result.primary.itertuples():
@@ -161,7 +174,7 @@ def power_command(config: str, participants_spec: str | None, reps: int | None,
                        f"+- {row.se_at_n:.3f}")
     for note in result.notes:
         click.echo(f"note: {note}")
-    for path in (out / "power.csv", out / "power_primary.csv", *figures, out / "power.json"):
+    for path in written:
         click.echo(f"wrote {path}")
 
 
@@ -233,23 +246,28 @@ def _published_targets(study):
     return paper_targets(study)
 
 
-def _check(study, model, targets, reps, seed, out):
+def _check(study, model, targets, reps, seed, out, force):
     from evakit.contracts.csv_out import write_frame
     from evakit.power.outputs import check_table
     from evakit.power.replicate import check_fit
 
     check = check_fit(study, model, targets, reps=reps, seed=seed)
     text = check_table(check)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "fit_check.md").write_text(text + "\n")
-    write_frame(check.cells, out / "fit_check_cells.csv", index=False)
-    write_frame(check.pairs, out / "fit_check_pairs.csv", index=False)
+
+    def write(stage):
+        (stage / "fit_check.md").write_text(text + "\n")
+        write_frame(check.cells, stage / "fit_check_cells.csv", index=False)
+        write_frame(check.pairs, stage / "fit_check_pairs.csv", index=False)
+
+    written = write_outputs(out, [out / n for n in CHECK_FILES], write, force=force,
+                            what=OUTPUTS_WHAT)
     click.echo(text)
-    for name in ("fit_check.md", "fit_check_cells.csv", "fit_check_pairs.csv"):
-        click.echo(f"wrote {out / name}")
+    for path in written:
+        click.echo(f"wrote {path}")
 
 
-def _replicate(study, model, targets, participants_spec, reps, seed, patterns, out, source):
+def _replicate(study, model, targets, participants_spec, reps, seed, patterns, out, source,
+               force):
     import sys
     import time
 
@@ -266,9 +284,11 @@ def _replicate(study, model, targets, participants_spec, reps, seed, patterns, o
         result = replication_power(study, model, findings, counts, reps=reps, seed=seed,
                                    family_patterns=patterns, progress=lambda n: bar.update(1))
     elapsed = time.perf_counter() - t0
-    files = write_replication(result, out, meta={
-        "study": study.name, "findings_from": targets.source, "model_source": source,
-        "seconds": round(elapsed, 3)})
+    meta = {"study": study.name, "findings_from": targets.source, "model_source": source,
+            "seconds": round(elapsed, 3)}
+    files = write_outputs(out, [out / n for n in REPLICATION_FILES],
+                          lambda stage: write_replication(result, stage, meta=meta),
+                          force=force, what=OUTPUTS_WHAT)
     click.echo(f"{len(findings)} findings of {targets.source}; {len(counts)} participant "
                f"count(s) x {reps} simulated studies in {elapsed:.1f} s (model: {source})")
     click.echo(replication_tables(result))

@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from evakit._cli.options import config_argument, experiment_dir_option, seed_option
+from evakit._cli.overwrite import force_option
 
 
 @click.command("trial")
@@ -56,6 +57,9 @@ from evakit._cli.options import config_argument, experiment_dir_option, seed_opt
     default=None,
     help="Participant id: per-participant stimuli (changes the default seed).",
 )
+@force_option(help="Replace manifests of the same name that evakit did not write (or that "
+                   "changed since), e.g. a live recording of evakit serve; without it the "
+                   "command refuses before simulating.")
 def trial_command(
     config: Path,
     scenario: str | None,
@@ -69,12 +73,14 @@ def trial_command(
     duration: float | None,
     fps: float | None,
     participant: str | None,
+    force: bool,
 ) -> None:
     """Simulate a trial: agents walking a scenario under a condition (RVO2, gaits, gaze).
 
     Writes a trial manifest (.npz): per frame and agent the root position and heading, the
     16 joint positions after gaze and the neck angles; per agent the emotion, gender and
-    gait id. The same seed gives the same bytes.
+    gait id. The same seed gives the same bytes. A manifest replaces an existing file only
+    when evakit wrote that file and it is unchanged since (else --force).
 
     \b
     Examples:
@@ -105,7 +111,7 @@ def trial_command(
     jobs = trial_jobs(study, all_trials=all_trials, scenario=scenario, condition=condition,
                       participant=participant)
     made = simulate_trials(study, exp, jobs, library=library, gea=gea, output=output,
-                           seed=seed, duration_s=duration, fps=fps)
+                           seed=seed, duration_s=duration, fps=fps, force=force)
     for (s, c, p), (path, trial) in zip(jobs, made, strict=True):
         emotions = ", ".join(f"{a}={e}" for a, e in zip(trial.agent, trial.emotion, strict=True))
         click.echo(

@@ -146,7 +146,8 @@ def run_demo(settings: DemoSettings, *,
             exp.ratings, exp.gea, study=study, force=True)),
         ("PEP classifier (10-fold CV + train)", pep),
         ("simulate trials", lambda: stages.record_manipulation(study, exp, stages.simulate_trials(
-            study, exp, stages.trial_jobs(study, all_trials=True), **trial_options))),
+            study, exp, stages.trial_jobs(study, all_trials=True), force=True,
+            **trial_options))),
     ]
     if settings.render:
         def render() -> None:

@@ -25,7 +25,12 @@ from evakit.contracts.overwrite import (
     refuse_to_replace_foreign,
     write_outputs,
 )
-from evakit.contracts.provenance import is_evakit_sidecar, sidecar_path, write_with_provenance
+from evakit.contracts.provenance import (
+    is_evakit_sidecar,
+    read_provenance,
+    sidecar_path,
+    write_with_provenance,
+)
 from evakit.errors import ConfigError, GaitError, GeaError, OverwriteError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -280,22 +285,51 @@ class Association:
     gea: pd.DataFrame
     paths: dict[str, Path]
     threshold: float
+    simulated: bool = False
+    """The ratings are marked as simulated (:func:`ratings_are_simulated`)."""
+
+
+def ratings_are_simulated(path: str | Path) -> bool:
+    """Whether a ratings file is marked as simulated: its provenance sidecar
+    (:func:`evakit.contracts.provenance.read_provenance`, the reader ``evakit analyze`` and
+    ingest use), or for a study database any simulated ratings ingest.
+
+    Raises
+    ------
+    ProvenanceError
+        (bad input) The sidecar is malformed, of an unknown format, or records other bytes
+        than the file's (:class:`~evakit.contracts.provenance.ProvenanceMismatchError`): the
+        file is then neither simulated nor real, and is refused as ``evakit analyze`` refuses it.
+    """
+    path = Path(path)
+    if path.suffix in {".sqlite", ".db", ".sqlite3"}:
+        from evakit.store.database import read_ingests
+
+        log = read_ingests(path)
+        rated = log[(log["kind"] == "ratings") & (log["rows_added"] + log["rows_replaced"] > 0)]
+        return bool(rated["simulated"].any())
+    return read_provenance(path).simulated
 
 
 def label_gaits_file(ratings: str | Path, output: str | Path, *, study: Study | None = None,
                      threshold: float | None = None, force: bool = False) -> Association:
     """Label gaits from a ratings file (CSV or study database); write ``gea.csv``, Fig. 4 and
     Table 1 beside ``output`` (replacing only files evakit wrote, unless ``force``:
-    :func:`evakit.gea.association.write_association`)."""
+    :func:`evakit.gea.association.write_association`).
+
+    The ratings' provenance sidecar is read first (:func:`ratings_are_simulated`): a malformed
+    one, or one that records other bytes, refuses the labelling before anything is read or
+    written (:class:`~evakit.contracts.provenance.ProvenanceError`)."""
     from evakit.gea.association import label_gaits, write_association
     from evakit.gea.ratings import read_ratings
 
+    simulated = ratings_are_simulated(ratings)
     perception, scale = perception_settings(study)
     theta = perception.threshold if threshold is None else threshold
     gea = label_gaits(read_ratings(ratings, scale=scale), threshold=theta)
     output = Path(output)
     paths = write_association(gea, output.parent, gea_name=output.name, force=force)
-    return Association(gea, paths, theta)
+    return Association(gea, paths, theta, simulated)
 
 
 def default_pep_paper_table() -> Path | None:
@@ -358,27 +392,48 @@ def trial_jobs(study: Study, *, all_trials: bool, scenario: str | None = None,
 
 def simulate_trials(study: Study, exp: ExperimentDir, jobs: list[tuple[str, str, str | None]], *,
                     library: str | Path | None = None, gea: str | Path | None = None,
-                    output: str | Path | None = None, **options: Any
+                    output: str | Path | None = None, force: bool = False, **options: Any
                     ) -> list[tuple[Path, Trial]]:
     """Simulate trials on the experiment's gait library and ``gea.csv`` (or the ones given)
     and save each manifest (``output`` for a single trial, else ``exp.trial(...)``).
 
+    The manifests are derived outputs (:func:`evakit.contracts.overwrite.write_outputs`): an
+    existing file of a manifest's name is replaced only when evakit wrote it and it is unchanged
+    since (the folder's record of outputs), else only with ``force``; that is checked before
+    anything is simulated (a live recording of ``evakit serve`` under the same name, or a
+    user's file at ``output``, is refused), and the manifests are written all or none.
+
     ``options`` are :func:`evakit.sim.trial.simulate_trial`'s (``seed``, ``duration_s``,
     ``fps``). Returns (manifest path, trial) pairs in job order.
+
+    Raises
+    ------
+    OverwriteError
+        A manifest's name is taken by a file evakit did not write, and ``force`` is False.
     """
     from evakit.gait.library import GaitLibrary
     from evakit.sim.gaits import read_gea_table
     from evakit.sim.trial import simulate_trial
 
+    paths = [Path(output) if output is not None and len(jobs) == 1 else exp.trial(s, c, p)
+             for s, c, p in jobs]
+    if len(set(paths)) != len(paths):
+        raise ValueError("two trials of these jobs have the same manifest name")
+    folder = paths[0].parent if paths else exp.trials
+    refuse_foreign_outputs(paths, force=force, what="trial manifests")
     gait_library = GaitLibrary.load(exp.gaits if library is None else library)
     gea_table = read_gea_table(exp.gea if gea is None else gea)
     made = []
-    for s, c, p in jobs:
-        trial = simulate_trial(study, s, c, library=gait_library, gea=gea_table, participant=p,
-                               **options)
-        path = Path(output) if output is not None and len(jobs) == 1 else exp.trial(s, c, p)
-        trial.save(path)
-        made.append((path, trial))
+
+    def write(stage: Path) -> None:
+        for (s, c, p), path in zip(jobs, paths, strict=True):
+            trial = simulate_trial(study, s, c, library=gait_library, gea=gea_table,
+                                   participant=p, **options)
+            trial.save(stage / path.name)
+            made.append((path, trial))
+
+    if paths:
+        write_outputs(folder, paths, write, force=force, what="trial manifests")
     return made
 
 

@@ -10,6 +10,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+POWER_FILES = ("power.csv", "power_primary.csv", "power_curves.png", "power_curves.svg",
+               "power.json")
+"""What ``evakit power`` writes into its output folder."""
+CHECK_FILES = ("fit_check.md", "fit_check_cells.csv", "fit_check_pairs.csv")
+"""What ``evakit power --check-fit`` writes there."""
+_REPLICATION_TABLES = ("replication_findings.csv", "replication_power.csv",
+                       "replication_required.csv", "replication_family.csv",
+                       "replication_family_required.csv")
+REPLICATION_FILES = (*_REPLICATION_TABLES, "replication_power.png", "replication_power.svg",
+                     "replication.json")
+"""What ``evakit power --replicate`` writes there (:func:`write_replication`)."""
+
 
 def check_table(check) -> str:
     """The fit check as Markdown: one row per Table 3 cell, then the significant pairs."""
@@ -83,13 +95,9 @@ def write_replication(result, out: Path, *, meta: dict | None = None) -> list[Pa
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    files = {
-        "replication_findings.csv": result.findings,
-        "replication_power.csv": result.power,
-        "replication_required.csv": result.required,
-        "replication_family.csv": result.family,
-        "replication_family_required.csv": result.family_required,
-    }
+    files = dict(zip(_REPLICATION_TABLES, (result.findings, result.power, result.required,
+                                           result.family, result.family_required),
+                     strict=True))
     written = []
     for name, frame in files.items():
         write_frame(frame, out / name, index=False)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from evakit.config.schema import Study
 from evakit.contracts.layout import ExperimentDir
+from evakit.contracts.overwrite import record_outputs
 from evakit.errors import RenderError
 from evakit.render.trials import TrialJob
 
@@ -83,6 +84,7 @@ def ensure_identification_manifests(
             study, agents[j.stimulus], library=gait_library, gea=gea_table, duration_s=duration_s
         )
         trial.save(j.manifest)
+        record_outputs([j.manifest])  # evakit's own: evakit simulate trial may replace it
         made.append(j.manifest)
     return made
 

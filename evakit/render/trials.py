@@ -20,6 +20,7 @@ import numpy as np
 
 from evakit.config.schema import Study
 from evakit.contracts.layout import ExperimentDir, is_conflict_recording, trial_stem
+from evakit.contracts.overwrite import record_outputs
 from evakit.errors import RenderError
 
 STIMULI_COLUMNS: tuple[str, ...] = (
@@ -167,6 +168,7 @@ def ensure_manifests(
         trial = simulate_trial(study, j.scenario, j.condition, library=gait_library,
                                gea=gea_table, participant=j.participant or None)
         trial.save(j.manifest)
+        record_outputs([j.manifest])  # evakit's own: evakit simulate trial may replace it
         made.append(j.manifest)
     return made
 

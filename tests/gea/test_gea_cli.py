@@ -130,6 +130,33 @@ def test_label_marks_simulated_ratings_only_while_their_sidecar_matches(tmp_path
     assert not (tmp_path / "gea.csv").exists()  # refused before writing anything
 
 
+@pytest.mark.parametrize("sidecar", [
+    '{"simulated": "maybe"}',
+    "not json",
+    '{"simulated": true, "format": "evakit-provenance/99"}',
+    '{"simulated": true, "format": "evakit-provenance/2", "file": "x"}',
+])
+def test_label_refuses_a_malformed_sidecar_as_analyze_does(tmp_path, sidecar):
+    """A sidecar that cannot be read says neither simulated nor real: ``gea label`` refuses
+    it (exit 2, nothing written) with the message ``evakit analyze`` gives for the same
+    sidecar (one reader, :func:`evakit.contracts.provenance.read_provenance`)."""
+    from evakit.contracts.provenance import ProvenanceError, read_provenance
+
+    ratings = tmp_path / "r.csv"
+    pd.DataFrame(
+        {"gait_id": list("aabbcc"), "rater": ["r"] * 6, "emotion": ["happy", "sad"] * 3,
+         "rating": [4, 1, 3, 1, 1, 5]}
+    ).to_csv(ratings, index=False)  # fmt: skip
+    (tmp_path / "r.csv.provenance.json").write_text(sidecar)
+    with pytest.raises(ProvenanceError) as err:
+        read_provenance(ratings)
+    r = run("gea", "label", ratings, "--threshold", 2.5)
+    assert r.exit_code == 2 and err.value.message in r.output, r.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.csv", "r.csv.provenance.json"]
+    analyzed = run("analyze", ratings, "-o", tmp_path / "report")
+    assert analyzed.exit_code == 2 and err.value.message in analyzed.output
+
+
 def test_bad_inputs_exit_2(flow, study_dir, tmp_path):
     bad = tmp_path / "bad.csv"
     bad.write_text("gait_id,rater,emotion,rating\ng,r,happy,9\n")

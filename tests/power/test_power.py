@@ -151,6 +151,26 @@ def test_cli_writes_outputs(eva_config_path, tmp_path):
     meta = json.loads((out / "power.json").read_text())
     assert meta["reps"] == 40 and meta["counterbalancing_cycle"] == 12
     assert "crossing Q1 baseline vs eva-g" in r.output
+    # fixed names: a user's file there, or one of evakit's changed since, is refused before
+    # any simulation (exit 2, --force named); --force replaces it; then a plain re-run
+    # replaces evakit's own unchanged files
+    args = ["power", str(eva_config_path), "--participants", "6", "--reps", "10", "--seed",
+            "1", "-o", str(out)]
+    (out / "power.json").write_text('{"my": "notes"}\n')
+    (out / "power_primary.csv").unlink()
+    (out / "power_primary.csv").write_text("mine\n")
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    refused = CliRunner().invoke(cli, args)
+    assert refused.exit_code == 2, refused.output
+    assert "power.json" in refused.output and "power_primary.csv" in refused.output
+    assert "--force" in refused.output and "power.csv" not in refused.output
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before  # nothing written
+    forced = CliRunner().invoke(cli, [*args, "--force"])
+    assert forced.exit_code == 0, forced.output
+    assert json.loads((out / "power.json").read_text())["reps"] == 10
+    again = CliRunner().invoke(cli, [*args, "--reps", "12"])
+    assert again.exit_code == 0, again.output
+    assert json.loads((out / "power.json").read_text())["reps"] == 12
 
 
 def test_cli_pilot(eva_study, eva_config_path, tmp_path):
@@ -221,3 +241,13 @@ def test_no_bare_progress_label_off_a_terminal(tmp_path, eva_config_path):
                                       "--reps", "5", "-o", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert "participant counts" not in result.output
+
+
+def test_cli_check_fit_outputs_refuse_a_users_file(eva_config_path, tmp_path):
+    out = tmp_path / "power"
+    out.mkdir()
+    (out / "fit_check.md").write_text("my notes\n")
+    r = CliRunner().invoke(cli, ["power", str(eva_config_path), "--check-fit", "--reps", "2",
+                                 "-o", str(out)])
+    assert r.exit_code == 2 and "fit_check.md" in r.output and "--force" in r.output
+    assert (out / "fit_check.md").read_text() == "my notes\n"

@@ -154,3 +154,46 @@ def test_trial_all_per_participant(eva_config_path, library, tmp_path):
     a = load_trial(exp / "trials" / "garden__eva-g__P01.npz")
     b = load_trial(exp / "trials" / "garden__eva-g__P02.npz")
     assert a.meta["participant"] == "P01" and a.meta["seed"] != b.meta["seed"]
+
+
+def test_trial_output_replaces_only_evakits_own_manifest(eva_config_path, library, tmp_path):
+    """``-o FILE`` follows the derived-output rule: evakit's own unchanged manifest is replaced,
+    a user's file of that name (or a changed one) is refused before simulating (exit 2,
+    naming --force), and --force replaces it."""
+    lib, gea = library
+    out = tmp_path / "one.npz"
+    args = ["simulate", "trial", str(eva_config_path), "--scenario", "scifi", "--condition",
+            "baseline", "-o", str(out), "--library", str(lib), "--gea", str(gea), "--duration",
+            "0.2"]
+    assert run(*args).exit_code == 0
+    assert run(*args, "--seed", "5").exit_code == 0  # its own file, unchanged: replaced
+    assert load_trial(out).meta["seed"] == 5
+    out.write_bytes(b"my own file")
+    r = run(*args)
+    assert r.exit_code == 2 and str(out) in r.output and "--force" in r.output
+    assert out.read_bytes() == b"my own file"
+    assert run(*args, "--force").exit_code == 0 and load_trial(out).num_frames == 6
+
+
+def test_trial_all_does_not_replace_a_live_recording(eva_config_path, library, tmp_path):
+    """A per-participant manifest has the name of the participant's live recording
+    (``evakit serve``): ``--all`` refuses to replace a recording before it simulates
+    anything."""
+    import yaml
+
+    data = yaml.safe_load(eva_config_path.read_text())
+    data["participants"]["count"] = 1
+    data["counterbalancing"]["per_participant_stimuli"] = True
+    data["scenarios"] = data["scenarios"][1:2]  # garden only
+    data["scenarios"][0]["layout"] = str(eva_config_path.parent / data["scenarios"][0]["layout"])
+    data["power"]["primary"] = []
+    config = tmp_path / "pp.yaml"
+    config.write_text(yaml.safe_dump(data))
+    exp = experiment(tmp_path, library)
+    recording = exp / "trials" / "garden__eva-g__P01.npz"
+    recording.parent.mkdir()
+    recording.write_bytes(b"a participant's live recording")
+    r = run("simulate", "trial", str(config), "--all", "-e", str(exp), "--duration", "0.2")
+    assert r.exit_code == 2 and recording.name in r.output and "--force" in r.output
+    assert sorted(p.name for p in recording.parent.iterdir()) == [recording.name]
+    assert recording.read_bytes() == b"a participant's live recording"
