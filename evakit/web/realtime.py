@@ -73,7 +73,7 @@ def request_realtime(priority: int = REALTIME_PRIORITY) -> Scheduling:
         ``realtime`` False (and the reason) where the system has no ``SCHED_RR`` or the user
         may not use it; the thread's scheduling is then unchanged.
     """
-    if not hasattr(os, "SCHED_RR") or not hasattr(os, "SCHED_RESET_ON_FORK"):
+    if not _has_sched_rr():
         return Scheduling(False, "normal scheduling (this system offers no SCHED_RR)")
     try:
         os.sched_setscheduler(0, os.SCHED_RR | os.SCHED_RESET_ON_FORK,
@@ -97,14 +97,37 @@ def probe_realtime(priority: int = REALTIME_PRIORITY) -> Scheduling:
     return result[0]
 
 
+def _has_sched_rr() -> bool:
+    """Whether this system offers what :func:`request_realtime` uses (Linux; macOS has the
+    policy constants but no ``sched_setscheduler``)."""
+    return all(hasattr(os, name) for name in (
+        "sched_setscheduler", "SCHED_RR", "SCHED_OTHER", "SCHED_RESET_ON_FORK"))
+
+
+def _set_normal_policy(pid: int) -> None:
+    """Put thread ``pid`` (0: the calling one) under ``SCHED_OTHER``, keeping
+    ``SCHED_RESET_ON_FORK``: the kernel lets only CAP_SYS_NICE clear that flag, so a plain
+    ``SCHED_OTHER`` is refused (EPERM) to a user who runs real-time by an ``rtprio`` limit."""
+    os.sched_setscheduler(pid, os.SCHED_OTHER | os.SCHED_RESET_ON_FORK, os.sched_param(0))
+
+
 def release_realtime() -> None:
-    """Put the calling thread back under the normal policy (after :func:`request_realtime`)."""
-    if hasattr(os, "SCHED_OTHER"):
-        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    """Put the calling thread back under the normal policy (after :func:`request_realtime`).
+
+    Raises
+    ------
+    OSError
+        The kernel refused the change.
+    """
+    if _has_sched_rr():
+        _set_normal_policy(0)
 
 
 def is_realtime(pid: int = 0) -> bool:
-    """Whether thread ``pid`` (0: the calling one) runs ``SCHED_RR`` or ``SCHED_FIFO``."""
+    """Whether thread ``pid`` (0: the calling one) runs ``SCHED_RR`` or ``SCHED_FIFO``
+    (False where the system cannot say)."""
+    if not hasattr(os, "sched_getscheduler"):
+        return False
     policy = os.sched_getscheduler(pid) & ~getattr(os, "SCHED_RESET_ON_FORK", 0)
     return policy in (getattr(os, "SCHED_RR", -1), getattr(os, "SCHED_FIFO", -1))
 
@@ -178,8 +201,14 @@ class RealtimeGuard:
             busy = busy + 1 if share > self.limit else 0
             if busy >= self.strikes:
                 try:
-                    os.sched_setscheduler(self.native_id, os.SCHED_OTHER, os.sched_param(0))
-                except OSError:  # the thread has ended
+                    _set_normal_policy(self.native_id)
+                except ProcessLookupError:  # the thread has ended
+                    return
+                except OSError as exc:
+                    LOG.warning("evakit serve: the engine thread used %.0f %% of a core for "
+                                "%g s and could not be put under normal scheduling: %s",
+                                100 * share, self.strikes * self.window_s,
+                                exc.strerror or exc)
                     return
                 self.released_share = share
                 self.on_release(share)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import signal
 import socket
 import threading
@@ -18,6 +19,8 @@ from evakit.web.realtime import (
     release_realtime,
     request_realtime,
 )
+
+LOG = logging.getLogger("evakit.web")
 
 
 def bind(host: str, port: int) -> socket.socket:
@@ -142,7 +145,11 @@ def run_server(settings: ServerSettings, host: str, port: int, *,
         if guard is not None:
             guard.stop()
         if scheduling.realtime:
-            release_realtime()  # the clean-up (and the caller) under the normal policy
+            try:
+                release_realtime()  # the clean-up (and the caller) under the normal policy
+            except OSError as exc:  # said, and the socket and the worker still closed
+                LOG.warning("evakit serve: the engine thread could not be put back under "
+                            "normal scheduling: %s", exc.strerror or exc)
         sock.close()
         if own_workers:
             settings.workers.close()  # after the recordings it was saving

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
 import threading
 import time
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -34,6 +36,37 @@ def _unshare_works() -> bool:
     if not LINUX or shutil.which("unshare") is None:
         return False
     return subprocess.run(["unshare", "--user", "true"], capture_output=True).returncode == 0
+
+
+def _rt_without_cap_sys_nice_works() -> bool:
+    """Whether ``chrt`` can start a real-time process and ``setpriv`` drop CAP_SYS_NICE for it."""
+    if not LINUX or not (shutil.which("chrt") and shutil.which("setpriv")):
+        return False
+    return subprocess.run(["chrt", "--rr", "--reset-on-fork", str(REALTIME_PRIORITY),
+                           "setpriv", "--bounding-set", "-sys_nice", "true"],
+                          capture_output=True).returncode == 0
+
+
+def run_as_lab_user(code: str) -> list[str]:
+    """``code``'s output lines, run on a thread like a lab user's engine thread.
+
+    The lab user of docs/live.md has an ``rtprio`` limit of 10 and no CAP_SYS_NICE. This user
+    cannot make one without CAP_SYS_RESOURCE (which raising the limit needs), so ``chrt`` (with
+    this user's CAP_SYS_NICE) starts the process under SCHED_RR with SCHED_RESET_ON_FORK, as
+    :func:`request_realtime` sets it, and ``setpriv`` drops CAP_SYS_NICE before Python starts:
+    what the kernel then lets the process do to that thread is what it lets the lab user do.
+    """
+    out = subprocess.run(["chrt", "--rr", "--reset-on-fork", str(REALTIME_PRIORITY),
+                          "setpriv", "--bounding-set", "-sys_nice", sys.executable, "-c", code],
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stdout + out.stderr
+    return out.stdout.splitlines()
+
+
+needs_lab_user = pytest.mark.skipif(
+    not _rt_without_cap_sys_nice_works(),
+    reason="needs chrt and setpriv (util-linux) and a user who may start a SCHED_RR process "
+           "and drop CAP_SYS_NICE (root here)")
 
 
 def in_thread(fn):
@@ -93,6 +126,49 @@ def test_where_the_kernel_refuses_the_reason_is_given_and_nothing_changes():
     assert "rtprio" in out[1] and "CAP_SYS_NICE" in out[1]
 
 
+@needs_lab_user
+def test_a_user_without_cap_sys_nice_can_release_the_thread():
+    # the kernel lets only CAP_SYS_NICE clear SCHED_RESET_ON_FORK: a release that asked for
+    # plain SCHED_OTHER failed with EPERM for the lab user (and the thread stayed real-time)
+    code = ("import os\n"
+            "from evakit.web.realtime import is_realtime, release_realtime\n"
+            "caps = int(next(x for x in open('/proc/self/status') "
+            "if x.startswith('CapEff')).split()[1], 16)\n"
+            "print(is_realtime(), bool(caps & (1 << 23)))\n"
+            "release_realtime()\n"
+            "print(is_realtime(), os.sched_getscheduler(0) & ~os.SCHED_RESET_ON_FORK)\n")
+    out = run_as_lab_user(code)
+    assert out[0] == "True False", "the thread is not like the lab user's"
+    assert out[1] == f"False {os.SCHED_OTHER}"
+
+
+@needs_lab_user
+def test_the_guard_releases_a_busy_thread_of_a_user_without_cap_sys_nice():
+    # the guard's release asked for plain SCHED_OTHER too: EPERM, taken for "the thread has
+    # ended", so the guard gave up silently and the busy thread stayed real-time
+    code = ("import time\n"
+            "from evakit.web.realtime import RealtimeGuard, is_realtime\n"
+            "guard = RealtimeGuard.for_this_thread(limit=0.5, window_s=0.1, strikes=2,\n"
+            "                                      on_release=lambda share: None).start()\n"
+            "t0 = time.monotonic()\n"
+            "while is_realtime() and time.monotonic() - t0 < 2.0:\n"
+            "    sum(range(20000))\n"
+            "print(is_realtime(), guard.released_share is not None)\n"
+            "guard.stop()\n")
+    assert run_as_lab_user(code) == ["False True"]
+
+
+def test_without_sched_rr_nothing_is_called(monkeypatch):
+    # macOS has os.SCHED_RR and SCHED_OTHER but neither sched_setscheduler nor SCHED_RESET_ON_FORK
+    for name in ("SCHED_RESET_ON_FORK", "sched_setscheduler", "sched_getscheduler"):
+        monkeypatch.delattr(realtime.os, name, raising=False)
+    got = request_realtime()
+    assert got == realtime.Scheduling(False, "normal scheduling (this system offers no SCHED_RR)")
+    release_realtime()  # nothing to do, and no AttributeError
+    assert not is_realtime()
+
+
+@pytest.mark.skipif(not LINUX, reason="os.sched_setscheduler is Linux's")
 def test_an_error_other_than_permission_is_reported(monkeypatch):
     def refuse(pid, policy, param):
         raise OSError(22, "Invalid argument")
@@ -144,6 +220,15 @@ def test_serve_realtime_refuses_to_start_without_permission_at_once(tmp_path):
     assert time.monotonic() - t0 < 30
 
 
+def _threads(pid: int) -> list[int]:
+    return [int(t.name) for t in Path(f"/proc/{pid}/task").iterdir()]
+
+
+def _get(url: str) -> bytes:
+    with urllib.request.urlopen(url, timeout=30) as resp:
+        return resp.read()
+
+
 def _children(pid: int) -> list[int]:
     out = []
     for entry in Path("/proc").iterdir():
@@ -171,7 +256,15 @@ def test_serve_steps_on_a_realtime_loop_and_nothing_else_is(exp):
             lines.append(line)
         engine = [x for x in lines if x.startswith("engine: ")]
         assert len(engine) == 1
-        threads = [int(t.name) for t in Path(f"/proc/{proc.pid}/task").iterdir()]
+        before = _threads(proc.pid)
+        # pages whose handlers start the thread pools from the event loop: the default
+        # executor (asyncio.to_thread, the scene) and anyio's (the static files)
+        url = re.search(r"http://[^/\s]+", lines[-1]).group(0)
+        scenario = re.search(r"/trial/([^/']+)/", _get(url + "/").decode()).group(1)
+        assert _get(f"{url}/scene/{scenario}.glb")[:4] == b"glTF"
+        assert _get(f"{url}/static/viewer.css")
+        threads = _threads(proc.pid)
+        assert len(threads) > len(before), "the requests started no pool thread to check"
         rt = [t for t in threads if is_realtime(t)]
         workers = _children(proc.pid)
         assert workers, "the server started no worker process"
@@ -227,3 +320,51 @@ def test_the_guard_leaves_a_thread_that_sleeps_between_steps():
 
     still, share = in_thread(body)
     assert still and share is None
+
+
+def test_the_server_cleans_up_when_the_thread_cannot_be_released(monkeypatch, caplog, study,
+                                                                 exp):
+    # a release refused by the kernel must not skip closing the socket and the trial worker
+    # (which saves the last recordings) nor replace how the server ended with its traceback;
+    # the server itself is stubbed: only run_server's own clean-up runs
+    import uvicorn
+
+    import evakit.web.live
+    import evakit.web.scene
+    import evakit.web.serve as serve
+    from evakit.web.app import ServerSettings
+
+    closed = []
+
+    class Workers:
+        def close(self):
+            closed.append(True)
+
+    class Guard:
+        def start(self):
+            return self
+
+        def stop(self):
+            closed.append("guard")
+
+    def refuse():
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(serve, "request_realtime", lambda: realtime.Scheduling(True, "rt"))
+    monkeypatch.setattr(serve, "release_realtime", refuse)
+    monkeypatch.setattr(serve.RealtimeGuard, "for_this_thread", classmethod(lambda cls: Guard()))
+    monkeypatch.setattr(serve, "start_workers", lambda settings: Workers())
+    monkeypatch.setattr(evakit.web.scene, "warm_scenes", lambda study: None)
+    monkeypatch.setattr(evakit.web.live, "warm_up_live", lambda study, exp: True)
+    monkeypatch.setattr(evakit.web.live, "prepare_process_for_live", lambda: 0)
+    monkeypatch.setattr(uvicorn.Server, "run", lambda self, sockets: None)
+    sockets = []
+    real_bind = serve.bind
+    monkeypatch.setattr(serve, "bind", lambda h, p: sockets.append(real_bind(h, p)) or sockets[0])
+    settings = ServerSettings(study=study, experiment_dir=exp)
+    with caplog.at_level("WARNING", logger="evakit.web"):
+        serve.run_server(settings, "127.0.0.1", 0, on_ready=lambda url: None)
+    assert closed == ["guard", True] and settings.workers is None
+    assert sockets[0].fileno() == -1, "the listening socket was left open"
+    assert ("the engine thread could not be put back under normal scheduling: "
+            "Operation not permitted") in caplog.text
