@@ -38,9 +38,34 @@ MAX_CPU_SHARE = 0.9
 GUARD_WINDOW_S = 1.0
 GUARD_STRIKES = 3
 
-HOW_TO_ALLOW = ("allow it with a real-time priority limit of at least "
-                f"{REALTIME_PRIORITY} for this user (`rtprio` in /etc/security/limits.conf, "
-                "`ulimit -r`) or the CAP_SYS_NICE capability")
+
+def _rtprio_limit() -> int | None:
+    """This process's real-time priority limit (``ulimit -r``; 99 when unlimited), None where
+    the system has none."""
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_RTPRIO)[0]
+    except (ImportError, AttributeError, OSError, ValueError):
+        return None
+    return 99 if soft == resource.RLIM_INFINITY else min(soft, 99)
+
+
+def _refused_description(priority: int) -> str:
+    """Why the kernel refused ``SCHED_RR`` at ``priority`` with EPERM (for
+    :class:`Scheduling`), with this process's real-time priority limit."""
+    limit = _rtprio_limit()
+    if limit is not None and limit >= priority:
+        # the limit allows it, so the refusal is not the user's: kernels with RT_GROUP_SCHED
+        # refuse real-time threads in a control group that has no real-time runtime, and
+        # SELinux can refuse setsched
+        return (f"normal scheduling (SCHED_RR refused although the real-time priority limit "
+                f"here is {limit}: a control group without real-time runtime, "
+                "cpu.rt_runtime_us, or a security policy?)")
+    return ("normal scheduling (real-time scheduling is not permitted: allow it with a "
+            f"real-time priority limit of at least {priority} for this user (`rtprio` in "
+            "/etc/security/limits.conf, `ulimit -r`) or the CAP_SYS_NICE capability"
+            + ("" if limit is None else f"; the limit here is {limit}") + ")")
 
 
 @dataclass(frozen=True)
@@ -79,8 +104,7 @@ def request_realtime(priority: int = REALTIME_PRIORITY) -> Scheduling:
         os.sched_setscheduler(0, os.SCHED_RR | os.SCHED_RESET_ON_FORK,
                               os.sched_param(priority))
     except PermissionError:
-        return Scheduling(False, "normal scheduling (real-time scheduling is not permitted: "
-                                 f"{HOW_TO_ALLOW})")
+        return Scheduling(False, _refused_description(priority))
     except OSError as exc:
         return Scheduling(False, f"normal scheduling (SCHED_RR refused: {exc.strerror or exc})")
     return Scheduling(True, f"real-time scheduling (SCHED_RR, priority {priority})")

@@ -124,6 +124,7 @@ def test_where_the_kernel_refuses_the_reason_is_given_and_nothing_changes():
     assert out[0] == "False False True"
     assert out[1].startswith("normal scheduling (real-time scheduling is not permitted: ")
     assert "rtprio" in out[1] and "CAP_SYS_NICE" in out[1]
+    assert out[1].endswith("; the limit here is 0)")
 
 
 @needs_lab_user
@@ -166,6 +167,24 @@ def test_without_sched_rr_nothing_is_called(monkeypatch):
     assert got == realtime.Scheduling(False, "normal scheduling (this system offers no SCHED_RR)")
     release_realtime()  # nothing to do, and no AttributeError
     assert not is_realtime()
+
+
+@pytest.mark.skipif(not LINUX, reason="os.sched_setscheduler is Linux's")
+def test_a_refusal_the_limit_allows_is_not_blamed_on_the_limit(monkeypatch):
+    import resource
+
+    def refuse(pid, policy, param):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(realtime.os, "sched_setscheduler", refuse)
+    monkeypatch.setattr(resource, "getrlimit", lambda which: (resource.RLIM_INFINITY,) * 2)
+    assert request_realtime().description == (
+        "normal scheduling (SCHED_RR refused although the real-time priority limit here is 99: "
+        "a control group without real-time runtime, cpu.rt_runtime_us, or a security policy?)")
+    monkeypatch.setattr(resource, "getrlimit", lambda which: (5, 10))
+    assert request_realtime(priority=6).description.endswith(
+        "limit of at least 6 for this user (`rtprio` in /etc/security/limits.conf, "
+        "`ulimit -r`) or the CAP_SYS_NICE capability; the limit here is 5)")
 
 
 @pytest.mark.skipif(not LINUX, reason="os.sched_setscheduler is Linux's")
