@@ -275,13 +275,47 @@ def _read_xlsx(path: Path, sheet: str | None, error: ErrorFactory) -> Table:
                 f"{path}: no sheet '{sheet}'; the workbook has {', '.join(book.sheetnames)}"
             )
         rows = []
+        blank = False
         for number, values in enumerate(ws.iter_rows(values_only=True), start=1):
             cells = [_cell_text(v) for v in values]
+            blank = blank or None in values
             if any(cells):
                 rows.append((number, cells))
+        if blank:  # an empty cell may be a formula the workbook holds no value of
+            _refuse_unsaved_formulas(path, book.sheetnames.index(ws.title), error)
     finally:
         book.close()
     return Table(path, rows, xlsx=True)
+
+
+def _refuse_unsaved_formulas(path: Path, index: int, error: ErrorFactory) -> None:
+    """Refuse a formula cell whose value the workbook does not hold.
+
+    A workbook written by a program (openpyxl, pandas) keeps formulas without their computed
+    values; read for values, such a cell is empty, and an answer would silently become a
+    missing one. Spreadsheet programs save the value beside the formula, which is read.
+    """
+    import openpyxl
+    from openpyxl.utils import get_column_letter
+
+    values = openpyxl.load_workbook(path, read_only=True, data_only=True)
+    formulas = openpyxl.load_workbook(path, read_only=True, data_only=False)
+    try:
+        ws_v, ws_f = values.worksheets[index], formulas.worksheets[index]
+        for number, (row_v, row_f) in enumerate(
+                zip(ws_v.iter_rows(values_only=True), ws_f.iter_rows(values_only=True),
+                    strict=False), start=1):
+            for column, (v, f) in enumerate(zip(row_v, row_f, strict=False), start=1):
+                if v is None and isinstance(f, str) and f.startswith("="):
+                    raise error(
+                        f"{path}: sheet '{ws_v.title}', cell {get_column_letter(column)}"
+                        f"{number}: a formula ({f}) whose value is not saved in the workbook; "
+                        "expected a value (open the workbook in a spreadsheet program and "
+                        "save it, or replace the formulas by their values)"
+                    )
+    finally:
+        values.close()
+        formulas.close()
 
 
 def _cell_text(value: Any) -> str:
