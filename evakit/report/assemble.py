@@ -24,6 +24,7 @@ from evakit.report.tables import (
     format_number,
     format_p,
     friedman_table,
+    md_text,
     overall_accuracy_text,
     percent_text,
     wilcoxon_table,
@@ -347,15 +348,15 @@ def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, sett
     md: list[str] = []
     if sim_line:
         md += [f"> **{sim_line}**", ""]
-    md += [f"# {spec.title}", ""]
-    md += ["## Summary", ""] + [f"- {s}" for s in summary] + [""]
+    md += [f"# {md_text(spec.title)}", ""]
+    md += ["## Summary", ""] + [f"- {md_text(s)}" for s in summary] + [""]
     if res.demographics is not None:
         md += demographics_markdown(res.demographics)
     legend = _item_legend(spec)
     md += [f"## {fig_resp.title}", "", f"![{fig_resp.title}]({fig_resp.png.name})", "",
            f"*{fig_resp.caption}* (Vector version: `{fig_resp.svg.name}`.)", ""]
     if legend:
-        md += ["Items:", ""] + [f"- {x}" for x in legend] + [""]
+        md += ["Items:", ""] + [f"- {md_text(x)}" for x in legend] + [""]
     if res.manipulation is not None:
         md += ["## Manipulation check", "", res.manipulation.markdown(), ""]
     md += ["## Friedman tests", "", t3.markdown(), ""]
@@ -381,14 +382,15 @@ def _write_markdown(res, out, t3, t5, td, t4, ta, fd, wd, methods, summary, sett
            "Full numbers (n, mean, sd, median, quartiles, CI) per cell: `descriptives.csv`.", ""]
     md += ["## Details", "", fd.markdown(), "", wd.markdown(), ""]
     md += ["## Methods", ""]
-    md += [f"- Settings: {s}" for s in settings]
-    md += [f"- {line}" for line in notes]
+    md += [f"- Settings: {md_text(s)}" for s in settings]
+    md += [f"- {md_text(line)}" for line in notes]
     md += [
         "- Effect sizes: Kendall's W for the Friedman test; r = z / sqrt(n) and the "
         "matched-pairs rank-biserial correlation for the Wilcoxon test.",
         "- Descriptives: 95 % bootstrap confidence interval of the mean (seeded).",
         "- Rounding: CSV files keep full precision; tables print p to 3 decimals (<.001 below "
-        "0.001) and percentages rounded half up from the exact counts.",
+        "0.001) and other numbers to 2 or 3, rounded half up from the CSV's value, and "
+        "percentages rounded half up from the exact counts.",
         "",
     ]
     md += _provenance_md(res)
@@ -426,7 +428,8 @@ def _provenance_md(res) -> list[str]:
     md = ["## Provenance", ""]
     md += ["| Input | SHA-256 | Simulated |", "|:---|:---|:---|"]
     for s in res.sources:
-        md.append(f"| {s.label} | `{s.sha256 or '–'}` | {_simulated_cell(s)} |")
+        md.append(f"| {md_text(s.label).replace('|', chr(92) + '|')} | `{s.sha256 or '–'}` | "
+                  f"{_simulated_cell(s)} |")
     md += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in res.versions.items()) + ".", ""]
     return md
 

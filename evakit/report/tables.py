@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 from dataclasses import dataclass
 from decimal import ROUND_HALF_UP, Decimal
 from fractions import Fraction
@@ -281,7 +282,23 @@ def _md_cell(text: str, mark: str) -> str:
 
 
 def _md_escape(text: str) -> str:
-    return str(text).replace("|", "\\|")
+    return md_text(text).replace("|", "\\|")
+
+
+_TAG_START = re.compile(r"<(?=[A-Za-z/!?])")
+
+
+def md_text(text: str) -> str:
+    """``text`` for Markdown with no raw HTML: a ``<`` that would open a tag becomes ``&lt;``.
+
+    Ids and labels in a report come from the data (``evakit analyze`` takes any CSV), and a
+    Markdown viewer renders raw HTML: a scenario named ``<img src=x onerror=...>`` would run
+    in it. ``p < 0.05`` and ``<.001`` are left as they are.
+
+    >>> md_text("<img src=x onerror=alert(1)>"), md_text("p < 0.05, <.001")
+    ('&lt;img src=x onerror=alert(1)>', 'p < 0.05, <.001')
+    """
+    return _TAG_START.sub("&lt;", str(text))
 
 
 # --------------------------------------------------------------------------- pair order
