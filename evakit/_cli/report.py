@@ -36,7 +36,8 @@ def _print_summary(summary) -> None:
     if summary.simulated:
         click.echo("SIMULATED DATA: this report is on simulated answers.")
     missing = ("" if summary.answers_missing is None
-               else f" ({summary.answers_missing} missing)")
+               else f" ({summary.answers_missing} missing)" if summary.answers_expected is not None
+               else f" ({summary.answers_missing} blank)")
     testable_f = summary.friedman_tests if summary.friedman_testable is None \
         else summary.friedman_testable
     testable_w = summary.wilcoxon_tests if summary.wilcoxon_testable is None \
@@ -48,7 +49,9 @@ def _print_summary(summary) -> None:
         f"significant: {summary.wilcoxon_significant} of {testable_w} testable"
     )
     if summary.identification_accuracy is not None:
-        click.echo(f"identification accuracy: {100 * summary.identification_accuracy:.2f} %")
+        text = summary.identification_accuracy_text or \
+            f"{100 * summary.identification_accuracy:.2f}"
+        click.echo(f"identification accuracy: {text} %")
     if summary.paper_compared:
         click.echo("the paper's published values are shown beside this study's")
     elif summary.paper_note:

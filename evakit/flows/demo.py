@@ -208,7 +208,10 @@ def summarise(exp: Path, out: Path) -> list[str]:
     friedman = pd.read_csv(out / "friedman.csv")
     wilcoxon = pd.read_csv(out / "wilcoxon.csv")
     accuracy = pd.read_csv(out / "identification_accuracy.csv")
-    overall = accuracy.loc[accuracy["emotion"] == "overall", "accuracy"].iloc[0]
+    from evakit.report.tables import percent_text
+
+    row = accuracy.loc[accuracy["emotion"] == "overall"].iloc[0]
+    overall = percent_text(int(row["correct"]), int(row["n"]))
     sig = friedman[friedman["significant"].astype(bool)]
     n_cells = len(friedman)
     not_sig = friedman[~friedman["significant"].astype(bool)]
@@ -218,18 +221,27 @@ def summarise(exp: Path, out: Path) -> list[str]:
         + (f" (not: {not_listed})" if 0 < len(not_sig) <= 4 else ""),
         f"Post hoc Wilcoxon pairs significant after Bonferroni: "
         f"{int(wilcoxon['significant'].astype(bool).sum())} of {len(wilcoxon)}",
-        f"Emotion identification accuracy: {overall:.2f} % (paper: 70.83 %)",
+        f"Emotion identification accuracy: {overall} % (paper: 70.83 %)",
     ]
     from evakit.contracts.layout import ExperimentDir
 
     pep = _pep_accuracy(ExperimentDir(exp).pep)
     if pep is not None:
-        lines.append(f"PEP classifier 10-fold CV accuracy: {pep:.2f} % (paper: 70.04 %)")
+        folds = _pep_folds(ExperimentDir(exp).pep)
+        lines.append(f"PEP classifier {folds}-fold CV accuracy: {pep:.2f} % (paper: 70.04 %)")
     gea = pd.read_csv(ExperimentDir(exp).gea)
     expressive = gea["label"].notna().sum()
     lines.append(f"Gait-emotion association: {expressive} of {len(gea)} gaits expressive "
                  f"(paper: 321 of 342)")
     return lines
+
+
+def _pep_folds(pep_dir: Path) -> int:
+    """Folds of the cross-validation (fewer than 10 when a label has fewer gaits)."""
+    import pandas as pd
+
+    folds = pd.read_csv(pep_dir / "pep_folds.csv")
+    return int(folds.loc[folds["method"] == "pep", "fold"].nunique())
 
 
 def _pep_accuracy(pep_dir: Path) -> float | None:

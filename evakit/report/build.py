@@ -222,6 +222,8 @@ def build_report(
     swap = write_atomically(out_dir, lambda stage: _write_files(res, stage, paper_tables_dir))
     out = swap.out_dir
     files = [out / name for name in res.files_written]
+    from evakit.report.tables import overall_accuracy_text
+
     done = assemble.completeness(res)
     n_w = int(len(res.wilcoxon))
     return ReportSummary(
@@ -243,6 +245,10 @@ def build_report(
         wilcoxon_testable=done["pairs_testable"],
         answers_present=done["answers_present"],
         answers_missing=done["answers_missing"],
+        answers_expected=done["answers_expected"],
+        identification_accuracy_text=(
+            overall_accuracy_text(res.counts, spec) if res.counts is not None else None
+        ),
         removed=swap.removed,
         demographics=demographics,
     )

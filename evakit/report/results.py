@@ -75,6 +75,12 @@ class ReportSummary:
     answers_present: int = 0
     answers_missing: int | None = None
     """Against the schedule when there is one (``evakit report``), else the blank answers."""
+    answers_expected: int | None = None
+    """Answers the schedule asks for (``evakit report``); None without a schedule
+    (``evakit analyze``), where ``answers_missing`` counts the blank answers."""
+    identification_accuracy_text: str | None = None
+    """The overall accuracy as the report prints it (percent, rounded half up from the exact
+    counts), None without identification answers."""
     removed: tuple[str, ...] = ()
     """Stale files of the previous report in ``out_dir`` that this one removed."""
 
