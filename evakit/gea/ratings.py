@@ -67,6 +67,12 @@ def read_ratings(
         path = Path(source)
         if not path.is_file():
             raise GeaError(f"{path}: no such ratings file", bad_input=True)
+        if path.suffix.lower() in {".yaml", ".yml"}:
+            raise GeaError(
+                f"{path}: a YAML file, not ratings; expected a ratings CSV (gait_id, rater, "
+                "emotion, rating) or a study.sqlite (a study config goes with -c/--config)",
+                bad_input=True,
+            )
         if path.suffix in {".sqlite", ".db", ".sqlite3"}:
             from evakit.store.database import read_ratings as read_db_ratings
 
