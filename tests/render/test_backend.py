@@ -8,11 +8,24 @@ from evakit.errors import RenderError
 from evakit.render import backend
 
 
+def forget_platform(monkeypatch) -> None:
+    """No user choice, nothing chosen yet in this process; both come back afterwards.
+
+    ``select_platform`` writes ``os.environ`` itself, and monkeypatch restores only what it
+    changed: a bare ``delenv`` of an unset variable records nothing, and the ``osmesa`` that
+    :func:`test_falls_back_to_osmesa` chose stayed for the rest of the session (every later
+    render then ran on OSMesa, several times slower than EGL). Setting it first records its
+    old value (or its absence) for the undo.
+    """
+    monkeypatch.setenv("PYOPENGL_PLATFORM", "")
+    monkeypatch.delenv("PYOPENGL_PLATFORM")
+    monkeypatch.setattr(backend, "_chosen", None)
+
+
 @pytest.fixture()
 def fresh(monkeypatch):
-    """No user choice, nothing chosen yet in this process."""
-    monkeypatch.delenv("PYOPENGL_PLATFORM", raising=False)
-    monkeypatch.setattr(backend, "_chosen", None)
+    """:func:`forget_platform` for one test."""
+    forget_platform(monkeypatch)
 
 
 def test_no_backend_names_debian_packages(fresh, monkeypatch):
@@ -63,3 +76,20 @@ def test_a_real_platform_works_here():
     pr = backend.import_pyrender()
     assert backend.current_platform() in ("egl", "osmesa")
     assert hasattr(pr, "OffscreenRenderer")
+
+
+def test_a_fallback_chosen_in_a_test_does_not_outlive_it(monkeypatch):
+    """The undo of ``fresh``: the platform before the test comes back after it."""
+    import os
+
+    monkeypatch.setattr(backend, "_chosen", None)
+    before = os.environ.get("PYOPENGL_PLATFORM")
+    inner = pytest.MonkeyPatch()
+    try:
+        forget_platform(inner)
+        inner.setattr(backend, "probe_platform", lambda p, **kw: (p == "osmesa", "no EGL"))
+        assert backend.select_platform() == "osmesa"
+    finally:
+        inner.undo()
+    assert os.environ.get("PYOPENGL_PLATFORM") == before
+    assert backend._chosen is None
