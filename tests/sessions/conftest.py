@@ -61,3 +61,12 @@ def short(tmp_path):
 def sexp(short, tmp_path) -> Path:
     """A scheduled experiment of the short study (no gait library: video stimuli)."""
     return scheduled_experiment(short, tmp_path / "exp")
+
+
+@pytest.fixture(scope="session")
+def gait_template(tmp_path_factory):
+    """The walking gaits, their ``gea.csv`` and short clips, built once for the session
+    (``session_fixtures.gait_files``); tests copy them (``copy_gait_files``), never write here."""
+    from session_fixtures import gait_files
+
+    return gait_files(tmp_path_factory.mktemp("gait_template"))

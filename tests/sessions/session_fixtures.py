@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 from db_dump import dump  # noqa: F401 - re-exported for the tests here
@@ -64,3 +65,24 @@ def gait_clip_files(exp: Path) -> list[str]:
                      "height": 32})
     write_dicts(out / "gait_clips.csv", rows, CLIP_COLUMNS)
     return ids
+
+
+def gait_files(directory: Path) -> tuple[Path, list[str]]:
+    """``directory`` with :func:`gait_experiment` and :func:`gait_clip_files` made once, and
+    the gait ids: the read-only template that :func:`copy_gait_files` copies per test."""
+    gait_experiment(directory)
+    return directory, gait_clip_files(directory)
+
+
+def copy_gait_files(template: tuple[Path, list[str]], exp: Path, *,
+                    clips: bool = True) -> list[str]:
+    """Copy the template's gait library and ``gea.csv`` (and its ``gait_clips/`` when
+    ``clips``) into ``exp``: the files :func:`gait_experiment` (and :func:`gait_clip_files`)
+    write there, byte for byte, without building them again; returns the gait ids."""
+    source, ids = template
+    exp.mkdir(parents=True, exist_ok=True)
+    shutil.copytree(source / "gaits", exp / "gaits")
+    shutil.copy2(source / "gea.csv", exp / "gea.csv")
+    if clips:
+        shutil.copytree(source / "gait_clips", exp / "gait_clips")
+    return list(ids)

@@ -8,7 +8,7 @@ import sqlite3
 
 import pytest
 from click.testing import CliRunner
-from session_fixtures import dump, gait_clip_files, gait_experiment
+from session_fixtures import copy_gait_files, dump
 from starlette.testclient import TestClient
 
 from evakit.cli import cli
@@ -20,9 +20,8 @@ LINK = re.compile(r"/perception/(R[0-9a-f]+)\?key=([A-Za-z0-9_-]+)")
 
 
 @pytest.fixture
-def app(short, sexp):
-    gait_experiment(sexp)
-    ids = gait_clip_files(sexp)
+def app(short, sexp, gait_template):
+    ids = copy_gait_files(gait_template, sexp)
     app = create_app(ServerSettings(study=short, experiment_dir=sexp, stimuli="video",
                                     researcher_token="R", perception_clips=N))
     return app, ids

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections import Counter
 
 import pytest
-from session_fixtures import gait_clip_files, gait_experiment
+from session_fixtures import copy_gait_files
 
 from evakit.sessions.perception import rater_gaits, submit_rating
 from evakit.sessions.raters import rater_overview
@@ -31,13 +31,12 @@ def study(short):
 
 
 @pytest.fixture
-def rated(study, sexp, tmp_path):
+def rated(study, sexp, tmp_path, gait_template):
     """RA rates all 3 of its clips, RB 1, RC only opened its link; X was ingested from a
     file: gait w00 on both emotions, w01 on one (not a rated clip)."""
     from evakit.store.ingest import ingest_file
 
-    gait_experiment(sexp)
-    ids = gait_clip_files(sexp)
+    ids = copy_gait_files(gait_template, sexp)
     db = sexp / "study.sqlite"
     conn = open_database(db, create=False)
     plans = {r: rater_gaits(study, r, ids, N) for r in ("RA", "RB", "RC")}
@@ -112,9 +111,8 @@ def test_not_served_nothing_is_assigned_and_only_rated_gaits_are_listed(study, r
     assert not any(g.served for g in ov.gaits)
 
 
-def test_no_raters(study, sexp):
-    gait_experiment(sexp)
-    ids = gait_clip_files(sexp)
+def test_no_raters(study, sexp, gait_template):
+    ids = copy_gait_files(gait_template, sexp)
     conn = open_database(sexp / "study.sqlite", create=False)
     try:
         ov = rater_overview(conn, study, gait_ids=ids, clips_per_rater=N)

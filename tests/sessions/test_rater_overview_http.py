@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 
 import pytest
-from session_fixtures import gait_clip_files, gait_experiment
+from session_fixtures import copy_gait_files
 from starlette.testclient import TestClient
 
 from evakit.sessions.perception import rater_gaits
@@ -29,9 +29,8 @@ def row(html: str, rater: str) -> list[str]:
 
 
 @pytest.fixture
-def exp(sexp):
-    gait_experiment(sexp)
-    return sexp, gait_clip_files(sexp)
+def exp(sexp, gait_template):
+    return sexp, copy_gait_files(gait_template, sexp)
 
 
 def client_of(short, sexp, perception: int | None) -> TestClient:

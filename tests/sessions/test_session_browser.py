@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
-from session_fixtures import gait_experiment, identification_clips
+from session_fixtures import copy_gait_files, identification_clips
 
 from evakit.cli import cli
 from evakit.sessions.keys import participant_key, session_secret
@@ -42,10 +42,11 @@ def wait(driver, script: str, timeout_s: float = 60.0):
     raise AssertionError(f"timed out waiting for {script}: page {driver.page_source[:800]}")
 
 
-def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path, browser):
+def test_a_browser_completes_a_short_session_by_keyboard(short, sexp, tmp_path, browser,
+                                                         gait_template):
     from selenium.webdriver.common.keys import Keys
 
-    gait_experiment(sexp)
+    copy_gait_files(gait_template, sexp, clips=False)
     conn = sqlite3.connect(sexp / "study.sqlite")
     agents = [a for (a,) in conn.execute("SELECT agent FROM identification_plan "
                                          "WHERE participant='P01' ORDER BY position")]
