@@ -56,15 +56,38 @@ def load_study(path: str | Path) -> Study:
     return _load(resolved, Study)
 
 
+_LAYOUTS: dict[tuple[str, bytes], Layout] = {}
+"""Layouts already read, by resolved path and the file's exact bytes (see :func:`load_layout`)."""
+
+LAYOUT_CACHE_SIZE = 32
+"""Most layouts :func:`load_layout` keeps (the oldest goes first)."""
+
+
 def load_layout(path: str | Path) -> Layout:
     """Read and validate a scenario layout (``configs/scenarios/<id>.yaml``).
+
+    A layout is a value (frozen, tuples all the way down), and the flow reads each scenario's
+    layout once per trial it simulates and again per stimulus it renders: a file read again
+    with the same bytes gives the :class:`Layout` validated before, without parsing it again.
+    The file is read every time, so a changed file is parsed (and checked) anew.
 
     Raises
     ------
     ConfigError
         As for :func:`load_study`.
     """
-    return _load(Path(path), Layout)
+    path = Path(path)
+    if not path.is_file():
+        return _load(path, Layout)  # raises: no such file
+    raw = path.read_bytes()
+    key = (str(path.resolve()), raw)
+    layout = _LAYOUTS.get(key)
+    if layout is None:
+        layout = _load(path, Layout, content=raw)
+        while len(_LAYOUTS) >= LAYOUT_CACHE_SIZE:
+            _LAYOUTS.pop(next(iter(_LAYOUTS)))
+        _LAYOUTS[key] = layout
+    return layout
 
 
 def load_response_model_file(path: str | Path):
@@ -84,12 +107,12 @@ def load_response_model_file(path: str | Path):
     return _load(Path(path), FittedResponseModel)
 
 
-def _load(path: Path, model: type[M]) -> M:
+def _load(path: Path, model: type[M], content: bytes | None = None) -> M:
     from evakit.contracts.safe_yaml import load_yaml
 
     if not path.is_file():
         raise ConfigError(f"{path}: no such file (expected a YAML {model.__name__.lower()} file)")
-    data, root = load_yaml(path, error=ConfigError)
+    data, root = load_yaml(path, error=ConfigError, content=content)
     lines = _line_index(root)
     if not isinstance(data, dict):
         raise ConfigError(

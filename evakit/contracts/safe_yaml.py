@@ -32,7 +32,8 @@ class YamlReadError(Exception):
         self.message = message
 
 
-def load_yaml(path: str | Path, *, error: type[Exception] = ConfigError) -> tuple[Any, Any]:
+def load_yaml(path: str | Path, *, error: type[Exception] = ConfigError,
+              content: bytes | None = None) -> tuple[Any, Any]:
     """Read a YAML file: ``(data, root node)``.
 
     Parameters
@@ -41,6 +42,9 @@ def load_yaml(path: str | Path, *, error: type[Exception] = ConfigError) -> tupl
         A UTF-8 YAML file.
     error : exception class, default ConfigError
         Raised (with ``path:line: message``) for every problem.
+    content : bytes, optional
+        The file's bytes, already read by the caller (parsed instead of reading ``path``
+        again, so what the caller keeps is what was parsed).
 
     Returns
     -------
@@ -54,7 +58,8 @@ def load_yaml(path: str | Path, *, error: type[Exception] = ConfigError) -> tupl
         a recursive alias, or more than :data:`MAX_EXPANDED_NODES` nodes once aliases expand.
     """
     path = Path(path)
-    text = decode_utf8(path.read_bytes(), path, error=error,
+    raw = path.read_bytes() if content is None else content
+    text = decode_utf8(raw, path, error=error,
                        expected="a UTF-8 file (re-save it as UTF-8)")
     try:
         return parse_yaml(text)

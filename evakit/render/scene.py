@@ -155,16 +155,36 @@ class SceneRenderer:
             yield self.render(int(i))
 
     def close(self) -> None:
-        """Free the OpenGL context."""
-        if getattr(self, "renderer", None) is not None:
-            self.renderer.delete()
+        """Free the OpenGL context (see :func:`delete_offscreen`)."""
+        renderer = getattr(self, "renderer", None)
+        if renderer is not None:
             self.renderer = None
+            delete_offscreen(renderer)
 
     def __enter__(self) -> SceneRenderer:
         return self
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def delete_offscreen(renderer) -> None:
+    """Free a pyrender ``OffscreenRenderer``'s OpenGL objects and context.
+
+    What ``OffscreenRenderer.delete`` does (make the context current, delete the renderer's
+    buffers, textures and programs, destroy the context), without the full ``gc.collect()``
+    it ends with: that walks every object of the process, a quarter to half a second per
+    clip in a process holding a study's tables, for no GL resource (everything is freed
+    explicitly here; a later ``__del__`` of the emptied renderer finds nothing left to free).
+    """
+    platform = getattr(renderer, "_platform", None)
+    if platform is None:
+        return
+    platform.make_current()
+    renderer._renderer.delete()
+    platform.delete_context()
+    renderer._renderer = None
+    renderer._platform = None
 
 
 def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -> None:

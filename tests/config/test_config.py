@@ -145,3 +145,29 @@ def test_negative_seed_in_config(tmp_path):
     with pytest.raises(ConfigError, match=r"study.yaml:9: seed: Input should be greater than "
                                           r"or equal to 0; found -4"):
         load_study(_write(tmp_path, MINIMAL + "seed: -4\n"))
+
+
+def test_a_layout_read_again_is_parsed_again_only_when_its_bytes_change(tmp_path,
+                                                                         eva_config_path):
+    """load_layout keeps the layouts it validated, by resolved path and exact bytes."""
+    from evakit.config import load_layout
+
+    text = (eva_config_path.parent / "scenarios" / "garden.yaml").read_text()
+    path = tmp_path / "garden.yaml"
+    path.write_text(text)
+    first = load_layout(path)
+    assert load_layout(path) is first and first.source == path.resolve()
+    # the same bytes elsewhere: a layout of its own, naming its own file
+    other = tmp_path / "copy.yaml"
+    other.write_text(text)
+    assert load_layout(other).source == other.resolve() != first.source
+    # a changed file is read and checked anew, and the old value is not handed back
+    path.write_text(text.replace("id: garden", "id: garden2", 1))
+    changed = load_layout(path)
+    assert changed.id == "garden2" and first.id == "garden"
+    path.write_text(text.replace("id: garden", "id: [garden", 1))
+    with pytest.raises(ConfigError, match="garden.yaml"):
+        load_layout(path)
+    path.unlink()
+    with pytest.raises(ConfigError, match="no such file"):
+        load_layout(path)

@@ -92,3 +92,17 @@ def test_mismatched_frame_counts_are_refused():
     b = AgentTrack(procedural_walk(4, 10.0))
     with pytest.raises(RenderError, match="different frame counts"):
         SceneRenderer([a, b], cam, W, H)
+
+
+def test_close_frees_the_context_and_a_second_close_does_nothing():
+    cam = participant_camera((0, 0), 1.65, (0, 8), 70.0)
+    r = SceneRenderer([], cam, 32, 32)
+    offscreen = r.renderer
+    first = r.render(0)
+    assert first.shape == (32, 32, 3)
+    r.close()
+    assert r.renderer is None
+    assert offscreen._renderer is None and offscreen._platform is None
+    r.close()
+    with SceneRenderer([], cam, 32, 32) as again:  # a new context after the freed one
+        assert np.array_equal(again.render(0), first)
