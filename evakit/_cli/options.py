@@ -90,7 +90,8 @@ STUDY_CONFIG = StudyConfigType()
 
 def config_argument(required: bool = True) -> Decorator:
     """The ``CONFIG`` argument: a YAML study file or a built-in study's name (``Path``)."""
-    return click.argument("config", type=STUDY_CONFIG, required=required, metavar="CONFIG")
+    return click.argument("config", type=STUDY_CONFIG, required=required,
+                          metavar="CONFIG" if required else "[CONFIG]")
 
 
 def config_option(help: str, *names: str, required: bool = False,

@@ -454,7 +454,9 @@ def report_study(
     ``binomial_alternative``, when given, override the config's ``analysis`` values.
     """
     from evakit.contracts.layout import report_dir
+    from evakit.errors import StoreError
     from evakit.store.database import (
+        check_database_study,
         database_path,
         read_identification,
         read_responses,
@@ -468,6 +470,10 @@ def report_study(
             f"(or give the experiment folder with -e)",
             bad_input=True,
         )
+    try:
+        check_database_study(db, study)
+    except StoreError as exc:
+        raise AnalysisError(exc.message, bad_input=True) from exc
     responses = read_responses(db)
     if responses is None or len(responses) == 0:
         raise AnalysisError(

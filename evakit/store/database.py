@@ -480,6 +480,18 @@ def check_study(conn: sqlite3.Connection, study: Study, path: str | Path) -> Non
         )
 
 
+def check_database_study(path: str | Path, study: Study) -> None:
+    """Refuse the database at ``path`` when it belongs to another study (read-only).
+
+    Raises
+    ------
+    StoreError
+        (bad input) ``meta.study`` names another study than ``study.name``.
+    """
+    with _reading(path) as conn:
+        check_study(conn, study, path)
+
+
 # --------------------------------------------------------------------------- schedule
 
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from evakit.store.database import get_meta, open_readonly, schema_version
+from evakit.store.database import check_study, get_meta, open_readonly, schema_version
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -118,6 +118,8 @@ def study_status(path: str | Path, study: Study | None = None) -> StudyStatus:
     path = Path(path)
     conn = open_readonly(path)
     try:
+        if study is not None:
+            check_study(conn, study, path)
         name = get_meta(conn, "study") or (study.name if study else "?")
         items = list(study.item_ids) if study else json.loads(get_meta(conn, "items") or "[]")
         scen_order = json.loads(get_meta(conn, "scenarios") or "[]")

@@ -90,8 +90,9 @@ def create_app(settings: ServerSettings):
     Raises
     ------
     ServeError
-        three.js is missing (checked first, see :mod:`evakit.web.three_js`), or the experiment
-        lacks its gait library or ``gea.csv``.
+        three.js is missing (checked first, see :mod:`evakit.web.three_js`), the experiment
+        lacks its gait library or ``gea.csv``, or its study database belongs to another
+        study.
     """
     from starlette.applications import Starlette
 
@@ -109,6 +110,14 @@ def create_app(settings: ServerSettings):
             f"({', '.join(str(p) for p in missing)} missing); make them with `evakit gait "
             f"synth` and `evakit gea label` (or run `evakit demo`), or pass -e DIR"
         )
+    if exp.database.is_file():  # another study's database: its sessions are not this study's
+        from evakit.errors import StoreError
+        from evakit.store.database import check_database_study
+
+        try:
+            check_database_study(exp.database, settings.study)
+        except StoreError as exc:
+            raise ServeError(exc.message) from exc
     if settings.researcher_token is None:
         settings.researcher_token = settings.token or new_token()
     session_routes = sessions.routes(settings)
