@@ -55,8 +55,11 @@ def _look_options(func):
               help="Render the live recordings of `evakit serve` instead (<scenario>__"
                    "<condition>__<participant>.npz with a pose track), from the recorded eye.")
 @_look_options
+@force_option(help="Replace an existing video, poster or stimuli.csv that evakit did not write "
+                   "(without it the command refuses before rendering, exit 2; evakit's own "
+                   "earlier output is replaced anyway).")
 def trials_command(config, experiment_dir, width, height, fps, duration, jobs, only,
-                   simulate_missing, recorded, no_shadows, no_progress):
+                   simulate_missing, recorded, no_shadows, no_progress, force):
     """Render every scenario x condition trial to an MP4 stimulus.
 
     Reads <exp>/trials/<scenario>__<condition>[__<participant>].npz (from `evakit simulate
@@ -79,7 +82,7 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
     made = render_trial_stimuli(study, exp, only=only, simulate_missing=simulate_missing,
-                                recorded=recorded,
+                                recorded=recorded, force=force,
                                 jobs=jobs, progress=not no_progress, width=width,
                                 height=height, fps=fps, duration_s=duration,
                                 shadows=not no_shadows)
@@ -97,8 +100,11 @@ def trials_command(config, experiment_dir, width, height, fps, duration, jobs, o
 @click.option("--simulate-missing", is_flag=True,
               help="Simulate missing agent manifests first (needs <exp>/gaits and gea.csv).")
 @_look_options
+@force_option(help="Replace an existing video, poster or stimuli.csv that evakit did not write "
+                   "(without it the command refuses before rendering, exit 2; evakit's own "
+                   "earlier output is replaced anyway).")
 def identification_command(config, experiment_dir, width, height, fps, duration, jobs,
-                           simulate_missing, no_shadows, no_progress):
+                           simulate_missing, no_shadows, no_progress, force):
     """Render the emotion identification agents (id01..id08), one stimulus each.
 
     Each agent walks alone in the identification scenario (identification.scenario, default
@@ -119,6 +125,7 @@ def identification_command(config, experiment_dir, width, height, fps, duration,
     study = load_study(config)
     exp = ExperimentDir.for_study(study.name, experiment_dir)
     made = render_identification_stimuli(study, exp, simulate_missing=simulate_missing,
+                                         force=force,
                                          jobs=jobs, progress=not no_progress, width=width,
                                          height=height, fps=fps, duration_s=duration,
                                          shadows=not no_shadows)

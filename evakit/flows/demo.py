@@ -151,9 +151,9 @@ def run_demo(settings: DemoSettings, *,
     ]
     if settings.render:
         def render() -> None:
-            stages.render_trial_stimuli(study, exp, jobs=settings.jobs, **look)
+            stages.render_trial_stimuli(study, exp, jobs=settings.jobs, force=True, **look)
             stages.render_identification_stimuli(study, exp, simulate_missing=True,
-                                                 jobs=settings.jobs, **look)
+                                                 jobs=settings.jobs, force=True, **look)
 
         steps.append(("render stimuli", render))
     steps += [

@@ -468,7 +468,8 @@ class RenderedStimuli:
 
 def render_trial_stimuli(study: Study, exp: ExperimentDir, *, only: tuple[str, ...] = (),
                          simulate_missing: bool = False, recorded: bool = False, jobs: int = 1,
-                         progress: bool = False, **look: Any) -> RenderedStimuli:
+                         progress: bool = False, force: bool = False,
+                         **look: Any) -> RenderedStimuli:
     """Render the trial stimuli into ``exp.stimuli`` and update ``stimuli.csv``.
 
     ``look`` are :func:`evakit.render.trials.options_from_study`'s (``width``, ``height``,
@@ -476,13 +477,18 @@ def render_trial_stimuli(study: Study, exp: ExperimentDir, *, only: tuple[str, .
     the other rows are kept; a full render replaces the trial rows and keeps the
     identification rows. ``recorded`` renders the live recordings of ``exp.trials`` instead
     (from the recorded eye, see :func:`evakit.render.trials.plan_recorded`), keeping the
-    other rows.
+    other rows. A video, poster or ``stimuli.csv`` it would replace must be evakit's own
+    (:func:`evakit.contracts.overwrite.is_evakit_output`) unless ``force``: a stimulus the lab
+    made itself (its own MP4 of that name) is never replaced silently.
 
     Raises
     ------
     RenderError
         (bad input) ``only`` names an unknown stimulus; manifests are missing; ``recorded``
         and no recording.
+    OverwriteError
+        An output exists that evakit did not write, and not ``force`` (checked before any
+        rendering; nothing written).
     """
     from evakit.contracts.layout import identification_stem
     from evakit.errors import RenderError
@@ -511,6 +517,7 @@ def render_trial_stimuli(study: Study, exp: ExperimentDir, *, only: tuple[str, .
             raise RenderError(f"--only: unknown stimulus {', '.join(unknown)}; expected one of "
                               f"{', '.join(sorted(known))}", bad_input=True)
         planned = [j for j in planned if j.stimulus in set(only)]
+    outputs = _refuse_foreign_stimuli(exp, planned, force=force)
     made = ensure_manifests(study, planned, exp, simulate=simulate_missing)
     rows = render_trials(planned, exp.stimuli, options, n_jobs=jobs, progress=progress)
     csv_path = exp.stimuli_csv
@@ -520,14 +527,36 @@ def render_trial_stimuli(study: Study, exp: ExperimentDir, *, only: tuple[str, .
         listed = rows + [r for r in merge_stimuli_rows(csv_path, [])
                          if r.get("stimulus", "").startswith(identification_stem(""))]
     write_stimuli_csv(listed, csv_path)
+    _record_stimuli(outputs)
     return RenderedStimuli(rows, csv_path, listed, made, options)
+
+
+def _refuse_foreign_stimuli(exp: ExperimentDir, planned, *, force: bool) -> list[Path]:
+    """The stimulus files a render writes, after refusing those evakit did not write."""
+    from evakit.contracts.overwrite import Output, refuse_foreign_outputs
+    from evakit.render.trials import STIMULI_COLUMNS
+
+    paths = [exp.stimuli / f"{j.stimulus}{ext}" for j in planned for ext in (".mp4", ".png")]
+    refuse_foreign_outputs(
+        [*paths, Output(exp.stimuli_csv, ",".join(STIMULI_COLUMNS) + "\n")],
+        force=force, what="stimuli",
+    )
+    return [*paths, exp.stimuli_csv]
+
+
+def _record_stimuli(paths: list[Path]) -> None:
+    from evakit.contracts.overwrite import record_outputs
+
+    record_outputs([p for p in paths if p.is_file()])
 
 
 def render_identification_stimuli(study: Study, exp: ExperimentDir, *,
                                   simulate_missing: bool = False, jobs: int = 1,
-                                  progress: bool = False, **look: Any) -> RenderedStimuli:
+                                  progress: bool = False, force: bool = False,
+                                  **look: Any) -> RenderedStimuli:
     """Render the identification agents into ``exp.stimuli``, keeping the other rows of
-    ``stimuli.csv``."""
+    ``stimuli.csv``; a file it would replace must be evakit's own unless ``force`` (as
+    :func:`render_trial_stimuli`)."""
     from evakit.render.identification_stimuli import (
         ensure_identification_manifests,
         merge_stimuli_rows,
@@ -537,11 +566,13 @@ def render_identification_stimuli(study: Study, exp: ExperimentDir, *,
 
     options = options_from_study(study, **look)
     planned = plan_identification(study, exp)
+    outputs = _refuse_foreign_stimuli(exp, planned, force=force)
     made = ensure_identification_manifests(study, planned, exp, simulate=simulate_missing,
                                            duration_s=options.duration_s)
     rows = render_trials(planned, exp.stimuli, options, n_jobs=jobs, progress=progress)
     listed = merge_stimuli_rows(exp.stimuli_csv, rows)
     write_stimuli_csv(listed, exp.stimuli_csv)
+    _record_stimuli(outputs)
     return RenderedStimuli(rows, exp.stimuli_csv, listed, made, options)
 
 
