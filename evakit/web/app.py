@@ -84,6 +84,28 @@ def three_dir() -> Path:
     return find_three()
 
 
+def _refuse_unservable_participants(db) -> None:
+    """Refuse a recorded schedule whose participant ids cannot name a live recording.
+
+    A live trial's URL and file carry the participant id, and its route refuses ids that are
+    not 1-40 letters, digits, '_' or '-' (``routes.trials.PARTICIPANT_ID``): a participant
+    with the id ``P 01`` would get through consent and stop at the first trial.
+    """
+    from evakit.store.database import read_schedule
+    from evakit.web.routes.trials import PARTICIPANT_ID
+
+    trials, _ = read_schedule(db)
+    ids = [str(p) for p in dict.fromkeys(trials["participant"])]
+    bad = [p for p in ids if not PARTICIPANT_ID.match(p)]
+    if bad:
+        raise ServeError(
+            f"{db}: {len(bad)} of {len(ids)} scheduled participant id(s) cannot name a live "
+            f"trial recording, e.g. {bad[0]!r}; expected 1-40 letters, digits, '_' or '-' "
+            "starting with a letter or digit (change participants.id_format and schedule "
+            "again before any session, or serve --stimuli video)"
+        )
+
+
 def create_app(settings: ServerSettings):
     """The Starlette app serving ``settings.study``'s live trials.
 
@@ -118,6 +140,8 @@ def create_app(settings: ServerSettings):
             check_database_study(exp.database, settings.study)
         except StoreError as exc:
             raise ServeError(exc.message) from exc
+        if settings.stimuli == "live":
+            _refuse_unservable_participants(exp.database)
     if settings.researcher_token is None:
         settings.researcher_token = settings.token or new_token()
     session_routes = sessions.routes(settings)
