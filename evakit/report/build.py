@@ -298,7 +298,8 @@ def _write_files(res: ReportResults, out: Path, paper_tables_dir) -> list[Path]:
             )
         else:
             res.comparison = paper.compare(
-                spec, tables, friedman=res.friedman, wilcoxon=res.wilcoxon, counts=res.counts
+                spec, paper.check_complete(tables), friedman=res.friedman,
+                wilcoxon=res.wilcoxon, counts=res.counts,
             )
             write_csv(res.comparison.long, "paper_comparison.csv", index=False)
     elif spec.replicates:

@@ -46,6 +46,13 @@ PAPER_POSTHOC_ALPHA = 0.05 / 3
 """The paper's Bonferroni threshold for the three pairs of a cell (printed as 0.017)."""
 
 
+PAPER_SCENARIOS = ("crossing", "garden", "parking", "scifi")
+PAPER_ITEMS = ("Q1", "Q2", "Q3", "Q4", "Q5")
+PAPER_PAIRS = (("baseline", "eva-o"), ("eva-o", "eva-g"), ("baseline", "eva-g"))
+"""The rows the paper printed: Tables 3 and 5 per scenario x item (x pair), Table 4 per
+emotion (:data:`EMOTIONS`)."""
+
+
 @dataclass(frozen=True)
 class PaperTableFile:
     """One published table's file: its columns, which hold numbers, and the tokens allowed."""
@@ -166,6 +173,52 @@ def load_paper_tables(directory: str | Path | None = None) -> PaperTables | None
     read = {key: spec.read(directory) for key, spec in PAPER_FILES.items()}
     frames = {key: table.text_frame() for key, table in read.items()}
     return PaperTables(directory=directory, read=read, **frames)
+
+
+def check_complete(tables: PaperTables) -> PaperTables:
+    """``tables``, after refusing a table without every row the paper printed (or with rows it
+    did not print): the report's comparison is never built on part of a table.
+
+    (The fit to the paper, :func:`evakit.power.fit.paper_targets`, checks its own cells, each
+    with its line.)
+
+    Raises
+    ------
+    AnalysisError
+        (bad input) Naming the file, the rows missing and the rows extra.
+    """
+    for key, rows in _expected_rows().items():
+        _check_rows(tables.directory / PAPER_FILES[key].name, PAPER_FILES[key],
+                    getattr(tables, key), rows)
+    return tables
+
+
+def _expected_rows() -> dict[str, list[tuple[str, ...]]]:
+    return {
+        "table3": [(s, i) for s in PAPER_SCENARIOS for i in PAPER_ITEMS],
+        "table4": [(e,) for e in EMOTIONS],
+        "table5": [(s, i, a, b) for s in PAPER_SCENARIOS for i in PAPER_ITEMS
+                   for a, b in PAPER_PAIRS],
+    }
+
+
+def _check_rows(path: Path, spec: PaperTableFile, frame, expected) -> None:
+    """Refuse a table without every row the paper printed, or with rows it did not."""
+    found = [tuple(str(v) for v in row) for row in frame[list(spec.key)].itertuples(index=False)]
+    missing = [k for k in expected if k not in set(found)]
+    extra = [k for k in found if k not in set(expected)]
+    if missing or extra:
+        def show(keys):
+            return "; ".join("/".join(k) for k in keys[:3]) + (" ..." if len(keys) > 3 else "")
+
+        what = [f"{len(missing)} row(s) missing ({show(missing)})" if missing else "",
+                f"{len(extra)} row(s) the paper did not print ({show(extra)})" if extra else ""]
+        raise AnalysisError(
+            f"{path}: {' and '.join(w for w in what if w)}; expected {spec.title} with one row "
+            f"per {', '.join(spec.key)} of the paper ({len(expected)} rows), so that no "
+            "comparison is built on part of it",
+            bad_input=True,
+        )
 
 
 def _float(text: str) -> float:
