@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from evakit.contracts.overwrite import replace_bytes
 from evakit.errors import ConfigError
 
 
@@ -108,7 +109,4 @@ def write_model_file(path, fit, study, *, force: bool = False, **kwargs) -> Path
     if path.exists() and not force:
         raise ConfigError(f"{path}: exists; pass --force to replace the fitted model")
     text = model_file_text(fit, study, **kwargs)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    tmp.replace(path)
-    return path
+    return replace_bytes(path, text.encode("utf-8"))  # a temporary name of its own

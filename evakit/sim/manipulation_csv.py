@@ -10,11 +10,11 @@ would take for a formula gets a leading apostrophe, read back as part of the tex
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Iterable
 from pathlib import Path
 
 from evakit.contracts.csv_out import write_rows
+from evakit.contracts.overwrite import replace_file
 from evakit.errors import SimulationError
 from evakit.sim.manipulation import COLUMNS, ManipulationRow
 
@@ -87,10 +87,9 @@ def write_manipulation_csv(path: str | Path, rows: Iterable[ManipulationRow]) ->
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     cells = ([_cell(c, d[c]) for c in COLUMNS] for d in (r.as_dict() for r in rows))
-    tmp = path.with_name(path.name + ".tmp")
-    write_rows(tmp, cells, header=COLUMNS)
-    os.replace(tmp, path)
-    return path
+    # a temporary name of this writer's own: another process writing the same file at the
+    # same time never has its half-written file moved into place
+    return replace_file(path, lambda tmp: write_rows(tmp, cells, header=COLUMNS))
 
 
 def update_manipulation_csv(path: str | Path, rows: Iterable[ManipulationRow]) -> Path:

@@ -142,7 +142,11 @@ def test_model_file_round_trip_and_refusals(eva_study, tmp_path):
     assert "cell_effects" in model_file_text(fit, _small_study(eva_study, tmp_path))
     path = tmp_path / "m.yaml"
     study = _small_study(eva_study, tmp_path)
+    other = tmp_path / "m.yaml.tmp"  # what another writer of the same file had half written
+    other.write_text("half")
     write_model_file(path, fit, study)
+    assert other.read_text() == "half", "another writer's temporary file was taken over"
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
     with pytest.raises(ConfigError, match="exists; pass --force"):
         write_model_file(path, fit, study)
     back, _ = load_fitted_model(path, study)

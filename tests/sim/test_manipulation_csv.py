@@ -35,6 +35,17 @@ def test_round_trip_nan_and_formula_guard(tmp_path):
     assert math.isnan(back[1].on_participant_share)
 
 
+def test_a_temporary_file_of_another_writer_is_left_alone(tmp_path):
+    # two processes writing the same manipulation.csv each use a temporary name of their own:
+    # the old shared "<name>.tmp" let one move the other's half-written file into place
+    other = tmp_path / "m.csv.tmp"
+    other.write_text("half written by another process")
+    path = write_manipulation_csv(tmp_path / "m.csv", [row()])
+    assert other.read_text() == "half written by another process"
+    assert read_manipulation_csv(path) == [row()]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.csv", "m.csv.tmp"]
+
+
 def test_update_replaces_the_rows_of_the_same_trial(tmp_path):
     path = tmp_path / "m.csv"
     update_manipulation_csv(path, [row("scifi"), row("garden", share=0.1)])
