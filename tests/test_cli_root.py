@@ -56,3 +56,34 @@ def test_a_refused_output_path_is_a_message_not_a_traceback(tmp_path):
     assert result.exit_code == 1
     assert "Traceback" not in result.output
     assert "a_file" in result.output
+
+
+def _run_into_a_closed_pipe(args: list[str], cwd) -> subprocess.CompletedProcess:
+    """The console script with its standard output a pipe whose reader has gone (as in
+    ``evakit ... | head -1`` after head exits)."""
+    import os
+
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        return subprocess.run([sys.executable, "-c", "from evakit.cli import main; main()", *args],
+                              stdout=write, stderr=subprocess.PIPE, text=True, cwd=cwd,
+                              timeout=120)
+    finally:
+        os.close(write)
+
+
+def test_a_reader_that_leaves_the_pipe_does_not_stop_the_command(tmp_path):
+    res = _run_into_a_closed_pipe(["schedule", "eva2019", "-e", str(tmp_path / "exp")], tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert "Broken pipe" not in res.stderr and "Traceback" not in res.stderr
+    lines = (tmp_path / "exp" / "schedule.csv").read_text().splitlines()
+    assert len(lines) == 1 + 360  # the whole schedule: 30 participants x 12 trials
+    assert (tmp_path / "exp" / "study.sqlite").is_file()
+    assert _run_into_a_closed_pipe(["--help"], tmp_path).returncode == 0
+
+
+def test_an_error_still_reaches_stderr_with_its_exit_code_when_stdout_has_gone(tmp_path):
+    res = _run_into_a_closed_pipe(["schedule", str(tmp_path / "missing.yaml")], tmp_path)
+    assert res.returncode == 2 and "missing.yaml" in res.stderr
+    assert "Broken pipe" not in res.stderr

@@ -8,6 +8,8 @@ matplotlib or pyrvo. Each stage's commands live in their own module of :mod:`eva
 from __future__ import annotations
 
 import importlib
+import os
+import sys
 
 import click
 
@@ -205,8 +207,47 @@ for _group in (gait_group, gea_group, simulate_group, bench_group, render_group,
     cli.add_command(_group)
 
 
+class ReaderGoneSafeStream:
+    """Standard output for the console script that outlives the reader of a pipe.
+
+    ``evakit analyze ... | head -3`` closes the pipe after three lines; the next write would
+    raise :class:`BrokenPipeError` and stop the command wherever it was, its work half done.
+    Here the first write that finds the reader gone points the file descriptor at
+    ``/dev/null``: the rest of what is printed is dropped and the command runs to its end
+    (and its exit status is its own).
+    """
+
+    def __init__(self, stream) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._discard()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._discard()
+
+    def _discard(self) -> None:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(devnull, self._stream.fileno())
+        finally:
+            os.close(devnull)
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``evakit`` console script."""
+    if sys.stdout is sys.__stdout__ and sys.stdout is not None:
+        sys.stdout = ReaderGoneSafeStream(sys.stdout)
     cli.main(args=argv, prog_name="evakit")
 
 
