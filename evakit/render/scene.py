@@ -107,9 +107,9 @@ class SceneRenderer:
             sky = layout.sky_color if layout is not None else (0.80, 0.84, 0.88)
         self.scene = pr.Scene(bg_color=[*sky, 1.0], ambient_light=[AMBIENT] * 3)
         if layout is not None:
-            add_environment(pr, self.scene, layout)
+            added = add_environment(pr, self.scene, layout)
         else:
-            _add_plain_ground(pr, self.scene, ground)
+            added = _add_plain_ground(pr, self.scene, ground)
             add_lights(pr, self.scene)
         self.figures: list[AgentFigure] = []
         male = female = 0
@@ -120,6 +120,7 @@ class SceneRenderer:
             fig = AgentFigure(pr, a.joints, figure_style(a.gender, idx),
                               head_yaw=a.head_yaw, head_pitch=a.head_pitch)
             fig.add_to(self.scene)
+            added.extend(fig.nodes)
             self.figures.append(fig)
         self.camera = camera
         self.camera_poses = camera_poses
@@ -133,6 +134,10 @@ class SceneRenderer:
                 f"cannot create an offscreen OpenGL context (PYOPENGL_PLATFORM="
                 f"{current_platform()}): {exc}"
             ) from exc
+        self.draw_order = [n for n in added if n.mesh is not None]
+        """The mesh nodes in the order the scene was built: pyrender's draw order between
+        nodes at the same distance (:func:`draw_in_fixed_order`)."""
+        draw_in_fixed_order(self.renderer, self.draw_order)
 
     def pose_frame(self, frame: int) -> None:
         """Set every node (and a moving camera) to ``frame``."""
@@ -187,9 +192,48 @@ def delete_offscreen(renderer) -> None:
     renderer._platform = None
 
 
-def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -> None:
-    """A checkered floor (two colours, one quad per tile) so walking speed reads against it."""
+def draw_in_fixed_order(renderer, nodes: Sequence) -> None:
+    """Make a pyrender ``OffscreenRenderer`` draw its opaque meshes in an order that is the
+    same in every run.
+
+    pyrender draws the meshes back to front by the distance of each node's origin from the
+    camera, and keeps the order of a Python set (object addresses) between nodes at the same
+    distance: every scenery mesh sits at the origin. Where two surfaces meet at one depth (the
+    stacked ground slabs, shadow-map ties), which is drawn first decides the pixel, so the same
+    trial rendered twice differed in a few pixels in about one run of four. Here ties keep
+    ``nodes``' order (the order the scene was built in); the sort is otherwise pyrender's.
+
+    Raises
+    ------
+    RenderError
+        The installed pyrender draws in a way this does not know (a changed version).
+    """
+    inner = getattr(renderer, "_renderer", None)
+    if inner is None or not callable(getattr(inner, "_sorted_mesh_nodes", None)):
+        raise RenderError("this pyrender version has no Renderer._sorted_mesh_nodes: evakit "
+                          "cannot fix its draw order (see uv.lock for the tested version)")
+    rank = {node: k for k, node in enumerate(nodes)}
+
+    def sorted_mesh_nodes(scene) -> list:
+        eye = scene.get_pose(scene.main_camera_node)[:3, 3]
+        known = sorted(scene.mesh_nodes, key=lambda n: rank.get(n, len(rank)))
+
+        def back_to_front(n) -> float:
+            return -float(np.linalg.norm(scene.get_pose(n)[:3, 3] - eye))
+
+        solid = sorted((n for n in known if not n.mesh.is_transparent), key=back_to_front)
+        clear = sorted((n for n in known if n.mesh.is_transparent), key=back_to_front)
+        return solid + clear
+
+    inner._sorted_mesh_nodes = sorted_mesh_nodes
+
+
+def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -> list:
+    """A checkered floor (two colours, one quad per tile) so walking speed reads against it;
+    returns its nodes."""
     import trimesh
+
+    nodes = []
 
     n = int(size / tile)
     for parity, scale in ((0, 1.0), (1, 0.86)):
@@ -209,7 +253,8 @@ def _add_plain_ground(pr, scene, color, size: float = 30.0, tile: float = 1.0) -
             metallicFactor=0.0,
             roughnessFactor=0.9,
         )
-        scene.add(pr.Mesh.from_trimesh(mesh, material=mat, smooth=False))
+        nodes.append(scene.add(pr.Mesh.from_trimesh(mesh, material=mat, smooth=False)))
+    return nodes
 
 
 def agent_colors_differ(a: np.ndarray, b: np.ndarray, tol: int = 12) -> np.ndarray:

@@ -106,3 +106,40 @@ def test_close_frees_the_context_and_a_second_close_does_nothing():
     r.close()
     with SceneRenderer([], cam, 32, 32) as again:  # a new context after the freed one
         assert np.array_equal(again.render(0), first)
+
+
+def test_meshes_at_the_same_distance_are_drawn_in_the_order_the_scene_was_built(layout_yaml):
+    """pyrender breaks ties of its back-to-front sort by a set's order (object addresses):
+    every scenery mesh sits at the origin, so the same trial rendered twice could differ in a
+    few pixels where two surfaces meet at one depth (crossing, about one run in four)."""
+    import yaml
+
+    from evakit.config.schema import Layout
+
+    layout = Layout.model_validate(yaml.safe_load(layout_yaml))
+    cam = participant_camera((0, 0), 1.65, (0, 8), 70.0)
+    track = AgentTrack(place(procedural_walk(2, 10.0), 0.5, 5.0, np.pi), "male")
+    with SceneRenderer([track], cam, W, H, layout=layout) as r:
+        drawn = r.renderer._renderer._sorted_mesh_nodes(r.scene)
+        at_origin = [n for n in r.draw_order
+                     if np.allclose(r.scene.get_pose(n)[:3, 3], 0.0)]
+        assert len(at_origin) >= 3, "the test layout should have several scenery meshes"
+        assert [n for n in drawn if n in set(at_origin)] == at_origin
+        assert set(drawn) == set(r.scene.mesh_nodes)  # every mesh drawn, once
+        assert len(drawn) == len(r.scene.mesh_nodes)
+        # back to front still decides between different distances (the agent's parts)
+        eye = r.scene.get_pose(r.scene.main_camera_node)[:3, 3]
+        dist = [np.linalg.norm(r.scene.get_pose(n)[:3, 3] - eye) for n in drawn
+                if not n.mesh.is_transparent]
+        assert all(a >= b - 1e-9 for a, b in zip(dist, dist[1:], strict=False))
+
+
+def test_draw_order_refuses_a_pyrender_it_does_not_know():
+    from evakit.errors import RenderError
+    from evakit.render.scene import draw_in_fixed_order
+
+    class Renderer:  # what a changed pyrender would look like: no _sorted_mesh_nodes
+        _renderer = object()
+
+    with pytest.raises(RenderError, match="_sorted_mesh_nodes"):
+        draw_in_fixed_order(Renderer(), [])
