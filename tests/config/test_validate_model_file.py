@@ -8,9 +8,8 @@ key that points at the file.
 
 from __future__ import annotations
 
-import shutil
-
 from click.testing import CliRunner
+from study_copy import copy_eva_config
 
 from evakit.cli import cli
 from evakit.config import load_study
@@ -18,13 +17,7 @@ from evakit.participants.responses import OrdinalModel
 
 
 def _copy(tmp_path, eva_config_path, *, model: bool):
-    folder = tmp_path / "cfg"
-    folder.mkdir()
-    shutil.copy(eva_config_path, folder / "mystudy.yaml")
-    shutil.copytree(eva_config_path.parent / "scenarios", folder / "scenarios")
-    if model:
-        shutil.copy(eva_config_path.parent / "eva2019.response-model.yaml", folder)
-    return folder / "mystudy.yaml"
+    return copy_eva_config(eva_config_path, tmp_path / "cfg", "mystudy.yaml", model=model)
 
 
 def test_validate_names_the_key_of_a_missing_model_file(tmp_path, eva_config_path):

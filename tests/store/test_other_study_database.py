@@ -9,10 +9,9 @@ its researcher page failed.
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 from click.testing import CliRunner
+from study_copy import copy_eva_config
 
 from evakit.cli import cli
 from evakit.config import load_study
@@ -24,10 +23,8 @@ from evakit.web.app import ServerSettings, create_app
 def other(tmp_path_factory, eva_config_path):
     """A scheduled experiment folder of a study named 'other' (a copy of eva2019)."""
     root = tmp_path_factory.mktemp("other")
-    config = root / "other.yaml"
-    config.write_text(eva_config_path.read_text().replace("name: eva2019", "name: other", 1))
-    shutil.copytree(eva_config_path.parent / "scenarios", root / "scenarios")
-    shutil.copy(eva_config_path.parent / "eva2019.response-model.yaml", root)
+    config = copy_eva_config(eva_config_path, root, "other.yaml",
+                             replace=("name: eva2019", "name: other"))
     exp = root / "exp"
     result = CliRunner().invoke(cli, ["schedule", str(config), "-e", str(exp),
                                       "--participants", "4"])

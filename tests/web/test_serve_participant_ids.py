@@ -7,10 +7,9 @@ live trial that answered 400 ("participant id 'P 01' must be 1-40 letters, digit
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 from click.testing import CliRunner
+from study_copy import copy_eva_config
 
 from evakit.cli import cli
 from evakit.config import load_study
@@ -19,11 +18,8 @@ from evakit.web.app import ServerSettings, create_app
 
 
 def _scheduled(tmp_path, eva_config_path, id_format):
-    config = tmp_path / "spaced.yaml"
-    config.write_text(eva_config_path.read_text().replace(
-        'id_format: "P{:02d}"', f'id_format: "{id_format}"', 1))
-    shutil.copytree(eva_config_path.parent / "scenarios", tmp_path / "scenarios")
-    shutil.copy(eva_config_path.parent / "eva2019.response-model.yaml", tmp_path)
+    config = copy_eva_config(eva_config_path, tmp_path, "spaced.yaml",
+                             replace=('id_format: "P{:02d}"', f'id_format: "{id_format}"'))
     exp = tmp_path / "exp"
     result = CliRunner().invoke(cli, ["schedule", str(config), "-e", str(exp),
                                       "--participants", "2"])
