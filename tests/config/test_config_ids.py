@@ -12,32 +12,15 @@ from __future__ import annotations
 import re
 
 import pytest
+from test_config_hostile import LAYOUT
+from test_config_hostile import MINIMAL as HOSTILE_MINIMAL
 
 from evakit.config import load_study
 from evakit.errors import ConfigError
 
-MINIMAL = """\
-name: mini
-emotions: [happy, sad]
-participants:
-  count: 12
-  id_format: "P{:02d}"
-scenarios:
-  - {id: room, agents: 2, layout: room.yaml}
-conditions:
-  - {id: a, name: First}
-  - {id: b, name: Second}
-questionnaire:
-  - {id: Q1, text: "How present did you feel?"}
-"""
-
-LAYOUT = """\
-id: room
-extent: {x: [-5, 5], z: [-5, 5]}
-participant: {position: [0, -4], look_at: [0, 0]}
-spawn: [{x: [-3, 3], z: [-3, 3]}]
-goals: [[-3, 3], [3, 3], [3, -3], [-3, -3]]
-"""
+# the hostile-config tests' minimal study, with emotions of its own to rename
+MINIMAL = HOSTILE_MINIMAL.replace("name: mini\n", "name: mini\nemotions: [happy, sad]\n", 1)
+assert "emotions:" in MINIMAL
 
 
 def _load(tmp_path, text):

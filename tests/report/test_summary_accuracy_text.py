@@ -19,7 +19,8 @@ from evakit.flows.demo import summarise
 EMOTIONS = ("happy", "angry", "sad", "neutral")
 
 
-def _files(tmp_path):
+def write_answers(tmp_path):
+    """``answers.csv``: 4 participants x 2 conditions of one item in one scenario."""
     answers = tmp_path / "answers.csv"
     with answers.open("w", newline="") as f:
         w = csv.writer(f)
@@ -27,6 +28,11 @@ def _files(tmp_path):
         for p in range(1, 5):
             for c, v in (("a", 5), ("b", 3)):
                 w.writerow([f"P{p}", "room", c, "Q1", v + p % 2])
+    return answers
+
+
+def _files(tmp_path):
+    answers = write_answers(tmp_path)
     ident = tmp_path / "ident.csv"
     with ident.open("w", newline="") as f:
         w = csv.writer(f)

@@ -133,17 +133,23 @@ def test_bench_sim_json_and_table():
     assert r.exit_code == 2
 
 
-def test_trial_all_per_participant(eva_config_path, library, tmp_path):
+def per_participant_config(eva_config_path, tmp_path, participants: int):
+    """eva2019 with per-participant stimuli, ``participants`` participants and garden only."""
     import yaml
 
     data = yaml.safe_load(eva_config_path.read_text())
-    data["participants"]["count"] = 2
+    data["participants"]["count"] = participants
     data["counterbalancing"]["per_participant_stimuli"] = True
     data["scenarios"] = data["scenarios"][1:2]  # garden only
     data["scenarios"][0]["layout"] = str(eva_config_path.parent / data["scenarios"][0]["layout"])
     data["power"]["primary"] = []
     config = tmp_path / "pp.yaml"
     config.write_text(yaml.safe_dump(data))
+    return config
+
+
+def test_trial_all_per_participant(eva_config_path, library, tmp_path):
+    config = per_participant_config(eva_config_path, tmp_path, 2)
     exp = experiment(tmp_path, library)
     r = run("simulate", "trial", str(config), "--all", "-e", str(exp), "--duration", "0.2")
     assert r.exit_code == 0, r.output
@@ -179,16 +185,7 @@ def test_trial_all_does_not_replace_a_live_recording(eva_config_path, library, t
     """A per-participant manifest has the name of the participant's live recording
     (``evakit serve``): ``--all`` refuses to replace a recording before it simulates
     anything."""
-    import yaml
-
-    data = yaml.safe_load(eva_config_path.read_text())
-    data["participants"]["count"] = 1
-    data["counterbalancing"]["per_participant_stimuli"] = True
-    data["scenarios"] = data["scenarios"][1:2]  # garden only
-    data["scenarios"][0]["layout"] = str(eva_config_path.parent / data["scenarios"][0]["layout"])
-    data["power"]["primary"] = []
-    config = tmp_path / "pp.yaml"
-    config.write_text(yaml.safe_dump(data))
+    config = per_participant_config(eva_config_path, tmp_path, 1)
     exp = experiment(tmp_path, library)
     recording = exp / "trials" / "garden__eva-g__P01.npz"
     recording.parent.mkdir()

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
+from test_serve_process import children
 
 from evakit.web import realtime
 from evakit.web.realtime import (
@@ -248,19 +249,6 @@ def _get(url: str) -> bytes:
         return resp.read()
 
 
-def _children(pid: int) -> list[int]:
-    out = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                stat = (entry / "stat").read_text()
-            except OSError:
-                continue
-            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
-                out.append(int(entry.name))
-    return out
-
-
 @pytest.mark.skipif(not LINUX, reason="reads thread scheduling from /proc (Linux)")
 def test_serve_steps_on_a_realtime_loop_and_nothing_else_is(exp):
     cmd = [sys.executable, "-c", "from evakit.cli import main; main()", "serve", str(CONFIG),
@@ -285,7 +273,7 @@ def test_serve_steps_on_a_realtime_loop_and_nothing_else_is(exp):
         threads = _threads(proc.pid)
         assert len(threads) > len(before), "the requests started no pool thread to check"
         rt = [t for t in threads if is_realtime(t)]
-        workers = _children(proc.pid)
+        workers = children(proc.pid)
         assert workers, "the server started no worker process"
         if PERMITTED:
             assert engine[0].strip() == (
