@@ -216,14 +216,13 @@ def draw_in_fixed_order(renderer, nodes: Sequence) -> None:
 
     def sorted_mesh_nodes(scene) -> list:
         eye = scene.get_pose(scene.main_camera_node)[:3, 3]
-        known = sorted(scene.mesh_nodes, key=lambda n: rank.get(n, len(rank)))
 
-        def back_to_front(n) -> float:
-            return -float(np.linalg.norm(scene.get_pose(n)[:3, 3] - eye))
+        def key(n) -> tuple[bool, float, int]:  # opaque first, back to front, then built order
+            return (n.mesh.is_transparent,
+                    -float(np.linalg.norm(scene.get_pose(n)[:3, 3] - eye)),
+                    rank.get(n, len(rank)))
 
-        solid = sorted((n for n in known if not n.mesh.is_transparent), key=back_to_front)
-        clear = sorted((n for n in known if n.mesh.is_transparent), key=back_to_front)
-        return solid + clear
+        return sorted(scene.mesh_nodes, key=key)
 
     inner._sorted_mesh_nodes = sorted_mesh_nodes
 
