@@ -152,9 +152,7 @@ def run(quick: bool = False) -> list[dict]:
 def server_lateness_while_drawing(exp: Path, wait_s: float = 10.0) -> dict:
     """The late steps of the viewer's trials (``meta.live``): the server stepping on the same
     cores as a browser that keeps them busy, the desktop case."""
-    import json
-
-    import numpy as np
+    from evakit.sim.trial import load_trial
 
     deadline = time.monotonic() + wait_s  # the last trial's recording is saved as it ends
     seen, since = -1, time.monotonic()
@@ -163,7 +161,7 @@ def server_lateness_while_drawing(exp: Path, wait_s: float = 10.0) -> dict:
         if n != seen:
             seen, since = n, time.monotonic()
         time.sleep(0.2)
-    metas = [json.loads(str(np.load(f)["meta"]))["live"]
+    metas = [load_trial(f).meta["live"]
              for f in sorted((exp / "trials").glob("*.npz"))]
     steps = sum(m["steps"] for m in metas)
     late = sum(m["late_steps"] for m in metas)
