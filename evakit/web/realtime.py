@@ -240,5 +240,6 @@ class RealtimeGuard:
 
     def _warn(self, share: float) -> None:
         LOG.warning("evakit serve: the engine thread used %.0f %% of a core for %d s; it runs "
-                    "under normal scheduling from now on (too many sessions, or too high a "
-                    "--rate, for this machine?)", 100 * share, self.strikes * self.window_s)
+                    "under normal scheduling from now on (too many sessions or too high a "
+                    "--rate for this machine, or a client flooding it with messages?)",
+                    100 * share, self.strikes * self.window_s)
